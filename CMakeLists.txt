@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.16)
+project(ctamp VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Conditional task and motion planning that minimises execution effort")
+
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(CTAMP_TOP_LEVEL ON)
+else()
+  set(CTAMP_TOP_LEVEL OFF)
+endif()
+
+option(CTAMP_BUILD_TESTS "Build the ctest suites" ${CTAMP_TOP_LEVEL})
+option(CTAMP_BUILD_BENCH "Build the bench programs" ${CTAMP_TOP_LEVEL})
+option(CTAMP_WERROR "Treat warnings as errors" OFF)
+option(CTAMP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CTAMP_SYMBOLIC_ONLY "Build only the pddl and task modules (no OMPL, FCL, urdfdom, assimp)" OFF)
+option(CTAMP_INSTALL "Generate the install target" ${CTAMP_TOP_LEVEL})
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(cmake/CtampHelpers.cmake)
+
+# Build-only flags live in an INTERFACE target linked through BUILD_INTERFACE so
+# that they never leak into the exported targets.
+add_library(ctamp_build_flags INTERFACE)
+target_compile_options(ctamp_build_flags INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${CTAMP_WERROR}>:-Werror>)
+if(CTAMP_SANITIZE)
+  target_compile_options(ctamp_build_flags INTERFACE -fsanitize=address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(ctamp_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+set(CTAMP_PDDL_SOURCE_DIR ${PROJECT_SOURCE_DIR}/pddl)
+set(CTAMP_INSTALL_PDDL_DIR ${CMAKE_INSTALL_DATADIR}/ctamp/pddl)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(CTAMP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CTAMP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+if(CTAMP_INSTALL)
+  include(cmake/CtampInstall.cmake)
+endif()
