@@ -61,7 +61,10 @@ std::vector<Token> tokenize(const std::string& text, const std::string& file, co
       continue;
     }
     if (c == ';') {
-      while (i < n && text[i] != '\n') ++i;
+      while (i < n && text[i] != '\n') {
+        ++i;
+        ++col;
+      }
       continue;
     }
     Token t;

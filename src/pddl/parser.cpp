@@ -1,5 +1,9 @@
 #include "ctamp/pddl/parser.hpp"
 
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -13,6 +17,10 @@ using detail::Token;
 using K = Token::Kind;
 
 std::string read_text_file(const std::string& path, std::size_t max_bytes) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ParseError({path, 0, 0}, "cannot open file for reading: it is a directory");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ParseError({path, 0, 0}, "cannot open file for reading");
   in.seekg(0, std::ios::end);
@@ -86,6 +94,13 @@ class Parser {
     return next().text;
   }
   bool at_close() const { return peek().kind == K::kRParen; }
+  // The value of a number token; out-of-range values are a ParseError, not std::out_of_range.
+  double number_value(const Token& t) const {
+    errno = 0;
+    const double v = std::strtod(t.text.c_str(), nullptr);
+    if (errno == ERANGE || !std::isfinite(v)) fail_msg(t, "number '" + t.text + "' is out of range");
+    return v;
+  }
   // Skips a balanced s-expression (used nowhere silently: only after an error check).
   void expect_keyword(const std::string& kw) {
     if (peek().kind != K::kSymbol || peek().text != kw) fail(peek(), "'" + kw + "'");
@@ -313,6 +328,7 @@ void Parser::parse_predicates() {
     expect(K::kLParen, "'(' starting a predicate declaration");
     const Token& nt = peek();
     const std::string name = expect_symbol("a predicate name");
+    if (name[0] == ':') fail(nt, "a predicate name");  // usually a missing ')' before a section
     if (name == "=") fail_msg(nt, "'=' is built in and cannot be declared");
     if (d_.find_predicate(name) >= 0) {
       throw ParseError(loc(nt), "duplicate predicate '" + name + "'", "", "'" + name + "'");
@@ -405,6 +421,7 @@ Term Parser::parse_term(std::vector<TypedName>& slots, bool ground_only) {
 }
 
 Atom Parser::parse_atom_body(const Token& head, std::vector<TypedName>& slots, bool ground_only) {
+  if (head.text[0] == ':') fail(head, "a predicate name");  // usually a missing ')' before a section
   const int p = dom_->find_predicate(head.text);
   if (p < 0) {
     if (dom_->find_function(head.text) >= 0) {
@@ -414,7 +431,11 @@ Atom Parser::parse_atom_body(const Token& head, std::vector<TypedName>& slots, b
   }
   Atom a;
   a.predicate = p;
-  while (!at_close()) a.args.push_back(parse_term(slots, ground_only));
+  std::vector<SourceLocation> arg_locs;
+  while (!at_close()) {
+    arg_locs.push_back(loc(peek()));
+    a.args.push_back(parse_term(slots, ground_only));
+  }
   const std::size_t want = dom_->predicates[p].params.size();
   if (a.args.size() != want) {
     throw ParseError(loc(head),
@@ -433,9 +454,12 @@ Atom Parser::parse_atom_body(const Token& head, std::vector<TypedName>& slots, b
     }
     if (!ok) {
       const std::string oname = prob_ ? prob_->objects[o].name : dom_->constants[o].name;
-      throw ParseError(loc(head), "argument " + std::to_string(i + 1) + " of '" + head.text + "' ('" + oname +
-                                      "') does not have the declared type '" +
-                                      dom_->types[dom_->predicates[p].params[i].types[0]].name + "'");
+      std::string want_types;
+      for (int pt : dom_->predicates[p].params[i].types) {
+        want_types += (want_types.empty() ? "'" : " or '") + dom_->types[pt].name + "'";
+      }
+      throw ParseError(arg_locs[i], "argument " + std::to_string(i + 1) + " of '" + head.text + "' ('" + oname +
+                                        "') does not have the declared type " + want_types);
     }
   }
   next();  // ')'
@@ -499,7 +523,7 @@ CostExpr Parser::parse_cost_expr(std::vector<TypedName>& slots) {
   const Token& t = peek();
   if (t.kind == K::kNumber) {
     e.kind = CostExpr::Kind::kNumber;
-    e.value = std::stod(t.text);
+    e.value = number_value(t);
     if (e.value < 0) fail_msg(t, "negative action cost " + t.text);
     next();
     return e;
@@ -703,7 +727,7 @@ Problem Parser::parse_problem(const Domain& d) {
           next();
           const Token& num = peek();
           if (num.kind != K::kNumber) fail(num, "a number");
-          fv.value = std::stod(num.text);
+          fv.value = number_value(num);
           next();
           expect(K::kRParen, "')' closing '='");
           p.init_functions.push_back(std::move(fv));
@@ -744,10 +768,11 @@ Problem Parser::parse_problem(const Domain& d) {
       fail(kw, "a problem section (:domain :requirements :objects :init :goal :metric)");
     }
   }
+  const SourceLocation close_loc = loc(peek());
   expect(K::kRParen, "')' closing the problem definition");
   if (peek().kind != K::kEnd) fail(peek(), "end of input after the problem definition");
-  if (!have_init) throw ParseError({file_, 0, 0}, "problem has no ':init' section");
-  if (!have_goal) throw ParseError({file_, 0, 0}, "problem has no ':goal' section");
+  if (!have_init) throw ParseError(close_loc, "problem has no ':init' section");
+  if (!have_goal) throw ParseError(close_loc, "problem has no ':goal' section");
   prob_ = nullptr;
   return p;
 }

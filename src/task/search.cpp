@@ -1,1 +1,612 @@
-// placeholder, filled in by the task planner work
+#include "ctamp/task/search.hpp"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <queue>
+#include <stdexcept>
+
+namespace ctamp::task {
+
+namespace {
+
+// ------------------------------------------------------------ state storage
+
+// Packed states in one contiguous buffer with an open-addressing hash table:
+// no allocation per node.
+class StateRegistry {
+ public:
+  explicit StateRegistry(int num_facts) : words_(std::max(1, (num_facts + 63) / 64)) { table_.assign(1024, -1); }
+
+  int size() const { return count_; }
+  const std::uint64_t* get(int id) const { return data_.data() + static_cast<std::size_t>(id) * words_; }
+  std::size_t bytes() const { return data_.capacity() * 8 + table_.capacity() * 4; }
+
+  // Returns the id of `s`, inserting it if new.
+  int insert(const std::uint64_t* s, bool& is_new) {
+    if (static_cast<std::size_t>(count_) * 2 >= table_.size()) grow();
+    const std::size_t mask = table_.size() - 1;
+    std::size_t i = hash(s) & mask;
+    while (table_[i] >= 0) {
+      if (std::memcmp(get(table_[i]), s, static_cast<std::size_t>(words_) * 8) == 0) {
+        is_new = false;
+        return table_[i];
+      }
+      i = (i + 1) & mask;
+    }
+    data_.insert(data_.end(), s, s + words_);
+    table_[i] = count_;
+    is_new = true;
+    return count_++;
+  }
+
+ private:
+  std::size_t hash(const std::uint64_t* s) const {
+    std::uint64_t h = 0xcbf29ce484222325ull;
+    for (int i = 0; i < words_; ++i) {
+      h ^= s[i] + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+      h *= 0xff51afd7ed558ccdull;
+    }
+    return static_cast<std::size_t>(h ^ (h >> 33));
+  }
+  void grow() {
+    std::vector<int> t(table_.size() * 2, -1);
+    const std::size_t mask = t.size() - 1;
+    for (int id = 0; id < count_; ++id) {
+      std::size_t i = hash(get(id)) & mask;
+      while (t[i] >= 0) i = (i + 1) & mask;
+      t[i] = id;
+    }
+    table_.swap(t);
+  }
+
+  int words_;
+  int count_ = 0;
+  std::vector<std::uint64_t> data_;
+  std::vector<int> table_;
+};
+
+inline bool test_bit(const std::uint64_t* w, int f) { return (w[f >> 6] >> (f & 63)) & 1u; }
+
+// Finds applicable operators by watching one precondition fact per operator:
+// the one required by the fewest operators, which tends to be the most selective.
+class SuccessorGenerator {
+ public:
+  explicit SuccessorGenerator(const GroundTask& t) : task_(t) {
+    const int nf = t.num_facts();
+    std::vector<int> uses(static_cast<std::size_t>(nf), 0);
+    for (const Operator& op : t.operators()) {
+      for (FactId f : op.pre_pos) ++uses[f];
+    }
+    std::vector<int> watch_of(static_cast<std::size_t>(t.num_operators()), -1);
+    begin_.assign(static_cast<std::size_t>(nf) + 1, 0);
+    for (OpId o = 0; o < t.num_operators(); ++o) {
+      const Operator& op = t.op(o);
+      int best = -1;
+      for (FactId f : op.pre_pos) {
+        if (best < 0 || uses[f] < uses[best]) best = f;
+      }
+      watch_of[o] = best;
+      if (best < 0) {
+        always_.push_back(o);
+      } else {
+        ++begin_[best + 1];
+      }
+    }
+    for (int f = 0; f < nf; ++f) begin_[f + 1] += begin_[f];
+    list_.resize(static_cast<std::size_t>(begin_[nf]));
+    std::vector<int> fill(begin_.begin(), begin_.end() - 1);
+    for (OpId o = 0; o < t.num_operators(); ++o) {
+      if (watch_of[o] >= 0) list_[fill[watch_of[o]]++] = o;
+    }
+  }
+
+  void applicable(const std::uint64_t* s, int words, std::vector<OpId>& out) const {
+    out.clear();
+    for (OpId o : always_) {
+      if (check(s, o)) out.push_back(o);
+    }
+    for (int w = 0; w < words; ++w) {
+      for (std::uint64_t bits = s[w]; bits; bits &= bits - 1) {
+        const int f = w * 64 + __builtin_ctzll(bits);
+        for (int i = begin_[f]; i < begin_[f + 1]; ++i) {
+          if (check(s, list_[i])) out.push_back(list_[i]);
+        }
+      }
+    }
+  }
+
+  bool check(const std::uint64_t* s, OpId o) const {
+    const Operator& op = task_.op(o);
+    for (FactId f : op.pre_pos) {
+      if (!test_bit(s, f)) return false;
+    }
+    for (FactId f : op.pre_neg) {
+      if (test_bit(s, f)) return false;
+    }
+    return true;
+  }
+
+ private:
+  const GroundTask& task_;
+  std::vector<int> begin_, list_;
+  std::vector<OpId> always_;
+};
+
+// Applies `o` to the packed state `src`, writing into `dst` (no allocation).
+void apply_into(const GroundTask& task, const std::uint64_t* src, int words, OpId o, State& dst) {
+  auto& w = dst.words();
+  w.assign(src, src + words);
+  const Operator& op = task.op(o);
+  for (FactId f : op.del) dst.reset(f);
+  if (!op.cond.empty()) {
+    for (const ConditionalEffect& ce : op.cond) {
+      bool ok = true;
+      for (FactId f : ce.pre_pos) ok = ok && test_bit(src, f);
+      for (FactId f : ce.pre_neg) ok = ok && !test_bit(src, f);
+      if (!ok) continue;
+      for (FactId f : ce.del) dst.reset(f);
+    }
+  }
+  for (FactId f : op.add) dst.set(f);
+  for (const ConditionalEffect& ce : op.cond) {
+    bool ok = true;
+    for (FactId f : ce.pre_pos) ok = ok && test_bit(src, f);
+    for (FactId f : ce.pre_neg) ok = ok && !test_bit(src, f);
+    if (!ok) continue;
+    for (FactId f : ce.add) dst.set(f);
+  }
+}
+
+bool satisfies(const std::uint64_t* s, const Goal& g) {
+  for (FactId f : g.pos) {
+    if (!test_bit(s, f)) return false;
+  }
+  for (FactId f : g.neg) {
+    if (test_bit(s, f)) return false;
+  }
+  return true;
+}
+
+std::size_t peak_rss() {
+  struct rusage ru {};
+  getrusage(RUSAGE_SELF, &ru);
+  return static_cast<std::size_t>(ru.ru_maxrss) * 1024;
+}
+
+// ------------------------------------------------------------ the engine
+
+struct Node {
+  int parent = -1;
+  OpId op = -1;
+  double g = 0.0;
+  double h = -1.0;  // < 0: not evaluated
+  bool closed = false;
+};
+
+class Searcher {
+ public:
+  Searcher(const GroundTask& t, const State& init, const Goal& goal, const SearchOptions& o)
+      : task_(t), goal_(goal), opt_(o), gen_(t), words_(std::max(1, (t.num_facts() + 63) / 64)) {
+    use_costs_ = o.cost_mode == SearchOptions::CostMode::kCosts ||
+                 (o.cost_mode == SearchOptions::CostMode::kAuto && t.uses_action_costs() && !t.unit_cost());
+    init_ = init;
+    init_.words().resize(static_cast<std::size_t>(words_), 0);
+    scratch_ = State(t.num_facts());
+    scratch_.words().resize(static_cast<std::size_t>(words_), 0);
+  }
+
+  SearchResult run();
+
+ private:
+  double op_cost(OpId o) const { return use_costs_ ? task_.op(o).cost : (task_.op(o).artificial ? 0.0 : 1.0); }
+  bool out_of_memory() const { return opt_.max_memory_bytes && memory() > opt_.max_memory_bytes; }
+  std::size_t memory() const { return reg_->bytes() + nodes_.capacity() * sizeof(Node); }
+  double evaluate(Heuristic& h, const std::uint64_t* s) {
+    ++stats_.evaluations;
+    scratch_.words().assign(s, s + words_);
+    return h.evaluate(scratch_, goal_);
+  }
+  void reset_space() {
+    reg_ = std::make_unique<StateRegistry>(task_.num_facts());
+    nodes_.clear();
+  }
+  int intern(const State& s, bool& is_new) {
+    const int id = reg_->insert(s.words().data(), is_new);
+    if (is_new) nodes_.emplace_back();
+    return id;
+  }
+  std::vector<OpId> trace(int id) const {
+    std::vector<OpId> plan;
+    for (int n = id; nodes_[n].parent >= 0; n = nodes_[n].parent) plan.push_back(nodes_[n].op);
+    std::reverse(plan.begin(), plan.end());
+    return plan;
+  }
+  bool limit(const char*& why) {
+    if (opt_.termination.stop_requested()) {
+      why = "stopped on request";
+      return true;
+    }
+    if (opt_.termination.should_stop(stats_.expansions)) {
+      why = opt_.termination.max_expansions() && stats_.expansions >= opt_.termination.max_expansions()
+                ? "expansion limit reached"
+                : "time limit reached";
+      return true;
+    }
+    if (out_of_memory()) {
+      why = "search memory limit reached";
+      return true;
+    }
+    return false;
+  }
+
+  enum class Outcome { kFound, kExhausted, kLimit };
+  // Best-first search with f = wg * g + wh * h; nodes with g >= bound are pruned.
+  Outcome best_first(Heuristic& h, double wg, double wh, bool preferred, double bound, std::vector<OpId>& plan,
+                     bool& pruned);
+  Outcome ehc(Heuristic& h, std::vector<OpId>& plan);
+
+  const GroundTask& task_;
+  Goal goal_;
+  SearchOptions opt_;
+  SuccessorGenerator gen_;
+  int words_;
+  bool use_costs_ = false;
+  State init_, scratch_, child_;
+  std::unique_ptr<StateRegistry> reg_;
+  std::vector<Node> nodes_;
+  SearchStats stats_;
+  const char* why_ = "";
+  std::size_t peak_search_bytes_ = 0;
+};
+
+Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool preferred, double bound,
+                                       std::vector<OpId>& plan, bool& pruned) {
+  reset_space();
+  struct Entry {
+    double f, h;
+    std::uint64_t tie;
+    int id;
+    double g;
+  };
+  auto cmp = [](const Entry& a, const Entry& b) {
+    if (a.f != b.f) return a.f > b.f;
+    if (a.h != b.h) return a.h > b.h;
+    return a.tie > b.tie;
+  };
+  using Queue = std::priority_queue<Entry, std::vector<Entry>, decltype(cmp)>;
+  Queue open[2] = {Queue(cmp), Queue(cmp)};
+  int priority[2] = {0, 0};
+  std::uint64_t tie = 0;
+  const bool optimal_goal_test = wg > 0 && wh <= 1.0;
+  bool is_new = false;
+  const int root = intern(init_, is_new);
+  nodes_[root].h = evaluate(h, reg_->get(root));
+  if (nodes_[root].h == kInfinity) return Outcome::kExhausted;
+  if (satisfies(reg_->get(root), goal_)) {
+    plan.clear();
+    return Outcome::kFound;
+  }
+  open[0].push({wh * nodes_[root].h, nodes_[root].h, tie++, root, 0.0});
+  double best_h = nodes_[root].h;
+  std::vector<OpId> ops, helpful;
+  std::vector<char> is_helpful(static_cast<std::size_t>(task_.num_operators()), 0);
+  while (!open[0].empty() || !open[1].empty()) {
+    if (limit(why_)) return Outcome::kLimit;
+    int q = 0;
+    if (preferred && !open[1].empty() && (open[0].empty() || priority[1] <= priority[0])) q = 1;
+    const Entry e = open[q].top();
+    open[q].pop();
+    ++priority[q];
+    Node& n = nodes_[e.id];
+    if (n.closed || e.g > n.g) continue;  // stale entry
+    if (optimal_goal_test && satisfies(reg_->get(e.id), goal_)) {
+      plan = trace(e.id);
+      return Outcome::kFound;
+    }
+    n.closed = true;
+    ++stats_.expansions;
+    const double parent_g = n.g;
+    const int parent = e.id;
+    helpful.clear();
+    if (preferred) {
+      // Preferred operators of the expanded state (re-evaluation; the value is cached).
+      evaluate(h, reg_->get(parent));
+      helpful = h.helpful();
+      for (OpId o : helpful) is_helpful[o] = 1;
+    }
+    gen_.applicable(reg_->get(parent), words_, ops);
+    for (OpId o : ops) {
+      apply_into(task_, reg_->get(parent), words_, o, child_);
+      ++stats_.generated;
+      const double g = parent_g + op_cost(o);
+      if (g >= bound) {
+        pruned = true;
+        continue;
+      }
+      const int id = intern(child_, is_new);
+      Node& c = nodes_[id];
+      if (!is_new) {
+        if (g >= c.g) continue;
+        if (c.h == kInfinity) continue;
+        if (c.closed && wg == 0.0) continue;  // GBFS: no reopening
+        c.closed = false;
+      }
+      c.g = g;
+      c.parent = parent;
+      c.op = o;
+      if (c.h < 0) {
+        c.h = evaluate(h, reg_->get(id));
+        if (c.h == kInfinity) continue;
+        if (!optimal_goal_test && satisfies(reg_->get(id), goal_)) {
+          plan = trace(id);
+          return Outcome::kFound;
+        }
+      }
+      const double f = wg * g + wh * c.h;
+      open[0].push({f, c.h, tie++, id, g});
+      if (preferred && is_helpful[o]) open[1].push({f, c.h, tie++, id, g});
+      if (c.h < best_h) {
+        best_h = c.h;
+        priority[1] -= 1000;  // progress: favour the preferred queue (FD's boost)
+      }
+    }
+    for (OpId o : helpful) is_helpful[o] = 0;
+    peak_search_bytes_ = std::max(peak_search_bytes_, memory());
+  }
+  return Outcome::kExhausted;
+}
+
+// Enforced hill-climbing: breadth-first search over helpful successors until a
+// state with a strictly better heuristic value appears, then commit to it.
+Searcher::Outcome Searcher::ehc(Heuristic& h, std::vector<OpId>& plan) {
+  reset_space();
+  bool is_new = false;
+  int cur = intern(init_, is_new);
+  double cur_h = evaluate(h, reg_->get(cur));
+  if (cur_h == kInfinity) return Outcome::kExhausted;
+  plan.clear();
+  struct BfsNode {
+    int id;
+    int parent;  // index into the bfs vector
+    OpId op;
+  };
+  std::vector<BfsNode> bfs;
+  std::vector<std::uint32_t> seen;  // epoch per state id
+  std::uint32_t epoch = 0;
+  std::vector<OpId> helpful_flat;
+  std::vector<std::pair<int, int>> helpful_range;
+  while (!satisfies(reg_->get(cur), goal_)) {
+    ++epoch;
+    bfs.clear();
+    helpful_flat.clear();
+    helpful_range.clear();
+    bfs.push_back({cur, -1, -1});
+    if (seen.size() < static_cast<std::size_t>(reg_->size())) seen.resize(static_cast<std::size_t>(reg_->size()) * 2 + 16, 0);
+    seen[cur] = epoch;
+    evaluate(h, reg_->get(cur));
+    helpful_range.emplace_back(0, static_cast<int>(h.helpful().size()));
+    helpful_flat.insert(helpful_flat.end(), h.helpful().begin(), h.helpful().end());
+    int found = -1;
+    double found_h = cur_h;
+    for (std::size_t head = 0; head < bfs.size() && found < 0; ++head) {
+      if (limit(why_)) return Outcome::kLimit;
+      ++stats_.expansions;
+      const int sid = bfs[head].id;
+      const auto [hb, he] = helpful_range[head];
+      for (int k = hb; k < he && found < 0; ++k) {
+        const OpId o = helpful_flat[static_cast<std::size_t>(k)];
+        apply_into(task_, reg_->get(sid), words_, o, child_);
+        ++stats_.generated;
+        const int id = intern(child_, is_new);
+        if (seen.size() <= static_cast<std::size_t>(id)) seen.resize(static_cast<std::size_t>(id) * 2 + 16, 0);
+        if (seen[id] == epoch) continue;
+        seen[id] = epoch;
+        const double ch = evaluate(h, reg_->get(id));
+        if (ch == kInfinity) continue;
+        bfs.push_back({id, static_cast<int>(head), o});
+        const int b = static_cast<int>(helpful_flat.size());
+        helpful_flat.insert(helpful_flat.end(), h.helpful().begin(), h.helpful().end());
+        helpful_range.emplace_back(b, static_cast<int>(helpful_flat.size()));
+        if (ch < cur_h) {
+          found = static_cast<int>(bfs.size()) - 1;
+          found_h = ch;
+        }
+      }
+      if (out_of_memory()) {
+        why_ = "search memory limit reached";
+        return Outcome::kLimit;
+      }
+    }
+    peak_search_bytes_ = std::max(peak_search_bytes_, memory() + helpful_flat.capacity() * 4 + bfs.capacity() * 12);
+    if (found < 0) return Outcome::kExhausted;
+    std::vector<OpId> seg;
+    for (int i = found; bfs[i].parent >= 0; i = bfs[i].parent) seg.push_back(bfs[i].op);
+    plan.insert(plan.end(), seg.rbegin(), seg.rend());
+    cur = bfs[found].id;
+    cur_h = found_h;
+  }
+  return Outcome::kFound;
+}
+
+double plan_cost(const GroundTask& t, const std::vector<OpId>& plan) {
+  double c = 0.0;
+  for (OpId o : plan) c += t.op(o).artificial ? 0.0 : t.op(o).cost;
+  return c;
+}
+
+SearchResult Searcher::run() {
+  const auto t0 = std::chrono::steady_clock::now();
+  SearchResult res;
+  auto finish = [&](SearchResult& r) -> SearchResult& {
+    r.stats = stats_;
+    r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.stats.search_memory_bytes = std::max(peak_search_bytes_, reg_ ? memory() : 0);
+    r.stats.peak_rss_bytes = peak_rss();
+    if (r.status == SearchStatus::kSolved) {
+      std::vector<OpId> clean;
+      for (OpId o : r.plan) {
+        if (!task_.op(o).artificial) clean.push_back(o);
+      }
+      r.plan.swap(clean);
+      r.cost = plan_cost(task_, r.plan);
+    }
+    return r;
+  };
+  if (goal_.impossible) {
+    res.status = SearchStatus::kUnsolvable;
+    res.message = "the goal needs a fact that is false and static, or that no action can make true";
+    return finish(res);
+  }
+  for (FactId f : goal_.pos) {
+    if (f < 0 || f >= task_.num_facts()) throw std::invalid_argument("goal fact id out of range");
+  }
+  const bool admissible_needed = opt_.algorithm == SearchAlgorithm::kAStar;
+  HeuristicKind hk = opt_.heuristic;
+  auto h = make_heuristic(task_, hk, use_costs_, opt_.helpful_actions);
+  // Relaxed reachability proves unsolvability cheaply, whatever the algorithm.
+  {
+    auto hmax = make_heuristic(task_, HeuristicKind::kMax, false, false);
+    scratch_.words() = init_.words();
+    stats_.initial_h = hmax->evaluate(scratch_, goal_);
+    if (stats_.initial_h == kInfinity) {
+      res.status = SearchStatus::kUnsolvable;
+      res.message = "the goal is unreachable even in the delete relaxation";
+      return finish(res);
+    }
+  }
+  scratch_.words() = init_.words();
+  stats_.initial_h = h->evaluate(scratch_, goal_);
+  std::vector<OpId> plan;
+  bool pruned = false;
+  Outcome out = Outcome::kExhausted;
+  switch (opt_.algorithm) {
+    case SearchAlgorithm::kFF: {
+      out = ehc(*h, plan);
+      if (out == Outcome::kExhausted) {
+        stats_.ehc_failed = true;
+        out = best_first(*h, 1.0, opt_.weight, opt_.helpful_actions, kInfinity, plan, pruned);
+      }
+      break;
+    }
+    case SearchAlgorithm::kGBFS:
+      out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, kInfinity, plan, pruned);
+      break;
+    case SearchAlgorithm::kWAStar:
+      out = best_first(*h, 1.0, opt_.weight, opt_.helpful_actions, kInfinity, plan, pruned);
+      break;
+    case SearchAlgorithm::kAStar:
+      if (!h->admissible() && admissible_needed) {
+        // Keep the user's choice but say so: A* with an inadmissible heuristic is not optimal.
+        res.message = "note: heuristic is not admissible, the plan may not be optimal; ";
+      }
+      out = best_first(*h, 1.0, 1.0, false, kInfinity, plan, pruned);
+      break;
+    case SearchAlgorithm::kAnytime: {
+      std::vector<OpId> best;
+      double best_cost = kInfinity;
+      const double weights[] = {-1.0, 5.0, 3.0, 2.0, 1.5, 1.0};
+      Outcome last = Outcome::kExhausted;
+      for (double w : weights) {
+        std::vector<OpId> p;
+        bool pr = false;
+        // g is measured in real costs here so that the bound compares like with like.
+        const bool saved = use_costs_;
+        use_costs_ = use_costs_ || task_.uses_action_costs();
+        last = w < 0 ? best_first(*h, 0.0, 1.0, opt_.helpful_actions, best_cost, p, pr)
+                     : best_first(*h, 1.0, w, opt_.helpful_actions, best_cost, p, pr);
+        use_costs_ = saved;
+        if (last == Outcome::kFound) {
+          const double c = plan_cost(task_, p);
+          if (c < best_cost) {
+            best_cost = c;
+            best = p;
+            ++stats_.plans_found;
+          }
+        }
+        if (last == Outcome::kLimit) break;
+        if (last == Outcome::kExhausted && !pr && best.empty()) break;  // proven unsolvable
+      }
+      if (!best.empty() || (best_cost < kInfinity)) {
+        plan = best;
+        out = Outcome::kFound;
+        if (last == Outcome::kLimit) res.message = std::string("anytime search stopped: ") + why_;
+      } else {
+        out = last;
+      }
+      break;
+    }
+  }
+  switch (out) {
+    case Outcome::kFound:
+      res.status = SearchStatus::kSolved;
+      res.plan = plan;
+      break;
+    case Outcome::kExhausted:
+      res.status = pruned ? SearchStatus::kLimitReached : SearchStatus::kUnsolvable;
+      res.message += pruned ? "search space exhausted under the cost bound"
+                            : "search space exhausted: no plan exists";
+      break;
+    case Outcome::kLimit:
+      res.status = SearchStatus::kLimitReached;
+      res.message += why_;
+      break;
+  }
+  return finish(res);
+}
+
+}  // namespace
+
+SearchResult search(const GroundTask& task, const State& init, const Goal& goal, const SearchOptions& options) {
+  if (static_cast<int>(init.words().size()) * 64 < task.num_facts()) {
+    throw std::invalid_argument("initial state has fewer bits than the task has facts");
+  }
+  Searcher s(task, init, goal, options);
+  return s.run();
+}
+
+SearchResult search(const GroundTask& task, const SearchOptions& options) {
+  return search(task, task.initial_state(), task.goal(), options);
+}
+
+SearchAlgorithm parse_search_algorithm(const std::string& s) {
+  if (s == "ff") return SearchAlgorithm::kFF;
+  if (s == "gbfs") return SearchAlgorithm::kGBFS;
+  if (s == "wastar") return SearchAlgorithm::kWAStar;
+  if (s == "anytime") return SearchAlgorithm::kAnytime;
+  if (s == "astar") return SearchAlgorithm::kAStar;
+  throw std::invalid_argument("unknown search '" + s + "' (expected ff, gbfs, wastar, anytime or astar)");
+}
+
+HeuristicKind parse_heuristic(const std::string& s) {
+  if (s == "ff") return HeuristicKind::kFF;
+  if (s == "add") return HeuristicKind::kAdd;
+  if (s == "max") return HeuristicKind::kMax;
+  if (s == "lmcut") return HeuristicKind::kLmCut;
+  if (s == "blind") return HeuristicKind::kBlind;
+  throw std::invalid_argument("unknown heuristic '" + s + "' (expected ff, add, max, lmcut or blind)");
+}
+
+std::string to_string(SearchStatus s) {
+  switch (s) {
+    case SearchStatus::kSolved: return "solved";
+    case SearchStatus::kUnsolvable: return "unsolvable";
+    case SearchStatus::kLimitReached: return "limit reached";
+  }
+  return "?";
+}
+
+std::string format_plan(const GroundTask& task, const std::vector<OpId>& plan) {
+  std::string out;
+  for (OpId o : plan) {
+    if (task.op(o).artificial) continue;
+    out += task.op(o).name;
+    out += '\n';
+  }
+  return out;
+}
+
+}  // namespace ctamp::task

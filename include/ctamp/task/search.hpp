@@ -1,0 +1,87 @@
+#pragma once
+/// Heuristic search on a GroundTask: FF's enforced hill-climbing with helpful
+/// actions (falling back to complete best-first search), greedy best-first,
+/// weighted A*, an anytime mode and optimal A*. Every call is bounded by a
+/// Termination and returns a status, never throws for search outcomes.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ctamp/core/termination.hpp"
+#include "ctamp/task/heuristics.hpp"
+#include "ctamp/task/task.hpp"
+
+namespace ctamp::task {
+
+/// Search algorithms.
+enum class SearchAlgorithm {
+  kFF,       ///< EHC with helpful actions, then weighted A* (w = 5) if EHC fails (FF's default)
+  kGBFS,     ///< greedy best-first search, preferred-operator queue alternation
+  kWAStar,   ///< weighted A*: f = g + w * h
+  kAnytime,  ///< GBFS, then weighted A* with falling weights until the time limit; best plan kept
+  kAStar,    ///< A*; optimal when the heuristic is admissible (LM-cut, h_max)
+};
+
+/// The outcome of a search call, as in OMPL's PlannerStatus.
+enum class SearchStatus {
+  kSolved,        ///< a plan was found
+  kUnsolvable,    ///< proven: no plan exists (relaxed reachability or exhausted search space)
+  kLimitReached,  ///< time, expansion or memory limit reached, or stopped, without a plan
+};
+
+/// Options of a search call.
+struct SearchOptions {
+  SearchAlgorithm algorithm = SearchAlgorithm::kFF;
+  HeuristicKind heuristic = HeuristicKind::kFF;
+  /// Use action costs in the heuristic and in g (true) or count actions (false).
+  /// Default: costs exactly when the task has a total-cost metric.
+  enum class CostMode { kAuto, kUnit, kCosts } cost_mode = CostMode::kAuto;
+  double weight = 5.0;  ///< for kWAStar and the FF fallback
+  /// Use helpful actions / preferred operators where the algorithm can.
+  bool helpful_actions = true;
+  /// Bytes of search memory (state storage and node data); 0 = unlimited.
+  std::size_t max_memory_bytes = std::size_t{4} << 30;
+  /// Time, expansion and cancellation bound.
+  Termination termination;
+};
+
+/// Per-call statistics.
+struct SearchStats {
+  std::uint64_t expansions = 0;
+  std::uint64_t evaluations = 0;
+  std::uint64_t generated = 0;
+  std::uint64_t plans_found = 0;  ///< anytime mode: improving plans found
+  double seconds = 0.0;
+  std::size_t search_memory_bytes = 0;  ///< peak bytes of the state registry and node data
+  std::size_t peak_rss_bytes = 0;       ///< process peak resident set size
+  bool ehc_failed = false;              ///< FF mode fell back to best-first search
+  double initial_h = 0.0;
+};
+
+/// The result of a search call.
+struct SearchResult {
+  SearchStatus status = SearchStatus::kLimitReached;
+  std::vector<OpId> plan;  ///< operator ids, artificial goal operators removed
+  double cost = 0.0;       ///< under the task's metric (1 per action without one)
+  SearchStats stats;
+  std::string message;     ///< why: "goal unreachable in the delete relaxation", "time limit", ...
+};
+
+/// Searches from `init` to `goal` on `task`. Any init state and goal over the
+/// task's facts may be given (views: no regrounding).
+SearchResult search(const GroundTask& task, const State& init, const Goal& goal, const SearchOptions& options);
+
+/// Searches from the task's own initial state to its own goal.
+SearchResult search(const GroundTask& task, const SearchOptions& options);
+
+/// Parses "ff", "gbfs", "wastar", "anytime", "astar"; throws std::invalid_argument otherwise.
+SearchAlgorithm parse_search_algorithm(const std::string& s);
+/// Parses "ff", "add", "max", "lmcut", "blind"; throws std::invalid_argument otherwise.
+HeuristicKind parse_heuristic(const std::string& s);
+std::string to_string(SearchStatus s);
+
+/// The plan in IPC format, one "(action arg ...)" per line.
+std::string format_plan(const GroundTask& task, const std::vector<OpId>& plan);
+
+}  // namespace ctamp::task
