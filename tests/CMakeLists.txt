@@ -17,3 +17,25 @@ endfunction()
 
 ctamp_add_gtest(test_pddl_parser SOURCES pddl/test_parser.cpp pddl/test_parse_errors.cpp LIBS ctamp::pddl)
 ctamp_add_gtest(test_pddl_validator SOURCES pddl/test_validator.cpp LIBS ctamp::pddl)
+
+# ---- packaging: install into a scratch prefix, then build and run a consumer project.
+option(CTAMP_PACKAGE_TESTS "Add the install/consumer and module-isolation tests" ON)
+if(CTAMP_PACKAGE_TESTS AND CTAMP_INSTALL)
+  set(_prefix ${CMAKE_CURRENT_BINARY_DIR}/scratch-prefix)
+  add_test(NAME package_install
+           COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${_prefix})
+  set_tests_properties(package_install PROPERTIES FIXTURES_SETUP ctamp_installed LABELS package)
+  add_test(NAME package_consumer
+           COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                   ${CMAKE_CURRENT_BINARY_DIR}/consumer-build
+                   --build-generator ${CMAKE_GENERATOR}
+                   --build-options -DCMAKE_PREFIX_PATH=${_prefix} -DCMAKE_BUILD_TYPE=Release
+                   --test-command ${CMAKE_CTEST_COMMAND} --output-on-failure)
+  set_tests_properties(package_consumer PROPERTIES FIXTURES_REQUIRED ctamp_installed LABELS package)
+
+  # pddl and task must build with none of OMPL, FCL, urdfdom or assimp findable.
+  add_test(NAME symbolic_modules_build_alone
+           COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${CMAKE_CURRENT_BINARY_DIR}/symbolic-only
+                   -DGEN=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/symbolic_only.cmake)
+  set_tests_properties(symbolic_modules_build_alone PROPERTIES LABELS package TIMEOUT 900)
+endif()

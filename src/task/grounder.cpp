@@ -64,6 +64,10 @@ class Grounder {
     std::vector<std::vector<int>> slot_types;
     std::vector<Lit> pos_fluent, pos_static, others;  // others: negative literals and (in)equalities
     int num_params = 0;
+    // Parts of the precondition that are not conjunctive literals (forall, or,
+    // imply, ...): grounded per binding, after static simplification, as FF does.
+    Formula residual;
+    bool has_residual = false;
   };
 
   // ---- normalisation ----
@@ -75,6 +79,13 @@ class Grounder {
       }
     }
     return out;
+  }
+  // A disjunction with a true (empty) disjunct is true.
+  static Dnf absorb(Dnf d) {
+    for (const Conj& c : d) {
+      if (c.empty()) return Dnf{Conj{}};
+    }
+    return d;
   }
   static Dnf product(const Dnf& a, const Dnf& b) {
     Dnf out;
@@ -136,6 +147,8 @@ class Grounder {
   void join(int schema, std::vector<int>& binding, std::vector<char>& done_fluent, std::vector<char>& done_static);
   void finish_binding(int schema, std::vector<int>& binding, std::size_t free_from, const std::vector<int>& free_slots);
   void emit(int schema, const std::vector<int>& binding);
+  void emit_variant(int schema, const std::vector<int>& binding, const std::vector<int>& extra_pos,
+                    const std::vector<int>& extra_neg);
   void ground_effect(const Effect& e, std::vector<int>& binding, Operator& op, std::vector<int> cond_pos,
                      std::vector<int> cond_neg, bool& droppable);
   bool ground_condition(const Formula& cond, std::vector<int>& binding, std::vector<std::pair<std::vector<int>, std::vector<int>>>& out);
@@ -181,18 +194,23 @@ Dnf Grounder::dnf(const Formula& f, bool positive, std::vector<Term>& sub, std::
   switch (f.kind) {
     case FK::kTrue: return positive ? Dnf{Conj{}} : Dnf{};
     case FK::kFalse: return positive ? Dnf{} : Dnf{Conj{}};
-    case FK::kAtom: {
-      Lit l;
-      l.negated = !positive;
-      l.predicate = f.atom.predicate;
-      l.args = subst_args(f.atom.args, sub);
-      return Dnf{Conj{l}};
-    }
+    case FK::kAtom:
     case FK::kEquals: {
       Lit l;
       l.negated = !positive;
-      l.equality = true;
+      l.equality = f.kind == FK::kEquals;
+      l.predicate = l.equality ? -1 : f.atom.predicate;
       l.args = subst_args(f.atom.args, sub);
+      // Ground static literals are decided now: this keeps quantifier
+      // expansions small once the parameters are bound.
+      bool ground = true;
+      for (const Term& t : l.args) ground = ground && !t.is_variable();
+      if (ground && (l.equality || is_static(l.predicate))) {
+        std::vector<int> objs;
+        for (const Term& t : l.args) objs.push_back(t.index);
+        const bool holds = l.equality ? objs[0] == objs[1] : static_true(l.predicate, objs);
+        return holds != l.negated ? Dnf{Conj{}} : Dnf{};
+      }
       return Dnf{Conj{l}};
     }
     case FK::kNot: return dnf(f.children[0], !positive, sub, slot_types);
@@ -201,6 +219,7 @@ Dnf Grounder::dnf(const Formula& f, bool positive, std::vector<Term>& sub, std::
       const bool conj = (f.kind == FK::kAnd) == positive;
       Dnf acc = conj ? Dnf{Conj{}} : Dnf{};
       for (const Formula& c : f.children) {
+        if (conj && acc.empty()) break;  // already false
         Dnf x = dnf(c, positive, sub, slot_types);
         if (conj) {
           acc = product(acc, x);
@@ -209,14 +228,14 @@ Dnf Grounder::dnf(const Formula& f, bool positive, std::vector<Term>& sub, std::
           acc.insert(acc.end(), x.begin(), x.end());
         }
       }
-      return acc;
+      return conj ? acc : absorb(std::move(acc));
     }
     case FK::kImply: {
       if (positive) {
         Dnf a = dnf(f.children[0], false, sub, slot_types);
         Dnf b = dnf(f.children[1], true, sub, slot_types);
         a.insert(a.end(), b.begin(), b.end());
-        return a;
+        return absorb(std::move(a));
       }
       return product(dnf(f.children[0], true, sub, slot_types), dnf(f.children[1], false, sub, slot_types));
     }
@@ -267,7 +286,34 @@ void Grounder::build_schema(int action, const Formula& pre, int num_params, cons
     sub.push_back(Term::variable(static_cast<int>(i)));
     slot_types.push_back(vars[i].types);
   }
-  const Dnf disjuncts = dnf(pre, true, sub, slot_types);
+  // Split the top-level conjunction: literals (and existentials over literals)
+  // drive the join; everything else becomes the residual.
+  std::function<bool(const Formula&)> simple = [&](const Formula& f) {
+    using FK = Formula::Kind;
+    switch (f.kind) {
+      case FK::kTrue: case FK::kAtom: case FK::kEquals: return true;
+      case FK::kNot: return f.children[0].kind == FK::kAtom || f.children[0].kind == FK::kEquals;
+      case FK::kAnd: case FK::kExists:
+        for (const Formula& c : f.children) {
+          if (!simple(c)) return false;
+        }
+        return true;
+      default: return false;
+    }
+  };
+  Formula lifted, residual;
+  lifted.kind = residual.kind = Formula::Kind::kAnd;
+  std::function<void(const Formula&)> split = [&](const Formula& f) {
+    if (f.kind == Formula::Kind::kAnd) {
+      for (const Formula& c : f.children) split(c);
+    } else if (simple(f)) {
+      lifted.children.push_back(f);
+    } else {
+      residual.children.push_back(f);
+    }
+  };
+  split(pre);
+  const Dnf disjuncts = dnf(lifted, true, sub, slot_types);
   std::vector<int> args;
   const std::vector<int> none;
   for (const Conj& c : disjuncts) {
@@ -275,6 +321,8 @@ void Grounder::build_schema(int action, const Formula& pre, int num_params, cons
     s.action = action;
     s.num_params = num_params;
     s.slot_types = slot_types;
+    s.has_residual = !residual.children.empty();
+    if (s.has_residual) s.residual = residual;
     bool dead = false;
     for (const Lit& l : c) {
       bool ground = true;
@@ -578,8 +626,25 @@ void Grounder::emit(int si, const std::vector<int>& binding) {
   key.push_back(si);
   if (!emitted_.insert(std::move(key)).second) return;
   const Schema& s = schemas_[si];
+  std::vector<std::pair<std::vector<int>, std::vector<int>>> alts;
+  if (s.has_residual) {
+    var_types_ = s.action >= 0 ? &d_.actions[s.action].variables : &p_.goal_variables;
+    std::vector<int> b(var_types_->size(), -1);
+    for (int i = 0; i < s.num_params; ++i) b[i] = binding[i];
+    if (!ground_condition(s.residual, b, alts)) return;
+  } else {
+    alts.emplace_back();
+  }
+  for (auto& alt : alts) emit_variant(si, binding, alt.first, alt.second);
+}
+
+void Grounder::emit_variant(int si, const std::vector<int>& binding, const std::vector<int>& extra_pos,
+                            const std::vector<int>& extra_neg) {
+  const Schema& s = schemas_[si];
   Operator op;
   op.action = s.action;
+  op.pre_pos = extra_pos;
+  op.pre_neg = extra_neg;
   std::vector<int> args;
   for (const Lit& l : s.pos_fluent) {
     lit_args(l, binding, args);
@@ -744,7 +809,10 @@ std::shared_ptr<const GroundTask> Grounder::run() {
   };
   bool unit = true, neg = false, cond = false;
   for (Operator& op : ops_) {
-    map_keep(op.pre_pos);  // all reached by construction
+    bool reachable = true;
+    for (int f : op.pre_pos) reachable = reachable && remap[f] >= 0;
+    if (!reachable) continue;  // a residual precondition that never became reachable
+    map_keep(op.pre_pos);
     map_keep(op.pre_neg);  // unreached facts are never true: trivially satisfied
     map_keep(op.add);
     map_keep(op.del);

@@ -51,6 +51,8 @@ RelaxedTask::RelaxedTask(const GroundTask& t, bool use_costs) : num_facts(t.num_
   build_csr(ach_begin, ach, false);
   for (int ri = 0; ri < static_cast<int>(ops.size()); ++ri) {
     if (ops[ri].pre_begin == ops[ri].pre_end) no_pre.push_back(ri);
+    const double c = ops[ri].cost;
+    integral_costs = integral_costs && c >= 0 && c < 1e6 && std::floor(c) == c;
   }
 }
 
@@ -75,6 +77,7 @@ class RelaxationHeuristic final : public Heuristic {
     fact_mark_.assign(static_cast<std::size_t>(rt_.num_facts), 0);
     op_mark_.assign(static_cast<std::size_t>(t.num_operators()), 0);
     is_goal_.assign(static_cast<std::size_t>(rt_.num_facts), 0);
+    queue_.set_integral(rt_.integral_costs);
   }
 
   bool admissible() const override { return kind_ == HeuristicKind::kMax; }
@@ -96,10 +99,8 @@ class RelaxationHeuristic final : public Heuristic {
 
  private:
   void explore(const State& s, const Goal& g) {
-    using Entry = std::pair<double, int>;
     std::fill(cost_.begin(), cost_.end(), kInfinity);
-    std::fill(supporter_.begin(), supporter_.end(), -1);
-    heap_.clear();
+    queue_.clear();
     int goals_left = 0;
     for (FactId f : g.pos) {
       if (!is_goal_[f]) is_goal_[f] = 1, ++goals_left;
@@ -109,14 +110,13 @@ class RelaxationHeuristic final : public Heuristic {
       for (std::uint64_t bits = words[w]; bits; bits &= bits - 1) {
         const int f = static_cast<int>(w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits)));
         cost_[f] = 0.0;
-        heap_.push_back({0.0, f});
+        queue_.push(0.0, f);
       }
     }
     for (std::size_t r = 0; r < rt_.ops.size(); ++r) {
       unsat_[r] = rt_.ops[r].pre_end - rt_.ops[r].pre_begin;
       val_[r] = 0.0;
     }
-    auto cmp = [](const Entry& a, const Entry& b) { return a.first > b.first; };
     auto fire = [&](int r) {
       const RelaxedOp& op = rt_.ops[r];
       const double c = val_[r] + op.cost;
@@ -125,18 +125,14 @@ class RelaxationHeuristic final : public Heuristic {
         if (c < cost_[e]) {
           cost_[e] = c;
           supporter_[e] = r;
-          heap_.push_back({c, e});
-          std::push_heap(heap_.begin(), heap_.end(), cmp);
+          queue_.push(c, e);
         }
       }
     };
-    std::make_heap(heap_.begin(), heap_.end(), cmp);
     for (int r : rt_.no_pre) fire(r);
     const bool is_max = kind_ == HeuristicKind::kMax;
-    while (!heap_.empty() && goals_left > 0) {
-      std::pop_heap(heap_.begin(), heap_.end(), cmp);
-      const auto [c, f] = heap_.back();
-      heap_.pop_back();
+    while (!queue_.empty() && goals_left > 0) {
+      const auto [c, f] = queue_.pop();
       if (c > cost_[f]) continue;
       if (is_goal_[f]) {
         is_goal_[f] = 0;
@@ -201,7 +197,7 @@ class RelaxationHeuristic final : public Heuristic {
   std::vector<double> cost_, val_;
   std::vector<int> supporter_, unsat_, stack_, marked_facts_, marked_ops_;
   std::vector<char> fact_mark_, op_mark_, is_goal_;
-  std::vector<std::pair<double, int>> heap_;
+  detail::CostQueue queue_;
   std::vector<OpId> helpful_;
 };
 

@@ -3,6 +3,8 @@
 // relaxation heuristics and LM-cut. One relaxed operator per operator (its
 // unconditional adds) and one per conditional effect (condition folded into
 // the precondition).
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "ctamp/task/task.hpp"
@@ -16,6 +18,60 @@ struct RelaxedOp {
   OpId op = -1;
 };
 
+// A monotone priority queue for Dijkstra-style relaxed explorations: Dial's
+// buckets when every cost is a small integer (unit-cost and most IPC cost
+// domains), a binary heap otherwise.
+class CostQueue {
+ public:
+  void set_integral(bool integral) { integral_ = integral; }
+  void clear() {
+    if (integral_) {
+      for (std::size_t b = cur_; b < buckets_.size() && size_ > 0; ++b) {
+        size_ -= buckets_[b].size();
+        buckets_[b].clear();
+      }
+      for (auto& b : buckets_) b.clear();
+      cur_ = 0;
+      size_ = 0;
+    } else {
+      heap_.clear();
+    }
+  }
+  bool empty() const { return integral_ ? size_ == 0 : heap_.empty(); }
+  void push(double c, int f) {
+    if (integral_) {
+      const std::size_t b = static_cast<std::size_t>(c);
+      if (b >= buckets_.size()) buckets_.resize(std::max(b + 1, buckets_.size() * 2));
+      buckets_[b].push_back(f);
+      ++size_;
+      if (b < cur_) cur_ = b;
+    } else {
+      heap_.push_back({c, f});
+      std::push_heap(heap_.begin(), heap_.end(), cmp);
+    }
+  }
+  std::pair<double, int> pop() {
+    if (integral_) {
+      while (buckets_[cur_].empty()) ++cur_;
+      const int f = buckets_[cur_].back();
+      buckets_[cur_].pop_back();
+      --size_;
+      return {static_cast<double>(cur_), f};
+    }
+    std::pop_heap(heap_.begin(), heap_.end(), cmp);
+    const auto e = heap_.back();
+    heap_.pop_back();
+    return e;
+  }
+
+ private:
+  static bool cmp(const std::pair<double, int>& a, const std::pair<double, int>& b) { return a.first > b.first; }
+  bool integral_ = false;
+  std::vector<std::vector<int>> buckets_;
+  std::size_t cur_ = 0, size_ = 0;
+  std::vector<std::pair<double, int>> heap_;
+};
+
 struct RelaxedTask {
   explicit RelaxedTask(const GroundTask& t, bool use_costs);
   int num_facts = 0;
@@ -25,6 +81,7 @@ struct RelaxedTask {
   std::vector<int> pre_of_begin, pre_of;  // fact -> relaxed ops with it as a precondition (CSR)
   std::vector<int> ach_begin, ach;        // fact -> relaxed ops adding it (CSR)
   std::vector<int> no_pre;                // relaxed ops without preconditions
+  bool integral_costs = true;             // every cost is a non-negative integer below 1e6
 };
 
 }  // namespace ctamp::task::detail

@@ -245,8 +245,8 @@ class Searcher {
 
   enum class Outcome { kFound, kExhausted, kLimit };
   // Best-first search with f = wg * g + wh * h; nodes with g >= bound are pruned.
-  Outcome best_first(Heuristic& h, double wg, double wh, bool preferred, double bound, std::vector<OpId>& plan,
-                     bool& pruned);
+  Outcome best_first(Heuristic& h, double wg, double wh, bool preferred, bool lazy, double bound,
+                     std::vector<OpId>& plan, bool& pruned);
   Outcome ehc(Heuristic& h, std::vector<OpId>& plan);
 
   const GroundTask& task_;
@@ -263,8 +263,8 @@ class Searcher {
   std::size_t peak_search_bytes_ = 0;
 };
 
-Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool preferred, double bound,
-                                       std::vector<OpId>& plan, bool& pruned) {
+Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool preferred, bool lazy,
+                                       double bound, std::vector<OpId>& plan, bool& pruned) {
   reset_space();
   struct Entry {
     double f, h;
@@ -281,15 +281,13 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
   Queue open[2] = {Queue(cmp), Queue(cmp)};
   int priority[2] = {0, 0};
   std::uint64_t tie = 0;
-  const bool optimal_goal_test = wg > 0 && wh <= 1.0;
+  // Optimal settings test the goal on expansion; the others as early as possible.
+  const bool goal_on_expand = lazy || (wg > 0 && wh <= 1.0);
   bool is_new = false;
   const int root = intern(init_, is_new);
   nodes_[root].h = evaluate(h, reg_->get(root));
+  std::vector<OpId> root_helpful = h.helpful();
   if (nodes_[root].h == kInfinity) return Outcome::kExhausted;
-  if (satisfies(reg_->get(root), goal_)) {
-    plan.clear();
-    return Outcome::kFound;
-  }
   open[0].push({wh * nodes_[root].h, nodes_[root].h, tie++, root, 0.0});
   double best_h = nodes_[root].h;
   std::vector<OpId> ops, helpful;
@@ -301,21 +299,37 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
     const Entry e = open[q].top();
     open[q].pop();
     ++priority[q];
-    Node& n = nodes_[e.id];
-    if (n.closed || e.g > n.g) continue;  // stale entry
-    if (optimal_goal_test && satisfies(reg_->get(e.id), goal_)) {
-      plan = trace(e.id);
-      return Outcome::kFound;
-    }
-    n.closed = true;
-    ++stats_.expansions;
-    const double parent_g = n.g;
+    if (nodes_[e.id].closed || e.g > nodes_[e.id].g) continue;  // stale entry
     const int parent = e.id;
     helpful.clear();
-    if (preferred) {
-      // Preferred operators of the expanded state (re-evaluation; the value is cached).
-      evaluate(h, reg_->get(parent));
+    if (parent == root) {
+      helpful = root_helpful;
+    } else if (lazy || preferred) {
+      // Lazy search evaluates on expansion; eager search re-evaluates only for
+      // the preferred operators (relaxation heuristics are cheap to redo).
+      const double hv = evaluate(h, reg_->get(parent));
+      if (lazy) {
+        nodes_[parent].h = hv;
+        if (hv == kInfinity) {
+          nodes_[parent].closed = true;
+          continue;
+        }
+        if (hv < best_h) {
+          best_h = hv;
+          priority[1] -= 1000;  // progress: favour the preferred queue (FD's boost)
+        }
+      }
       helpful = h.helpful();
+    }
+    if (goal_on_expand && satisfies(reg_->get(parent), goal_)) {
+      plan = trace(parent);
+      return Outcome::kFound;
+    }
+    nodes_[parent].closed = true;
+    ++stats_.expansions;
+    const double parent_g = nodes_[parent].g;
+    const double parent_h = nodes_[parent].h;
+    if (preferred) {
       for (OpId o : helpful) is_helpful[o] = 1;
     }
     gen_.applicable(reg_->get(parent), words_, ops);
@@ -338,27 +352,33 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
       c.g = g;
       c.parent = parent;
       c.op = o;
-      if (c.h < 0) {
-        c.h = evaluate(h, reg_->get(id));
-        if (c.h == kInfinity) continue;
-        if (!optimal_goal_test && satisfies(reg_->get(id), goal_)) {
-          plan = trace(id);
-          return Outcome::kFound;
+      double ch = parent_h;
+      if (!lazy) {
+        if (c.h < 0) {
+          c.h = evaluate(h, reg_->get(id));
+          if (c.h == kInfinity) continue;
+          if (!goal_on_expand && satisfies(reg_->get(id), goal_)) {
+            plan = trace(id);
+            return Outcome::kFound;
+          }
+        }
+        ch = c.h;
+        if (ch < best_h) {
+          best_h = ch;
+          priority[1] -= 1000;
         }
       }
-      const double f = wg * g + wh * c.h;
-      open[0].push({f, c.h, tie++, id, g});
-      if (preferred && is_helpful[o]) open[1].push({f, c.h, tie++, id, g});
-      if (c.h < best_h) {
-        best_h = c.h;
-        priority[1] -= 1000;  // progress: favour the preferred queue (FD's boost)
-      }
+      const double f = wg * g + wh * ch;
+      open[0].push({f, ch, tie++, id, g});
+      if (preferred && is_helpful[o]) open[1].push({f, ch, tie++, id, g});
     }
     for (OpId o : helpful) is_helpful[o] = 0;
     peak_search_bytes_ = std::max(peak_search_bytes_, memory());
   }
   return Outcome::kExhausted;
 }
+
+constexpr std::size_t kMaxPlateauExpansions = 5000;
 
 // Enforced hill-climbing: breadth-first search over helpful successors until a
 // state with a strictly better heuristic value appears, then commit to it.
@@ -394,6 +414,8 @@ Searcher::Outcome Searcher::ehc(Heuristic& h, std::vector<OpId>& plan) {
     double found_h = cur_h;
     for (std::size_t head = 0; head < bfs.size() && found < 0; ++head) {
       if (limit(why_)) return Outcome::kLimit;
+      // A huge plateau is where EHC wastes its time: hand over to the complete search.
+      if (head >= kMaxPlateauExpansions) return Outcome::kExhausted;
       ++stats_.expansions;
       const int sid = bfs[head].id;
       const auto [hb, he] = helpful_range[head];
@@ -488,22 +510,22 @@ SearchResult Searcher::run() {
       out = ehc(*h, plan);
       if (out == Outcome::kExhausted) {
         stats_.ehc_failed = true;
-        out = best_first(*h, 1.0, opt_.weight, opt_.helpful_actions, kInfinity, plan, pruned);
+        out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, plan, pruned);
       }
       break;
     }
     case SearchAlgorithm::kGBFS:
-      out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, kInfinity, plan, pruned);
+      out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, plan, pruned);
       break;
     case SearchAlgorithm::kWAStar:
-      out = best_first(*h, 1.0, opt_.weight, opt_.helpful_actions, kInfinity, plan, pruned);
+      out = best_first(*h, 1.0, opt_.weight, opt_.helpful_actions, false, kInfinity, plan, pruned);
       break;
     case SearchAlgorithm::kAStar:
       if (!h->admissible() && admissible_needed) {
         // Keep the user's choice but say so: A* with an inadmissible heuristic is not optimal.
         res.message = "note: heuristic is not admissible, the plan may not be optimal; ";
       }
-      out = best_first(*h, 1.0, 1.0, false, kInfinity, plan, pruned);
+      out = best_first(*h, 1.0, 1.0, false, false, kInfinity, plan, pruned);
       break;
     case SearchAlgorithm::kAnytime: {
       std::vector<OpId> best;
@@ -516,8 +538,8 @@ SearchResult Searcher::run() {
         // g is measured in real costs here so that the bound compares like with like.
         const bool saved = use_costs_;
         use_costs_ = use_costs_ || task_.uses_action_costs();
-        last = w < 0 ? best_first(*h, 0.0, 1.0, opt_.helpful_actions, best_cost, p, pr)
-                     : best_first(*h, 1.0, w, opt_.helpful_actions, best_cost, p, pr);
+        last = w < 0 ? best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, best_cost, p, pr)
+                     : best_first(*h, 1.0, w, opt_.helpful_actions, false, best_cost, p, pr);
         use_costs_ = saved;
         if (last == Outcome::kFound) {
           const double c = plan_cost(task_, p);
