@@ -1,1 +1,12 @@
+find_package(CLI11 REQUIRED)
+set(CTAMP_BENCH_IPC_DIR "${PROJECT_SOURCE_DIR}/../shared/benchmarks/ipc" CACHE PATH "IPC benchmark folder")
 
+add_executable(pddl_bench pddl_bench.cpp)
+target_link_libraries(pddl_bench PRIVATE ctamp::task ctamp_build_flags)
+target_compile_definitions(pddl_bench PRIVATE CTAMP_DEFAULT_IPC_DIR="${CTAMP_BENCH_IPC_DIR}")
+
+add_executable(task_bench task_bench.cpp)
+target_link_libraries(task_bench PRIVATE ctamp::pddl CLI11::CLI11 ctamp_build_flags)
+target_compile_definitions(task_bench PRIVATE CTAMP_DEFAULT_IPC_DIR="${CTAMP_BENCH_IPC_DIR}"
+                           CTAMP_TASK_EXE="$<TARGET_FILE:ctamp-task>")
+add_dependencies(task_bench ctamp-task)

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# One command: dependencies, a warnings-as-errors Release build with every ctest
+# suite (unit, packaging, module isolation), then the unit tests again under
+# AddressSanitizer and UndefinedBehaviorSanitizer.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/deps.sh
+jobs=$(nproc)
+cmake -S . -B build/ci -DCMAKE_BUILD_TYPE=Release -DCTAMP_WERROR=ON
+cmake --build build/ci -j"$jobs"
+ctest --test-dir build/ci --output-on-failure -j"$jobs"
+
+cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCTAMP_WERROR=ON -DCTAMP_SANITIZE=ON \
+  -DCTAMP_BUILD_BENCH=OFF -DCTAMP_PACKAGE_TESTS=OFF
+cmake --build build/asan -j"$jobs"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build/asan --output-on-failure -j"$jobs" -L unit
