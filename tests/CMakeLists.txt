@@ -1,7 +1,17 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-set(CTAMP_BENCH_DIR "${PROJECT_SOURCE_DIR}/../shared/benchmarks" CACHE PATH "The shared benchmark inputs")
+# The shared benchmark inputs live beside the checkout (../shared), as in CI.
+if(DEFINED ENV{CTAMP_SHARED_DIR})
+  set(_bench_default "$ENV{CTAMP_SHARED_DIR}/benchmarks")
+else()
+  get_filename_component(_bench_default "${PROJECT_SOURCE_DIR}/../shared/benchmarks" ABSOLUTE)
+endif()
+set(CTAMP_BENCH_DIR "${_bench_default}" CACHE PATH "The shared benchmark inputs")
+if(NOT EXISTS "${CTAMP_BENCH_DIR}/ipc/instances.tsv")
+  message(WARNING "ctamp: ${CTAMP_BENCH_DIR}/ipc not found: the benchmark-based tests will fail. "
+                  "Put shared/ beside the checkout or set CTAMP_SHARED_DIR.")
+endif()
 set(CTAMP_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # ctamp_add_gtest(NAME SOURCES ... LIBS ...)
@@ -39,3 +49,4 @@ if(CTAMP_PACKAGE_TESTS AND CTAMP_INSTALL)
                    -DGEN=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/symbolic_only.cmake)
   set_tests_properties(symbolic_modules_build_alone PROPERTIES LABELS package TIMEOUT 900)
 endif()
+ctamp_add_gtest(test_task SOURCES task/test_grounder.cpp task/test_search.cpp LIBS ctamp::task)

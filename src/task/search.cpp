@@ -191,8 +191,14 @@ class Searcher {
  public:
   Searcher(const GroundTask& t, const State& init, const Goal& goal, const SearchOptions& o)
       : task_(t), goal_(goal), opt_(o), gen_(t), words_(std::max(1, (t.num_facts() + 63) / 64)) {
+    // Like FF and lama-first, the satisficing modes ignore costs by default
+    // (unit-cost guidance finds a first plan far faster); the cost-aware modes use them.
+    const bool has_costs = t.uses_action_costs() && !t.unit_cost();
+    const bool cost_aware_algorithm = o.algorithm == SearchAlgorithm::kWAStar ||
+                                      o.algorithm == SearchAlgorithm::kAnytime ||
+                                      o.algorithm == SearchAlgorithm::kAStar;
     use_costs_ = o.cost_mode == SearchOptions::CostMode::kCosts ||
-                 (o.cost_mode == SearchOptions::CostMode::kAuto && t.uses_action_costs() && !t.unit_cost());
+                 (o.cost_mode == SearchOptions::CostMode::kAuto && has_costs && cost_aware_algorithm);
     init_ = init;
     init_.words().resize(static_cast<std::size_t>(words_), 0);
     scratch_ = State(t.num_facts());
@@ -528,6 +534,7 @@ SearchResult Searcher::run() {
       out = best_first(*h, 1.0, 1.0, false, false, kInfinity, plan, pruned);
       break;
     case SearchAlgorithm::kAnytime: {
+      auto h_unit = make_heuristic(task_, hk, false, opt_.helpful_actions);
       std::vector<OpId> best;
       double best_cost = kInfinity;
       const double weights[] = {-1.0, 5.0, 3.0, 2.0, 1.5, 1.0};
@@ -536,10 +543,20 @@ SearchResult Searcher::run() {
         std::vector<OpId> p;
         bool pr = false;
         // g is measured in real costs here so that the bound compares like with like.
+        // The first plan comes from FF's mode with unit costs (as lama-first); the
+        // weighted A* rounds then use the costs in g and h, bounded by the incumbent.
         const bool saved = use_costs_;
-        use_costs_ = use_costs_ || task_.uses_action_costs();
-        last = w < 0 ? best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, best_cost, p, pr)
-                     : best_first(*h, 1.0, w, opt_.helpful_actions, false, best_cost, p, pr);
+        if (w < 0) {
+          use_costs_ = false;
+          last = ehc(*h_unit, p);
+          if (last == Outcome::kExhausted) {
+            stats_.ehc_failed = true;
+            last = best_first(*h_unit, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, p, pr);
+          }
+        } else {
+          use_costs_ = saved;
+          last = best_first(*h, 1.0, w, opt_.helpful_actions, false, best_cost, p, pr);
+        }
         use_costs_ = saved;
         if (last == Outcome::kFound) {
           const double c = plan_cost(task_, p);

@@ -95,6 +95,16 @@ inline double replay(const ctamp::task::GroundTask& t, const ctamp::task::State&
     s = t.apply(s, o);
     cost += metric_cost(t, o);
   }
+  if (!t.satisfies(s, goal)) {
+    // A compiled (disjunctive or quantified) goal: one artificial operator
+    // must become applicable at the end; it costs nothing and is never printed.
+    for (ctamp::task::OpId o = 0; o < t.num_operators(); ++o) {
+      if (t.op(o).artificial && t.applicable(s, o)) {
+        s = t.apply(s, o);
+        break;
+      }
+    }
+  }
   EXPECT_TRUE(t.satisfies(s, goal)) << "the plan does not reach the goal";
   return cost;
 }
