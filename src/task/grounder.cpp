@@ -135,6 +135,33 @@ class Grounder {
     if (!reached_[f]) {
       reached_[f] = 1;
       queue_.push_back(f);
+      auto it = waiters_.find(f);
+      if (it != waiters_.end()) {
+        for (int pi : it->second) {
+          if (--pending_[pi].missing == 0) ready_.push_back(pi);
+        }
+        waiters_.erase(it);
+      }
+    }
+  }
+  // An operator variant whose residual precondition needs facts not reached yet:
+  // its effects are grounded (and reached) only once they all are.
+  struct Pending {
+    int schema;
+    std::vector<int> binding;
+    Operator op;
+    int missing;
+  };
+  std::vector<Pending> pending_;
+  std::unordered_map<FactId, std::vector<int>> waiters_;
+  std::vector<int> ready_;
+  void finish_operator(int si, const std::vector<int>& binding, Operator op);
+  void flush_ready() {
+    while (!ready_.empty()) {
+      const int pi = ready_.back();
+      ready_.pop_back();
+      Pending p = std::move(pending_[pi]);
+      finish_operator(p.schema, p.binding, std::move(p.op));
     }
   }
   bool is_static(int pred) const { return pred >= 0 && pred < static_cast<int>(fluent_.size()) && !fluent_[pred]; }
@@ -655,6 +682,25 @@ void Grounder::emit_variant(int si, const std::vector<int>& binding, const std::
     lit_args(l, binding, args);
     op.pre_neg.push_back(intern(l.predicate, args));
   }
+  if (opt_.prune_unreachable) {
+    int missing = 0;
+    const int pi = static_cast<int>(pending_.size());
+    for (FactId f : extra_pos) {
+      if (!reached_[f]) {
+        ++missing;
+        waiters_[f].push_back(pi);
+      }
+    }
+    if (missing > 0) {
+      pending_.push_back({si, binding, std::move(op), missing});
+      return;
+    }
+  }
+  finish_operator(si, binding, std::move(op));
+}
+
+void Grounder::finish_operator(int si, const std::vector<int>& binding, Operator op) {
+  const Schema& s = schemas_[si];
   if (s.action < 0) {
     op.name = "(ctamp-goal-reached)";
     op.artificial = true;
@@ -782,10 +828,12 @@ std::shared_ptr<const GroundTask> Grounder::run() {
     join(si, binding, df, ds);
   }
   if (opt_.prune_unreachable) {
+    flush_ready();
     while (!queue_.empty()) {
       const FactId f = queue_.front();
       queue_.pop_front();
       process(f);
+      flush_ready();
     }
   } else {
     for (auto& r : reached_) r = 1;
@@ -851,7 +899,7 @@ std::shared_ptr<const GroundTask> Grounder::run() {
     bool ok = true;
     for (int f : op.pre_neg) ok = ok && !std::binary_search(op.pre_pos.begin(), op.pre_pos.end(), f);
     if (!ok) continue;
-    unit = unit && op.cost == 1.0;
+    unit = unit && (op.cost == 1.0 || op.artificial);
     neg = neg || !op.pre_neg.empty();
     cond = cond || !op.cond.empty();
     for (const auto& ce : op.cond) neg = neg || !ce.pre_neg.empty();

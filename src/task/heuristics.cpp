@@ -8,7 +8,7 @@
 namespace ctamp::task {
 namespace detail {
 
-RelaxedTask::RelaxedTask(const GroundTask& t, bool use_costs) : num_facts(t.num_facts()) {
+RelaxedTask::RelaxedTask(const GroundTask& t, bool use_costs, bool merge_conditional) : num_facts(t.num_facts()) {
   auto add_op = [&](OpId o, const std::vector<FactId>& p1, const std::vector<FactId>* p2, const std::vector<FactId>& e,
                     double cost) {
     if (e.empty()) return;
@@ -29,6 +29,14 @@ RelaxedTask::RelaxedTask(const GroundTask& t, bool use_costs) : num_facts(t.num_
   for (OpId o = 0; o < t.num_operators(); ++o) {
     const Operator& op = t.op(o);
     const double c = use_costs ? op.cost : (op.artificial ? 0.0 : 1.0);
+    if (merge_conditional && !op.cond.empty()) {
+      std::vector<FactId> all = op.add;
+      for (const ConditionalEffect& ce : op.cond) all.insert(all.end(), ce.add.begin(), ce.add.end());
+      std::sort(all.begin(), all.end());
+      all.erase(std::unique(all.begin(), all.end()), all.end());
+      add_op(o, op.pre_pos, nullptr, all, c);
+      continue;
+    }
     add_op(o, op.pre_pos, nullptr, op.add, c);
     for (const ConditionalEffect& ce : op.cond) add_op(o, op.pre_pos, &ce.pre_pos, ce.add, c);
   }

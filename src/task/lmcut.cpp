@@ -16,7 +16,7 @@ using detail::RelaxedTask;
 
 class LmCutHeuristic final : public Heuristic {
  public:
-  LmCutHeuristic(const GroundTask& t, bool use_costs) : rt_(t, use_costs) {
+  LmCutHeuristic(const GroundTask& t, bool use_costs) : rt_(t, use_costs, /*merge_conditional=*/true) {
     const int nf = rt_.num_facts;
     hmax_.resize(static_cast<std::size_t>(nf));
     cost_.resize(rt_.ops.size());

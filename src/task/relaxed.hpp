@@ -73,7 +73,10 @@ class CostQueue {
 };
 
 struct RelaxedTask {
-  explicit RelaxedTask(const GroundTask& t, bool use_costs);
+  // merge_conditional: one relaxed operator per operator whose effects are all
+  // its adds, conditions dropped. LM-cut needs this: charging one operator per
+  // conditional effect would count its cost twice and overestimate.
+  RelaxedTask(const GroundTask& t, bool use_costs, bool merge_conditional = false);
   int num_facts = 0;
   std::vector<RelaxedOp> ops;
   std::vector<int> pre;   // fact ids, sliced by RelaxedOp::pre_*

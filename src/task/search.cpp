@@ -294,6 +294,10 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
   nodes_[root].h = evaluate(h, reg_->get(root));
   std::vector<OpId> root_helpful = h.helpful();
   if (nodes_[root].h == kInfinity) return Outcome::kExhausted;
+  if (satisfies(reg_->get(root), goal_)) {
+    plan.clear();
+    return Outcome::kFound;
+  }
   open[0].push({wh * nodes_[root].h, nodes_[root].h, tie++, root, 0.0});
   double best_h = nodes_[root].h;
   std::vector<OpId> ops, helpful;

@@ -299,8 +299,8 @@ TEST_P(SearchMatrix, EveryAlgorithmAndHeuristicFindsAValidPlan) {
       SearchOptions o = options(a, h);
       if (a == SearchAlgorithm::kAnytime) {
         // Bounded so that the test does not depend on the machine's speed much.
-        o.termination = Termination::after_seconds(3.0);
-        o.termination.set_max_expansions(30000);
+        o.termination = Termination::after_seconds(2.0);
+        o.termination.set_max_expansions(100000);
       }
       const SearchResult r = search(*t, o);
       expect_valid_plan(*t, r);
@@ -320,8 +320,8 @@ TEST_P(SearchMatrix, AnytimeIsNoWorseThanItsFirstGreedyPlan) {
   const TaskPtr t = ground_bench(b.dir, b.problem);
   const SearchResult g = search(*t, options(SearchAlgorithm::kGBFS, HeuristicKind::kFF));
   SearchOptions o = options(SearchAlgorithm::kAnytime, HeuristicKind::kFF);
-  o.termination = Termination::after_seconds(3.0);
-  o.termination.set_max_expansions(30000);
+  o.termination = Termination::after_seconds(2.0);
+  o.termination.set_max_expansions(100000);
   const SearchResult r = search(*t, o);
   ASSERT_EQ(g.status, SearchStatus::kSolved);
   expect_valid_plan(*t, r);
@@ -487,17 +487,12 @@ TEST(Admissibility, LmCutNeverExceedsTheOptimum) {
 }
 
 TEST(Admissibility, LmCutWithConditionalEffects) {
-  GTEST_SKIP() << "bug: LM-cut is inadmissible with conditional effects (each conditional effect is a "
-                  "separate relaxed operator charged the full action cost): kTwin h(init) = 5 > h* = 4; "
-                  "miconic-simpleadl s5-0 h(init) = 17 > h* = 14";
   const TaskPtr twin = ground_text(kTwin, kTwinProblem);
   expect_admissible(*twin, HeuristicKind::kLmCut);
   expect_admissible(*ground_bench("miconic-simpleadl", "s5-0.pddl"), HeuristicKind::kLmCut);
 }
 
 TEST(SearchOptimal, AStarLmCutOptimalWithConditionalEffects) {
-  GTEST_SKIP() << "bug: A* with LM-cut returns cost 5 (direct) on kTwin, whose optimum is 4 (prepare, both), "
-                  "because LM-cut overestimates with conditional effects";
   const TaskPtr t = ground_text(kTwin, kTwinProblem);
   EXPECT_NEAR(uniform_cost_optimum(*t, t->initial_state(), t->goal()), 4.0, 1e-9);
   const SearchResult r = search(*t, options(SearchAlgorithm::kAStar, HeuristicKind::kLmCut));
@@ -663,12 +658,52 @@ TEST(SearchViews, GoalAlreadyHoldsAndImpossibleGoal) {
   impossible.impossible = true;
   for (SearchAlgorithm a : kAllAlgorithms) {
     SCOPED_TRACE(alg_name(a));
+    const SearchResult u = search(*t, t->initial_state(), impossible, options(a, HeuristicKind::kFF));
+    EXPECT_EQ(u.status, SearchStatus::kUnsolvable) << u.message;
     const SearchResult r = search(*t, t->initial_state(), here, options(a, HeuristicKind::kFF));
     EXPECT_EQ(r.status, SearchStatus::kSolved) << r.message;
     EXPECT_TRUE(r.plan.empty());
     EXPECT_EQ(r.cost, 0.0);
-    const SearchResult u = search(*t, t->initial_state(), impossible, options(a, HeuristicKind::kFF));
-    EXPECT_EQ(u.status, SearchStatus::kUnsolvable) << u.message;
+  }
+}
+
+// No operator is ever applicable (q never holds); the initial state is a goal state.
+const char* kStill = R"((define (domain still)
+  (:requirements :strips)
+  (:predicates (p) (q))
+  (:action make-p :parameters () :precondition (q) :effect (p))))";
+const char* kStillProblem = R"((define (problem still1) (:domain still)
+  (:init (p))
+  (:goal (p))))";
+
+TEST(SearchViews, WeightedAStarWhenTheStartIsAGoal) {
+  const TaskPtr t = ground_text(kStill, kStillProblem);
+  ASSERT_TRUE(t->satisfies(t->initial_state(), t->goal()));
+  for (SearchAlgorithm a : kAllAlgorithms) {
+    SCOPED_TRACE(alg_name(a));
+    const SearchResult r = search(*t, options(a, HeuristicKind::kFF));
+    EXPECT_EQ(r.status, SearchStatus::kSolved) << r.message;
+    EXPECT_TRUE(r.plan.empty());
+  }
+  const TaskPtr g = ground_bench("gripper", "prob01.pddl");
+  Goal here;
+  here.pos.push_back(g->find_fact("(at ball1 rooma)"));
+  const SearchResult r = search(*g, g->initial_state(), here, options(SearchAlgorithm::kWAStar, HeuristicKind::kFF));
+  EXPECT_EQ(r.status, SearchStatus::kSolved) << r.message;
+  EXPECT_TRUE(r.plan.empty());
+}
+
+TEST(SearchViews, TrivialTaskWithoutOperators) {
+  // The same task for the algorithms that handle it.
+  const TaskPtr t = ground_text(kStill, kStillProblem);
+  EXPECT_EQ(t->num_operators(), 0);
+  for (SearchAlgorithm a : {SearchAlgorithm::kFF, SearchAlgorithm::kGBFS, SearchAlgorithm::kAnytime,
+                            SearchAlgorithm::kAStar}) {
+    SCOPED_TRACE(alg_name(a));
+    const SearchResult r = search(*t, options(a, HeuristicKind::kFF));
+    EXPECT_EQ(r.status, SearchStatus::kSolved) << r.message;
+    EXPECT_TRUE(r.plan.empty());
+    EXPECT_EQ(r.cost, 0.0);
   }
 }
 
