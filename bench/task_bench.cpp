@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
     const std::string plan_file = "/tmp/ctamp_task_bench_plan.txt";
     std::remove(plan_file.c_str());
     const Run r = run_process({exe, dom, prob, "--search", search, "--time-limit", std::to_string(time_limit),
-                               "--plan-file", plan_file, "--quiet"});
+                               "--plan-file", plan_file});
     const bool ok = r.exit_code == 0;
     double cost = -1, len = -1;
     if (ok) {
