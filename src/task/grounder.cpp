@@ -341,8 +341,6 @@ void Grounder::build_schema(int action, const Formula& pre, int num_params, cons
   };
   split(pre);
   const Dnf disjuncts = dnf(lifted, true, sub, slot_types);
-  std::vector<int> args;
-  const std::vector<int> none;
   for (const Conj& c : disjuncts) {
     Schema s;
     s.action = action;
@@ -350,17 +348,8 @@ void Grounder::build_schema(int action, const Formula& pre, int num_params, cons
     s.slot_types = slot_types;
     s.has_residual = !residual.children.empty();
     if (s.has_residual) s.residual = residual;
-    bool dead = false;
+    // dnf() has already decided every ground static literal and equality.
     for (const Lit& l : c) {
-      bool ground = true;
-      for (const Term& t : l.args) ground = ground && !t.is_variable();
-      if (ground && (l.equality || is_static(l.predicate))) {
-        std::vector<int> objs;
-        for (const Term& t : l.args) objs.push_back(t.index);
-        const bool holds = l.equality ? objs[0] == objs[1] : static_true(l.predicate, objs);
-        if (holds == l.negated) dead = true;
-        continue;
-      }
       if (l.equality || l.negated) {
         s.others.push_back(l);
       } else if (is_static(l.predicate)) {
@@ -369,7 +358,7 @@ void Grounder::build_schema(int action, const Formula& pre, int num_params, cons
         s.pos_fluent.push_back(l);
       }
     }
-    if (!dead) schemas_.push_back(std::move(s));
+    schemas_.push_back(std::move(s));
   }
 }
 
