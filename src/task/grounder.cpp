@@ -171,6 +171,8 @@ class Grounder {
     return index_->statics.count(key_) != 0;
   }
   void process(FactId f);
+  bool unify(const Schema& s, const Lit& l, const std::vector<int>& tuple, std::vector<int>& binding,
+             std::vector<int>& newly);
   void join(int schema, std::vector<int>& binding, std::vector<char>& done_fluent, std::vector<char>& done_static);
   void finish_binding(int schema, std::vector<int>& binding, std::size_t free_from, const std::vector<int>& free_slots);
   void emit(int schema, const std::vector<int>& binding);
@@ -362,6 +364,27 @@ void Grounder::build_schema(int action, const Formula& pre, int num_params, cons
   }
 }
 
+// Matches literal `l` against a ground tuple, extending `binding` (type-checked);
+// the slots it binds are appended to `newly` so the caller can undo them.
+bool Grounder::unify(const Schema& s, const Lit& l, const std::vector<int>& tuple, std::vector<int>& binding,
+                     std::vector<int>& newly) {
+  for (std::size_t i = 0; i < l.args.size(); ++i) {
+    const Term& t = l.args[i];
+    const int o = tuple[i];
+    if (!t.is_variable()) {
+      if (t.index != o) return false;
+    } else if (binding[t.index] < 0) {
+      binding[t.index] = o;
+      newly.push_back(t.index);
+      const std::vector<int>& allowed = objects_of(s.slot_types[t.index]);
+      if (!std::binary_search(allowed.begin(), allowed.end(), o)) return false;
+    } else if (binding[t.index] != o) {
+      return false;
+    }
+  }
+  return true;
+}
+
 void Grounder::process(FactId f) {
   const Fact fact = facts_[f];  // a copy: emitting operators interns new facts
   processed_by_pred_[fact.predicate].push_back(f);
@@ -375,22 +398,8 @@ void Grounder::process(FactId f) {
   for (const auto& [si, ai] : triggers_[fact.predicate]) {
     const Schema& s = schemas_[si];
     std::vector<int> binding(s.slot_types.size(), -1);
-    const Lit& l = s.pos_fluent[ai];
-    bool ok = true;
-    for (std::size_t i = 0; i < l.args.size() && ok; ++i) {
-      const Term& t = l.args[i];
-      const int o = fact.args[i];
-      if (!t.is_variable()) {
-        ok = t.index == o;
-      } else if (binding[t.index] < 0) {
-        const std::vector<int>& allowed = objects_of(s.slot_types[t.index]);
-        ok = std::binary_search(allowed.begin(), allowed.end(), o);
-        binding[t.index] = o;
-      } else {
-        ok = binding[t.index] == o;
-      }
-    }
-    if (!ok) continue;
+    std::vector<int> newly;
+    if (!unify(s, s.pos_fluent[ai], fact.args, binding, newly)) continue;
     std::vector<char> done_f(s.pos_fluent.size(), 0), done_s(s.pos_static.size(), 0);
     done_f[ai] = 1;
     join(si, binding, done_f, done_s);
@@ -472,22 +481,7 @@ void Grounder::join(int si, std::vector<int>& binding, std::vector<char>& done_f
   for (int c : *cand) {
     const std::vector<int>& tuple = best_static ? static_by_pred_[l.predicate][c] : facts_[c].args;
     newly.clear();
-    bool ok = true;
-    for (std::size_t i = 0; i < l.args.size() && ok; ++i) {
-      const Term& t = l.args[i];
-      const int o = tuple[i];
-      if (!t.is_variable()) {
-        ok = t.index == o;
-      } else if (binding[t.index] < 0) {
-        const std::vector<int>& allowed = objects_of(s.slot_types[t.index]);
-        ok = std::binary_search(allowed.begin(), allowed.end(), o);
-        binding[t.index] = o;
-        newly.push_back(t.index);
-      } else {
-        ok = binding[t.index] == o;
-      }
-    }
-    if (ok) join(si, binding, done_f, done_s);
+    if (unify(s, l, tuple, binding, newly)) join(si, binding, done_f, done_s);
     for (int v : newly) binding[v] = -1;
   }
   (best_static ? done_s : done_f)[best] = 0;
@@ -982,46 +976,56 @@ State GroundTask::make_state(const std::vector<FactId>& facts) const {
   return s;
 }
 
-bool GroundTask::applicable(const State& s, OpId o) const {
+namespace {
+inline bool test_word(const std::uint64_t* w, FactId f) { return (w[f >> 6] >> (f & 63)) & 1u; }
+}  // namespace
+
+bool GroundTask::applicable(const std::uint64_t* w, OpId o) const {
   const Operator& op = ops_[static_cast<std::size_t>(o)];
   for (FactId f : op.pre_pos) {
-    if (!s.test(f)) return false;
+    if (!test_word(w, f)) return false;
   }
   for (FactId f : op.pre_neg) {
-    if (s.test(f)) return false;
+    if (test_word(w, f)) return false;
   }
   return true;
 }
 
-State GroundTask::apply(const State& s, OpId o) const {
+void GroundTask::apply(const std::uint64_t* w, OpId o, State& out) const {
   const Operator& op = ops_[static_cast<std::size_t>(o)];
-  State r = s;
-  // Conditions read the old state; deletes go first so that adds win.
-  std::vector<const ConditionalEffect*> fired;
+  out.words().assign(w, w + (facts_.size() + 63) / 64);
+  // Conditions read the old state; every delete goes before every add so that adds win.
+  thread_local std::vector<const ConditionalEffect*> fired;
+  fired.clear();
   for (const ConditionalEffect& ce : op.cond) {
     bool ok = true;
-    for (FactId f : ce.pre_pos) ok = ok && s.test(f);
-    for (FactId f : ce.pre_neg) ok = ok && !s.test(f);
+    for (FactId f : ce.pre_pos) ok = ok && test_word(w, f);
+    for (FactId f : ce.pre_neg) ok = ok && !test_word(w, f);
     if (ok) fired.push_back(&ce);
   }
-  for (FactId f : op.del) r.reset(f);
+  for (FactId f : op.del) out.reset(f);
   for (const auto* ce : fired) {
-    for (FactId f : ce->del) r.reset(f);
+    for (FactId f : ce->del) out.reset(f);
   }
-  for (FactId f : op.add) r.set(f);
+  for (FactId f : op.add) out.set(f);
   for (const auto* ce : fired) {
-    for (FactId f : ce->add) r.set(f);
+    for (FactId f : ce->add) out.set(f);
   }
+}
+
+State GroundTask::apply(const State& s, OpId o) const {
+  State r;
+  apply(s.words().data(), o, r);
   return r;
 }
 
-bool GroundTask::satisfies(const State& s, const Goal& g) const {
+bool GroundTask::satisfies(const std::uint64_t* w, const Goal& g) const {
   if (g.impossible) return false;
   for (FactId f : g.pos) {
-    if (!s.test(f)) return false;
+    if (!test_word(w, f)) return false;
   }
   for (FactId f : g.neg) {
-    if (s.test(f)) return false;
+    if (test_word(w, f)) return false;
   }
   return true;
 }

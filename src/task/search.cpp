@@ -69,7 +69,6 @@ class StateRegistry {
   std::vector<int> table_;
 };
 
-inline bool test_bit(const std::uint64_t* w, int f) { return (w[f >> 6] >> (f & 63)) & 1u; }
 
 // Finds applicable operators by watching one precondition fact per operator:
 // the one required by the fewest operators, which tends to be the most selective.
@@ -107,27 +106,16 @@ class SuccessorGenerator {
   void applicable(const std::uint64_t* s, int words, std::vector<OpId>& out) const {
     out.clear();
     for (OpId o : always_) {
-      if (check(s, o)) out.push_back(o);
+      if (task_.applicable(s, o)) out.push_back(o);
     }
     for (int w = 0; w < words; ++w) {
       for (std::uint64_t bits = s[w]; bits; bits &= bits - 1) {
         const int f = w * 64 + __builtin_ctzll(bits);
         for (int i = begin_[f]; i < begin_[f + 1]; ++i) {
-          if (check(s, list_[i])) out.push_back(list_[i]);
+          if (task_.applicable(s, list_[i])) out.push_back(list_[i]);
         }
       }
     }
-  }
-
-  bool check(const std::uint64_t* s, OpId o) const {
-    const Operator& op = task_.op(o);
-    for (FactId f : op.pre_pos) {
-      if (!test_bit(s, f)) return false;
-    }
-    for (FactId f : op.pre_neg) {
-      if (test_bit(s, f)) return false;
-    }
-    return true;
   }
 
  private:
@@ -135,41 +123,6 @@ class SuccessorGenerator {
   std::vector<int> begin_, list_;
   std::vector<OpId> always_;
 };
-
-// Applies `o` to the packed state `src`, writing into `dst` (no allocation).
-void apply_into(const GroundTask& task, const std::uint64_t* src, int words, OpId o, State& dst) {
-  auto& w = dst.words();
-  w.assign(src, src + words);
-  const Operator& op = task.op(o);
-  for (FactId f : op.del) dst.reset(f);
-  if (!op.cond.empty()) {
-    for (const ConditionalEffect& ce : op.cond) {
-      bool ok = true;
-      for (FactId f : ce.pre_pos) ok = ok && test_bit(src, f);
-      for (FactId f : ce.pre_neg) ok = ok && !test_bit(src, f);
-      if (!ok) continue;
-      for (FactId f : ce.del) dst.reset(f);
-    }
-  }
-  for (FactId f : op.add) dst.set(f);
-  for (const ConditionalEffect& ce : op.cond) {
-    bool ok = true;
-    for (FactId f : ce.pre_pos) ok = ok && test_bit(src, f);
-    for (FactId f : ce.pre_neg) ok = ok && !test_bit(src, f);
-    if (!ok) continue;
-    for (FactId f : ce.add) dst.set(f);
-  }
-}
-
-bool satisfies(const std::uint64_t* s, const Goal& g) {
-  for (FactId f : g.pos) {
-    if (!test_bit(s, f)) return false;
-  }
-  for (FactId f : g.neg) {
-    if (test_bit(s, f)) return false;
-  }
-  return true;
-}
 
 std::size_t peak_rss() {
   struct rusage ru {};
@@ -209,6 +162,11 @@ class Searcher {
 
  private:
   double op_cost(OpId o) const { return use_costs_ ? task_.op(o).cost : (task_.op(o).artificial ? 0.0 : 1.0); }
+  // The registry keeps at least one word per state, also for a task without facts.
+  void successor(const std::uint64_t* s, OpId o) {
+    task_.apply(s, o, child_);
+    child_.words().resize(static_cast<std::size_t>(words_), 0);
+  }
   bool out_of_memory() const { return opt_.max_memory_bytes && memory() > opt_.max_memory_bytes; }
   std::size_t memory() const { return reg_->bytes() + nodes_.capacity() * sizeof(Node); }
   double evaluate(Heuristic& h, const std::uint64_t* s) {
@@ -294,7 +252,7 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
   nodes_[root].h = evaluate(h, reg_->get(root));
   std::vector<OpId> root_helpful = h.helpful();
   if (nodes_[root].h == kInfinity) return Outcome::kExhausted;
-  if (satisfies(reg_->get(root), goal_)) {
+  if (task_.satisfies(reg_->get(root), goal_)) {
     plan.clear();
     return Outcome::kFound;
   }
@@ -331,7 +289,7 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
       }
       helpful = h.helpful();
     }
-    if (goal_on_expand && satisfies(reg_->get(parent), goal_)) {
+    if (goal_on_expand && task_.satisfies(reg_->get(parent), goal_)) {
       plan = trace(parent);
       return Outcome::kFound;
     }
@@ -344,7 +302,7 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
     }
     gen_.applicable(reg_->get(parent), words_, ops);
     for (OpId o : ops) {
-      apply_into(task_, reg_->get(parent), words_, o, child_);
+      successor(reg_->get(parent), o);
       ++stats_.generated;
       const double g = parent_g + op_cost(o);
       if (g >= bound) {
@@ -367,7 +325,7 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
         if (c.h < 0) {
           c.h = evaluate(h, reg_->get(id));
           if (c.h == kInfinity) continue;
-          if (!goal_on_expand && satisfies(reg_->get(id), goal_)) {
+          if (!goal_on_expand && task_.satisfies(reg_->get(id), goal_)) {
             plan = trace(id);
             return Outcome::kFound;
           }
@@ -409,7 +367,7 @@ Searcher::Outcome Searcher::ehc(Heuristic& h, std::vector<OpId>& plan) {
   std::uint32_t epoch = 0;
   std::vector<OpId> helpful_flat;
   std::vector<std::pair<int, int>> helpful_range;
-  while (!satisfies(reg_->get(cur), goal_)) {
+  while (!task_.satisfies(reg_->get(cur), goal_)) {
     ++epoch;
     bfs.clear();
     helpful_flat.clear();
@@ -431,7 +389,7 @@ Searcher::Outcome Searcher::ehc(Heuristic& h, std::vector<OpId>& plan) {
       const auto [hb, he] = helpful_range[head];
       for (int k = hb; k < he && found < 0; ++k) {
         const OpId o = helpful_flat[static_cast<std::size_t>(k)];
-        apply_into(task_, reg_->get(sid), words_, o, child_);
+        successor(reg_->get(sid), o);
         ++stats_.generated;
         const int id = intern(child_, is_new);
         if (seen.size() <= static_cast<std::size_t>(id)) seen.resize(static_cast<std::size_t>(id) * 2 + 16, 0);

@@ -5,10 +5,13 @@
 
 #include "ctamp/pddl/parser.hpp"
 #include "ctamp/pddl/validator.hpp"
+#include "../common/sample_pddl.hpp"
 
 using namespace ctamp::pddl;
 
 namespace {
+using ctamp::test::kBlocks;
+using ctamp::test::kSussman;
 
 // Parses domain, problem and plan text and validates in one go.
 struct Task {
@@ -28,27 +31,6 @@ bool contains(const std::string& haystack, const std::string& needle) {
 
 // ---------------------------------------------------------------- STRIPS
 
-const char* kBlocks = R"((define (domain blocks)
-  (:requirements :strips)
-  (:predicates (on ?x ?y) (ontable ?x) (clear ?x) (handempty) (holding ?x))
-  (:action pick-up :parameters (?x)
-    :precondition (and (clear ?x) (ontable ?x) (handempty))
-    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (holding ?x)))
-  (:action put-down :parameters (?x)
-    :precondition (holding ?x)
-    :effect (and (not (holding ?x)) (clear ?x) (handempty) (ontable ?x)))
-  (:action stack :parameters (?x ?y)
-    :precondition (and (holding ?x) (clear ?y))
-    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (on ?x ?y)))
-  (:action unstack :parameters (?x ?y)
-    :precondition (and (on ?x ?y) (clear ?x) (handempty))
-    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty)) (not (on ?x ?y))))))";
-
-// The Sussman anomaly.
-const char* kSussman = R"((define (problem sussman) (:domain blocks)
-  (:objects a b c)
-  (:init (clear c) (on c a) (ontable a) (clear b) (ontable b) (handempty))
-  (:goal (and (on a b) (on b c)))))";
 
 const char* kSussmanPlan =
     "(unstack c a)\n(put-down c)\n(pick-up b)\n(stack b c)\n(pick-up a)\n(stack a b)\n";

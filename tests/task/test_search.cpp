@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "../common/sample_pddl.hpp"
 #include "task_test_util.hpp"
 
 using namespace ctamp::task;
@@ -187,25 +188,8 @@ const char* kLineProblem = R"((define (problem line5) (:domain line)
 
 // The Sussman anomaly in the 4-operator blocks world. Optimum 6: each of a, b
 // and c must leave its place, and moving a block takes two actions (take, put).
-const char* kBlocks = R"((define (domain blocks)
-  (:requirements :strips)
-  (:predicates (on ?x ?y) (ontable ?x) (clear ?x) (handempty) (holding ?x))
-  (:action pick-up :parameters (?x)
-    :precondition (and (clear ?x) (ontable ?x) (handempty))
-    :effect (and (not (ontable ?x)) (not (clear ?x)) (not (handempty)) (holding ?x)))
-  (:action put-down :parameters (?x)
-    :precondition (holding ?x)
-    :effect (and (not (holding ?x)) (clear ?x) (handempty) (ontable ?x)))
-  (:action stack :parameters (?x ?y)
-    :precondition (and (holding ?x) (clear ?y))
-    :effect (and (not (holding ?x)) (not (clear ?y)) (clear ?x) (handempty) (on ?x ?y)))
-  (:action unstack :parameters (?x ?y)
-    :precondition (and (on ?x ?y) (clear ?x) (handempty))
-    :effect (and (holding ?x) (clear ?y) (not (clear ?x)) (not (handempty)) (not (on ?x ?y))))))";
-const char* kSussman = R"((define (problem sussman) (:domain blocks)
-  (:objects a b c)
-  (:init (clear c) (on c a) (ontable a) (clear b) (ontable b) (handempty))
-  (:goal (and (on a b) (on b c)))))";
+using ctamp::test::kBlocks;
+using ctamp::test::kSussman;
 
 // A weighted DAG: s->t 10; s->a->b->t 2+2+2 = 6; s->c->t 3+4 = 7. The only
 // three paths cost 10, 6 and 7: the optimum 6 takes the most steps (3).

@@ -115,10 +115,16 @@ class GroundTask {
   /// True if the static facts of the problem contain this ground atom.
   bool static_holds(int predicate, const std::vector<int>& args) const;
 
-  bool applicable(const State& s, OpId o) const;
+  bool applicable(const State& s, OpId o) const { return applicable(s.words().data(), o); }
   /// Applies `o` to `s` (conditions of conditional effects read the old state).
   State apply(const State& s, OpId o) const;
-  bool satisfies(const State& s, const Goal& g) const;
+  bool satisfies(const State& s, const Goal& g) const { return satisfies(s.words().data(), g); }
+
+  /// The same on packed words, as a search stores states; these never allocate
+  /// once `out` has its size. `words` must not alias `out`.
+  bool applicable(const std::uint64_t* words, OpId o) const;
+  void apply(const std::uint64_t* words, OpId o, State& out) const;
+  bool satisfies(const std::uint64_t* words, const Goal& g) const;
 
   bool has_conditional_effects() const { return has_cond_; }
   bool has_negative_conditions() const { return has_neg_; }
