@@ -10,3 +10,9 @@ target_link_libraries(task_bench PRIVATE ctamp::pddl CLI11::CLI11 ctamp_build_fl
 target_compile_definitions(task_bench PRIVATE CTAMP_DEFAULT_IPC_DIR="${CTAMP_BENCH_IPC_DIR}"
                            CTAMP_TASK_EXE="$<TARGET_FILE:ctamp-task>")
 add_dependencies(task_bench ctamp-task)
+
+if(TARGET ctamp::geometry)
+  find_package(fcl REQUIRED)
+  add_executable(geometry_bench geometry_bench.cpp)
+  target_link_libraries(geometry_bench PRIVATE ctamp::geometry fcl ctamp_build_flags)
+endif()

@@ -8,3 +8,20 @@ add_library(ctamp_ctamp INTERFACE)
 add_library(ctamp::ctamp ALIAS ctamp_ctamp)
 set_target_properties(ctamp_ctamp PROPERTIES EXPORT_NAME ctamp)
 target_link_libraries(ctamp_ctamp INTERFACE ctamp::pddl ctamp::task)
+
+if(NOT CTAMP_SYMBOLIC_ONLY)
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  find_package(fcl REQUIRED)
+  find_package(assimp REQUIRED)
+  find_package(urdfdom REQUIRED)
+  find_package(yaml-cpp REQUIRED)
+
+  # FCL, assimp, urdfdom and yaml-cpp stay out of public headers: private links.
+  ctamp_add_module(geometry SOURCES geometry/shapes.cpp geometry/mesh.cpp geometry/collision_world.cpp
+    PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS fcl assimp::assimp)
+  ctamp_add_module(robot SOURCES robot/urdf_loader.cpp robot/robot_model.cpp robot/kinematics.cpp
+    PUBLIC_DEPS ctamp::geometry PRIVATE_DEPS urdfdom::urdfdom_model)
+  ctamp_add_module(io SOURCES io/scene.cpp
+    PUBLIC_DEPS ctamp::geometry PRIVATE_DEPS yaml-cpp)
+  target_link_libraries(ctamp_ctamp INTERFACE ctamp::geometry ctamp::robot ctamp::io)
+endif()

@@ -50,3 +50,7 @@ if(CTAMP_PACKAGE_TESTS AND CTAMP_INSTALL)
   set_tests_properties(symbolic_modules_build_alone PROPERTIES LABELS package TIMEOUT 900)
 endif()
 ctamp_add_gtest(test_task SOURCES task/test_grounder.cpp task/test_search.cpp LIBS ctamp::task)
+
+if(TARGET ctamp::geometry)
+  ctamp_add_gtest(test_geometry SOURCES geometry/test_geometry.cpp LIBS ctamp::geometry)
+endif()

@@ -1,0 +1,114 @@
+#pragma once
+/// The collision world: static and movable objects in separate FCL broadphase
+/// managers (dynamic AABB trees), a robot given as a set of bodies rigidly
+/// attached to its links, objects attached to a link and carried, and the
+/// queries motion planning needs (validity, touched movables, obstacles met
+/// along a path in order, clearance).
+///
+/// Not thread-safe: one world per planning thread (copy it).
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ctamp/geometry/shapes.hpp"
+
+namespace ctamp::geometry {
+
+/// One collision body of the robot: a shape fixed to link `link` at `origin`
+/// (the pose of the shape in the link frame).
+struct RobotBody {
+  int link = 0;
+  Shape shape;
+  Isometry origin = Isometry::Identity();
+  std::string name;  ///< for messages, e.g. "arm_link_3/collision[0]"
+};
+
+/// Which objects a query considers.
+enum class CheckMode {
+  kStaticOnly,  ///< walls, tables...: the lazy query of the paper ignores movables
+  kAll,         ///< static and movable objects
+};
+
+/// A movable object met along a path: its name and the path parameter in [0, 1]
+/// of the first contact.
+struct PathContact {
+  std::string object;
+  double s = 0.0;
+};
+
+/// Counters, for benchmarks and the solver's statistics.
+struct CollisionStats {
+  std::uint64_t robot_checks = 0;  ///< whole-robot configuration checks
+  std::uint64_t pair_tests = 0;    ///< narrow-phase shape pair tests
+};
+
+class CollisionWorld {
+ public:
+  CollisionWorld();
+  ~CollisionWorld();
+  CollisionWorld(const CollisionWorld& other);
+  CollisionWorld& operator=(const CollisionWorld& other);
+  CollisionWorld(CollisionWorld&&) noexcept;
+  CollisionWorld& operator=(CollisionWorld&&) noexcept;
+
+  // ---- objects ----
+  /// Adds an object; names are unique (std::invalid_argument otherwise).
+  void add_object(const std::string& name, const Shape& shape, const Isometry& pose, bool movable);
+  void remove_object(const std::string& name);
+  bool has_object(const std::string& name) const;
+  void set_pose(const std::string& name, const Isometry& pose);
+  Isometry pose(const std::string& name) const;
+  bool is_movable(const std::string& name) const;
+  /// Names of all objects, static first, in insertion order.
+  std::vector<std::string> object_names() const;
+
+  // ---- the robot ----
+  /// Declares the robot's collision bodies; `num_links` sizes the link-pose vectors the queries take.
+  void set_robot(std::vector<RobotBody> bodies, int num_links);
+  /// Link pairs never checked against each other (adjacent links, pairs the user disables).
+  void disable_self_collision(int link_a, int link_b);
+  const std::vector<RobotBody>& robot_bodies() const;
+
+  /// Attaches a movable object to `link`: it keeps its current pose relative to the
+  /// link pose in `link_poses`, moves with the link, and is checked like a robot
+  /// body (but not against `link` itself). One object at a time per call.
+  void attach(const std::string& object, int link, const std::vector<Isometry>& link_poses);
+  /// Detaches the object, leaving it where `link_poses` put it.
+  void detach(const std::string& object, const std::vector<Isometry>& link_poses);
+  /// The attached objects' names.
+  std::vector<std::string> attached() const;
+
+  // ---- queries (link_poses: world pose of every robot link, from forward kinematics) ----
+  /// True if the robot (and what it carries) collides with the objects of `mode`.
+  bool robot_in_collision(const std::vector<Isometry>& link_poses, CheckMode mode) const;
+  /// True if two robot bodies (or a body and a carried object) collide, except disabled pairs.
+  bool robot_self_collision(const std::vector<Isometry>& link_poses) const;
+  /// Movable objects the robot touches in this configuration, by name, sorted.
+  std::vector<std::string> touching_movables(const std::vector<Isometry>& link_poses) const;
+  /// Smallest distance between the robot and the objects of `mode` (m); negative or 0 when in contact.
+  double clearance(const std::vector<Isometry>& link_poses, CheckMode mode) const;
+
+  /// Walks a path s in [0, 1] at `steps + 1` evenly spaced samples (poses from `at(s, out)`)
+  /// and returns the movable objects hit, in the order the path meets them,
+  /// each with the parameter of its first contact.
+  std::vector<PathContact> movables_along_path(const std::function<void(double, std::vector<Isometry>&)>& at,
+                                               int steps) const;
+
+  /// Distance between two objects of the world (m), 0 when touching.
+  double object_distance(const std::string& a, const std::string& b) const;
+  /// Objects of the world in contact with the named one.
+  std::vector<std::string> objects_touching(const std::string& name) const;
+
+  const CollisionStats& stats() const;
+  void reset_stats();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ctamp::geometry

@@ -1,0 +1,122 @@
+#pragma once
+/// Scene files: a YAML description a person can write by hand of the robot,
+/// the workspace, the objects, the surfaces, named locations and the task.
+/// Paths inside a scene are relative to the scene file. Units: metres, radians.
+///
+/// Minimal example (every key is documented in README.md, "Scene files"):
+///   robot: {urdf: ../robots/mm.urdf, base: [0, 0, 0], arm: {joint_1: 0.3},
+///           arm_root: arm_base_link, tool: tool_link, gripper: [finger_left_joint]}
+///   workspace: {x: [-5, 5], y: [-5, 5]}
+///   objects:
+///     - {name: box1, shape: box, size: [0.4, 0.4, 0.4], pose: [1, 0, 0.2, 0], movable: true, mass: 2}
+///   surfaces:
+///     - {name: table_top, object: table}
+///   locations:
+///     - {name: kitchen, base: [2, 1, 1.57]}
+///   task: {domain: ../../pddl/mobile_manipulator/domain.pddl, goal: "(robot-at kitchen)"}
+
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ctamp/geometry/shapes.hpp"
+
+namespace ctamp::io {
+
+/// Thrown for a bad scene: the message reads "file:line:col: key.path: what is wrong".
+class SceneError : public std::runtime_error {
+ public:
+  SceneError(std::string file, int line, int column, std::string key_path, std::string message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }          ///< 1-based; 0 when unknown
+  int column() const { return column_; }      ///< 1-based; 0 when unknown
+  const std::string& key_path() const { return key_path_; }  ///< e.g. "objects[2].size"
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string file_, key_path_, message_;
+  int line_ = 0, column_ = 0;
+};
+
+/// A planar base pose: x, y (m), yaw (rad).
+struct BasePose {
+  double x = 0, y = 0, yaw = 0;
+};
+
+/// An object of the scene.
+struct SceneObject {
+  std::string name;
+  geometry::Shape shape;
+  geometry::Isometry pose = geometry::Isometry::Identity();  ///< [x, y, z, yaw] or {xyz, rpy} in the file
+  bool movable = false;
+  bool graspable = false;
+  double mass = 0.0;  ///< kg
+  std::string mesh_file;  ///< resolved path for mesh shapes
+};
+
+/// A surface on which objects may be placed: the top face of an object, or an
+/// explicit horizontal rectangle (centre, size, height).
+struct Surface {
+  std::string name;
+  std::string object;  ///< empty when given as a region
+  double x_min = 0, x_max = 0, y_min = 0, y_max = 0, z = 0;
+};
+
+/// A named location: a base pose, or a rectangular region of the floor.
+struct Location {
+  std::string name;
+  std::optional<BasePose> base;
+  double x_min = 0, x_max = 0, y_min = 0, y_max = 0;  ///< region, when no base pose is given
+};
+
+/// The robot section.
+struct RobotSpec {
+  std::string urdf;  ///< resolved path
+  std::vector<std::string> package_paths;
+  BasePose base;
+  std::map<std::string, double> arm;  ///< start joint values by joint name
+  std::string arm_root, tool;
+  std::vector<std::string> gripper;
+  std::vector<std::pair<std::string, std::string>> disabled_collisions;  ///< link pairs
+  std::map<std::string, double> velocity_limits;                       ///< per joint, overrides
+  double base_linear_velocity = 0.5, base_angular_velocity = 1.0;      ///< m/s, rad/s
+  double base_linear_acceleration = 0.5, base_angular_acceleration = 1.0;
+};
+
+/// Fixed durations of discrete actions (s).
+struct ActionDurations {
+  double grasp = 2.0, release = 1.5;
+};
+
+/// The task: the PDDL domain and the goal (initial facts come from the geometry).
+struct TaskSpec {
+  std::string domain;  ///< resolved path
+  std::string goal;    ///< a PDDL goal description
+};
+
+struct Scene {
+  std::string file;
+  RobotSpec robot;
+  double x_min = -5, x_max = 5, y_min = -5, y_max = 5;  ///< workspace bounds (m)
+  std::vector<SceneObject> objects;
+  std::vector<Surface> surfaces;
+  std::vector<Location> locations;
+  TaskSpec task;
+  ActionDurations durations;
+
+  const SceneObject* find_object(const std::string& name) const;
+};
+
+/// Loads and checks a scene file. Throws SceneError (file, line, key path) for
+/// unknown keys, missing fields, wrong types, negative sizes, missing files,
+/// duplicate names and references to undefined objects.
+Scene load_scene(const std::string& path);
+/// The same from text; `base_dir` resolves relative paths.
+Scene load_scene_string(const std::string& yaml, const std::string& base_dir, const std::string& source_name = "<string>");
+
+/// Pairs of scene objects that start in collision with each other (names), using FCL.
+std::vector<std::pair<std::string, std::string>> overlapping_objects(const Scene& scene);
+
+}  // namespace ctamp::io

@@ -1,0 +1,148 @@
+#pragma once
+/// The robot: an immutable kinematic model loaded from URDF (Pinocchio's
+/// Model/Data split: RobotModel is shared read-only, KinematicsData is the
+/// mutable per-thread workspace), forward kinematics and planning groups.
+/// No urdfdom or assimp type appears here.
+///
+/// Units: metres, radians, seconds; velocity limits in m/s or rad/s, effort in N or N m.
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "ctamp/geometry/collision_world.hpp"
+#include "ctamp/geometry/shapes.hpp"
+
+namespace ctamp::robot {
+
+using geometry::Isometry;
+
+/// Thrown when a URDF cannot be loaded: the message names the file and the
+/// element (link, joint, mesh) that is wrong.
+class RobotModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// A joint. Active joints own `nq` consecutive entries of the configuration
+/// vector starting at `q_index`: revolute, continuous, prismatic 1; planar 3
+/// (x, y, yaw in the joint frame's xy plane); floating 6 (x, y, z, roll, pitch, yaw).
+/// Fixed and mimic joints own none.
+struct Joint {
+  enum class Type { kFixed, kRevolute, kContinuous, kPrismatic, kPlanar, kFloating };
+  std::string name;
+  Type type = Type::kFixed;
+  int parent_link = -1;
+  int child_link = -1;
+  Isometry origin = Isometry::Identity();  ///< child joint frame in the parent link frame
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  int q_index = -1;
+  int nq = 0;
+  /// Per configuration entry: position limits (lower > upper never), velocity and effort limits.
+  std::vector<double> lower, upper, max_velocity, max_effort;
+  int mimic_of = -1;  ///< joint index this one mimics, or -1
+  double mimic_multiplier = 1.0, mimic_offset = 0.0;
+};
+
+/// A link and its collision geometry (each `<collision>` element, shape pose in the link frame).
+struct Link {
+  std::string name;
+  int parent_joint = -1;  ///< -1 for the root
+  std::vector<std::pair<geometry::Shape, Isometry>> collisions;
+  double mass = 0.0;
+};
+
+/// Options of the URDF loader.
+struct UrdfOptions {
+  /// Folders searched for package://NAME/... (the package folder is SEARCH/NAME);
+  /// relative mesh paths and package:// paths are also tried relative to the URDF file.
+  std::vector<std::string> package_paths;
+  /// Add a planar joint "virtual_base" above the root link when the URDF has
+  /// neither a planar nor a floating joint, so the base can be planned.
+  bool add_virtual_base = true;
+};
+
+class RobotModel;
+
+/// Mutable workspace for kinematics: one per thread.
+struct KinematicsData {
+  std::vector<Isometry> link_poses;  ///< world pose of every link, after forward_kinematics
+  std::vector<double> joint_values;  ///< value of each 1-dof joint (mimics resolved), scratch
+};
+
+/// The immutable robot model.
+class RobotModel {
+ public:
+  /// Loads a URDF file. Throws RobotModelError (file, element, reason).
+  static std::shared_ptr<const RobotModel> load_urdf(const std::string& path, const UrdfOptions& options = {});
+  /// Loads a URDF from text; `base_dir` resolves relative mesh paths.
+  static std::shared_ptr<const RobotModel> load_urdf_string(const std::string& xml, const std::string& base_dir,
+                                                            const UrdfOptions& options = {},
+                                                            const std::string& source_name = "<string>");
+
+  const std::string& name() const { return name_; }
+  int num_links() const { return static_cast<int>(links_.size()); }
+  int num_joints() const { return static_cast<int>(joints_.size()); }
+  /// Size of the configuration vector.
+  int nq() const { return nq_; }
+  const std::vector<Link>& links() const { return links_; }
+  const std::vector<Joint>& joints() const { return joints_; }
+  int link_index(const std::string& name) const;   ///< -1 if absent
+  int joint_index(const std::string& name) const;  ///< -1 if absent
+  /// Joints in an order where every parent link is posed before its children.
+  const std::vector<int>& joint_order() const { return joint_order_; }
+
+  /// A configuration with every joint at 0 clamped into its limits.
+  Eigen::VectorXd neutral() const;
+  /// Lower and upper limits of every configuration entry (continuous: +-pi; planar/floating
+  /// translations: +-inf unless bounded by the scene).
+  Eigen::VectorXd lower_limits() const;
+  Eigen::VectorXd upper_limits() const;
+  /// Velocity limit of every configuration entry (inf where the URDF gives none).
+  Eigen::VectorXd velocity_limits() const;
+  bool within_limits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
+
+  /// Collision bodies of every link, for geometry::CollisionWorld::set_robot.
+  std::vector<geometry::RobotBody> collision_bodies() const;
+  /// Pairs of links joined by a joint (never checked for self collision).
+  std::vector<std::pair<int, int>> adjacent_links() const;
+
+  /// Sizes `data` for this model.
+  KinematicsData make_data() const;
+
+ private:
+  friend class UrdfLoader;
+  RobotModel() = default;
+  std::string name_;
+  std::vector<Link> links_;
+  std::vector<Joint> joints_;
+  std::vector<int> joint_order_;
+  int root_link_ = 0;
+  int nq_ = 0;
+};
+
+/// World pose of every link for configuration `q` (size model.nq()), into data.link_poses.
+/// Throws std::invalid_argument naming both sizes when q has the wrong size.
+void forward_kinematics(const RobotModel& model, const Eigen::VectorXd& q, KinematicsData& data);
+
+/// The parts of the robot that the planners move.
+struct PlanningGroups {
+  int base_joint = -1;             ///< a planar joint (x, y, yaw)
+  std::vector<int> arm_joints;     ///< the arm's active 1-dof joints, root to tip
+  int tool_link = -1;              ///< the arm's tool frame (link)
+  std::vector<int> gripper_joints; ///< finger joints (mimics follow)
+  std::vector<double> gripper_open, gripper_closed;  ///< finger positions
+};
+
+/// Builds the groups: the base is the planar joint (real or virtual); the arm is the
+/// chain of active joints from `arm_root_link` down to `tool_link`. Throws
+/// RobotModelError naming the link that is missing or not on a chain.
+PlanningGroups make_groups(const RobotModel& model, const std::string& arm_root_link, const std::string& tool_link,
+                           const std::vector<std::string>& gripper_joints = {});
+
+/// Indices into q of the arm joints, in group order.
+std::vector<int> arm_q_indices(const RobotModel& model, const PlanningGroups& groups);
+
+}  // namespace ctamp::robot

@@ -1,0 +1,439 @@
+// The collision world on FCL 0.7. FCL stays in this file: the public header
+// only knows ctamp shapes. Pitfalls handled (deps.md): user data is set on
+// every object, AABBs are recomputed and the manager updated after every
+// move, and broadphase callbacks call the narrow phase themselves.
+#include "ctamp/geometry/collision_world.hpp"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <unordered_map>
+
+namespace ctamp::geometry {
+
+namespace {
+
+using Manager = fcl::DynamicAABBTreeCollisionManagerd;
+using GeomPtr = std::shared_ptr<fcl::CollisionGeometryd>;
+
+GeomPtr make_geometry(const Shape& s) {
+  switch (s.type) {
+    case Shape::Type::kBox: return std::make_shared<fcl::Boxd>(s.box_size.x(), s.box_size.y(), s.box_size.z());
+    case Shape::Type::kCylinder: return std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+    case Shape::Type::kSphere: return std::make_shared<fcl::Sphered>(s.radius);
+    case Shape::Type::kMesh: {
+      auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      std::vector<fcl::Triangle> tris;
+      tris.reserve(s.mesh->triangles.size());
+      for (const auto& t : s.mesh->triangles) tris.emplace_back(t[0], t[1], t[2]);
+      model->beginModel();
+      model->addSubModel(s.mesh->vertices, tris);
+      model->endModel();
+      return model;
+    }
+  }
+  throw GeometryError("unknown shape type");
+}
+
+// FCL's default libccd GJK returns distances that are off by centimetres for
+// boxes; its own GJK implementation is exact on primitives.
+fcl::DistanceRequestd exact_distance_request() {
+  fcl::DistanceRequestd req;
+  req.gjk_solver_type = fcl::GST_INDEP;
+  return req;
+}
+
+// What an FCL object's user data points to.
+struct Tag {
+  enum class Kind { kObject, kBody } kind = Kind::kObject;
+  int index = 0;  // object slot or robot body index
+};
+
+}  // namespace
+
+struct CollisionWorld::Impl {
+  struct Object {
+    std::string name;
+    Shape shape;
+    Isometry pose = Isometry::Identity();
+    bool movable = false;
+    GeomPtr geom;
+    std::unique_ptr<fcl::CollisionObjectd> fcl;
+    Tag tag;
+    int attached_link = -1;
+    Isometry attach_offset = Isometry::Identity();
+  };
+  struct Body {
+    RobotBody spec;
+    GeomPtr geom;
+    std::unique_ptr<fcl::CollisionObjectd> fcl;
+    Tag tag;
+  };
+
+  std::vector<std::unique_ptr<Object>> objects;  // null slots after removal
+  std::unordered_map<std::string, int> by_name;
+  std::vector<int> attached_slots;  // objects carried by the robot
+  Manager static_mgr, movable_mgr;
+  std::vector<Body> bodies;
+  std::vector<RobotBody> body_specs;
+  int num_links = 0;
+  std::set<std::pair<int, int>> disabled;
+  std::unordered_map<const Mesh*, GeomPtr> mesh_cache;
+  mutable CollisionStats stats;
+
+  GeomPtr geometry_for(const Shape& s) {
+    if (s.type != Shape::Type::kMesh) return make_geometry(s);
+    auto it = mesh_cache.find(s.mesh.get());
+    if (it != mesh_cache.end()) return it->second;
+    GeomPtr g = make_geometry(s);
+    mesh_cache.emplace(s.mesh.get(), g);
+    return g;
+  }
+
+  Object& get(const std::string& name) {
+    auto it = by_name.find(name);
+    if (it == by_name.end()) throw std::invalid_argument("collision world: no object named '" + name + "'");
+    return *objects[it->second];
+  }
+  const Object& get(const std::string& name) const { return const_cast<Impl*>(this)->get(name); }
+
+  static void place(fcl::CollisionObjectd& o, const Isometry& pose) {
+    o.setTransform(fcl::Transform3d(pose.matrix()));
+    o.computeAABB();
+  }
+
+  void check_poses(const std::vector<Isometry>& link_poses) const {
+    if (static_cast<int>(link_poses.size()) != num_links) {
+      throw std::invalid_argument("collision world: expected " + std::to_string(num_links) + " link poses, got " +
+                                  std::to_string(link_poses.size()));
+    }
+  }
+
+  // Puts every robot body and carried object where the link poses say.
+  void pose_robot(const std::vector<Isometry>& link_poses) const {
+    check_poses(link_poses);
+    for (const Body& b : bodies) place(*b.fcl, link_poses[b.spec.link] * b.spec.origin);
+    for (int slot : attached_slots) {
+      const Object& o = *objects[slot];
+      place(*o.fcl, link_poses[o.attached_link] * o.attach_offset);
+    }
+  }
+
+  // Calls f on every FCL object that moves with the robot (bodies, then carried
+  // objects) until f returns true; no allocation, this is the hot path.
+  template <class F>
+  bool any_part(F&& f) const {
+    for (const Body& b : bodies) {
+      if (f(b.fcl.get())) return true;
+    }
+    for (int slot : attached_slots) {
+      if (f(objects[slot]->fcl.get())) return true;
+    }
+    return false;
+  }
+
+  struct HitData {
+    const Impl* world = nullptr;
+    bool stop_at_first = true;
+    bool hit = false;
+    std::vector<int> hits;  // object slots
+  };
+
+  static bool collide_cb(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* raw) {
+    auto* d = static_cast<HitData*>(raw);
+    ++d->world->stats.pair_tests;
+    fcl::CollisionRequestd req;
+    fcl::CollisionResultd res;
+    if (fcl::collide(a, b, req, res) == 0) return false;
+    d->hit = true;
+    // Whichever of the two is the world object (the manager's side); a carried
+    // object is the robot's side.
+    for (auto* o : {a, b}) {
+      const auto* tag = static_cast<const Tag*>(o->getUserData());
+      if (tag && tag->kind == Tag::Kind::kObject && d->world->objects[tag->index]->attached_link < 0) {
+        d->hits.push_back(tag->index);
+      }
+    }
+    return d->stop_at_first;
+  }
+
+  bool part_hits(fcl::CollisionObjectd* part, Manager& mgr, HitData& d) const {
+    mgr.collide(part, &d, &collide_cb);
+    return d.hit;
+  }
+
+  static bool distance_cb(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* raw, double& dist) {
+    auto* best = static_cast<double*>(raw);
+    fcl::DistanceRequestd req = exact_distance_request();
+    fcl::DistanceResultd res;
+    const double d = fcl::distance(a, b, req, res);
+    *best = std::min(*best, d < 0 ? 0.0 : d);
+    dist = *best;
+    return *best <= 0.0;
+  }
+
+  void add_to_manager(Object& o) {
+    (o.movable ? movable_mgr : static_mgr).registerObject(o.fcl.get());
+    (o.movable ? movable_mgr : static_mgr).update();
+  }
+  void remove_from_manager(Object& o) {
+    (o.movable ? movable_mgr : static_mgr).unregisterObject(o.fcl.get());
+    (o.movable ? movable_mgr : static_mgr).update();
+  }
+};
+
+CollisionWorld::CollisionWorld() : impl_(std::make_unique<Impl>()) {}
+CollisionWorld::~CollisionWorld() = default;
+CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
+CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
+
+CollisionWorld::CollisionWorld(const CollisionWorld& other) : impl_(std::make_unique<Impl>()) {
+  // Rebuild rather than copy FCL state: managers hold raw pointers.
+  impl_->mesh_cache = other.impl_->mesh_cache;
+  std::vector<RobotBody> bodies;
+  for (const auto& b : other.impl_->bodies) bodies.push_back(b.spec);
+  set_robot(bodies, other.impl_->num_links);
+  impl_->disabled = other.impl_->disabled;
+  for (const auto& o : other.impl_->objects) {
+    if (!o) continue;
+    add_object(o->name, o->shape, o->pose, o->movable);
+    if (o->attached_link >= 0) {
+      Impl::Object& mine = impl_->get(o->name);
+      impl_->remove_from_manager(mine);
+      mine.attached_link = o->attached_link;
+      mine.attach_offset = o->attach_offset;
+      impl_->attached_slots.push_back(mine.tag.index);
+    }
+  }
+}
+
+CollisionWorld& CollisionWorld::operator=(const CollisionWorld& other) {
+  if (this != &other) *this = CollisionWorld(other);
+  return *this;
+}
+
+void CollisionWorld::add_object(const std::string& name, const Shape& shape, const Isometry& pose, bool movable) {
+  if (impl_->by_name.count(name)) throw std::invalid_argument("collision world: duplicate object name '" + name + "'");
+  auto o = std::make_unique<Impl::Object>();
+  o->name = name;
+  o->shape = shape;
+  o->pose = pose;
+  o->movable = movable;
+  o->geom = impl_->geometry_for(shape);
+  o->fcl = std::make_unique<fcl::CollisionObjectd>(o->geom);
+  o->tag = {Tag::Kind::kObject, static_cast<int>(impl_->objects.size())};
+  o->fcl->setUserData(&o->tag);
+  Impl::place(*o->fcl, pose);
+  impl_->add_to_manager(*o);
+  impl_->by_name[name] = o->tag.index;
+  impl_->objects.push_back(std::move(o));
+}
+
+void CollisionWorld::remove_object(const std::string& name) {
+  Impl::Object& o = impl_->get(name);
+  const int slot = o.tag.index;
+  if (o.attached_link < 0) {
+    impl_->remove_from_manager(o);
+  } else {
+    auto& slots = impl_->attached_slots;
+    slots.erase(std::remove(slots.begin(), slots.end(), slot), slots.end());
+  }
+  impl_->by_name.erase(name);
+  impl_->objects[slot].reset();
+}
+
+bool CollisionWorld::has_object(const std::string& name) const { return impl_->by_name.count(name) != 0; }
+
+void CollisionWorld::set_pose(const std::string& name, const Isometry& pose) {
+  Impl::Object& o = impl_->get(name);
+  if (o.attached_link >= 0) throw std::invalid_argument("collision world: '" + name + "' is attached; detach it first");
+  o.pose = pose;
+  Impl::place(*o.fcl, pose);
+  (o.movable ? impl_->movable_mgr : impl_->static_mgr).update(o.fcl.get());
+}
+
+Isometry CollisionWorld::pose(const std::string& name) const { return impl_->get(name).pose; }
+bool CollisionWorld::is_movable(const std::string& name) const { return impl_->get(name).movable; }
+
+std::vector<std::string> CollisionWorld::object_names() const {
+  std::vector<std::string> st, mv;
+  for (const auto& o : impl_->objects) {
+    if (o) (o->movable ? mv : st).push_back(o->name);
+  }
+  st.insert(st.end(), mv.begin(), mv.end());
+  return st;
+}
+
+void CollisionWorld::set_robot(std::vector<RobotBody> bodies, int num_links) {
+  if (num_links < 0) throw std::invalid_argument("collision world: negative link count");
+  impl_->bodies.clear();
+  impl_->num_links = num_links;
+  impl_->bodies.reserve(bodies.size());
+  for (std::size_t i = 0; i < bodies.size(); ++i) {
+    if (bodies[i].link < 0 || bodies[i].link >= num_links) {
+      throw std::invalid_argument("collision world: robot body '" + bodies[i].name + "' names link " +
+                                  std::to_string(bodies[i].link) + " of " + std::to_string(num_links));
+    }
+    Impl::Body b;
+    b.spec = std::move(bodies[i]);
+    b.geom = impl_->geometry_for(b.spec.shape);
+    b.fcl = std::make_unique<fcl::CollisionObjectd>(b.geom);
+    b.tag = {Tag::Kind::kBody, static_cast<int>(i)};
+    impl_->bodies.push_back(std::move(b));
+  }
+  // Tags live in the vector's elements: point user data at their final address.
+  impl_->body_specs.clear();
+  for (auto& b : impl_->bodies) {
+    b.fcl->setUserData(&b.tag);
+    impl_->body_specs.push_back(b.spec);
+  }
+}
+
+void CollisionWorld::disable_self_collision(int a, int b) { impl_->disabled.insert({std::min(a, b), std::max(a, b)}); }
+
+const std::vector<RobotBody>& CollisionWorld::robot_bodies() const { return impl_->body_specs; }
+
+void CollisionWorld::attach(const std::string& name, int link, const std::vector<Isometry>& link_poses) {
+  impl_->check_poses(link_poses);
+  Impl::Object& o = impl_->get(name);
+  if (!o.movable) throw std::invalid_argument("collision world: cannot attach static object '" + name + "'");
+  if (o.attached_link >= 0) throw std::invalid_argument("collision world: '" + name + "' is already attached");
+  if (link < 0 || link >= impl_->num_links) throw std::invalid_argument("collision world: attach to unknown link");
+  impl_->remove_from_manager(o);
+  o.attached_link = link;
+  o.attach_offset = link_poses[link].inverse() * o.pose;
+  impl_->attached_slots.push_back(o.tag.index);
+}
+
+void CollisionWorld::detach(const std::string& name, const std::vector<Isometry>& link_poses) {
+  impl_->check_poses(link_poses);
+  Impl::Object& o = impl_->get(name);
+  if (o.attached_link < 0) throw std::invalid_argument("collision world: '" + name + "' is not attached");
+  o.pose = link_poses[o.attached_link] * o.attach_offset;
+  o.attached_link = -1;
+  auto& slots = impl_->attached_slots;
+  slots.erase(std::remove(slots.begin(), slots.end(), o.tag.index), slots.end());
+  Impl::place(*o.fcl, o.pose);
+  impl_->add_to_manager(o);
+}
+
+std::vector<std::string> CollisionWorld::attached() const {
+  std::vector<std::string> out;
+  for (const auto& o : impl_->objects) {
+    if (o && o->attached_link >= 0) out.push_back(o->name);
+  }
+  return out;
+}
+
+bool CollisionWorld::robot_in_collision(const std::vector<Isometry>& link_poses, CheckMode mode) const {
+  ++impl_->stats.robot_checks;
+  impl_->pose_robot(link_poses);
+  return impl_->any_part([&](fcl::CollisionObjectd* part) {
+    Impl::HitData d;
+    d.world = impl_.get();
+    return impl_->part_hits(part, impl_->static_mgr, d) ||
+           (mode == CheckMode::kAll && impl_->part_hits(part, impl_->movable_mgr, d));
+  });
+}
+
+bool CollisionWorld::robot_self_collision(const std::vector<Isometry>& link_poses) const {
+  impl_->pose_robot(link_poses);
+  // Parts with the link each belongs to; a carried object belongs to its link.
+  std::vector<std::pair<fcl::CollisionObjectd*, int>> parts;
+  for (const auto& b : impl_->bodies) parts.emplace_back(b.fcl.get(), b.spec.link);
+  for (int slot : impl_->attached_slots) {
+    parts.emplace_back(impl_->objects[slot]->fcl.get(), impl_->objects[slot]->attached_link);
+  }
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    for (std::size_t j = i + 1; j < parts.size(); ++j) {
+      const int a = parts[i].second, b = parts[j].second;
+      if (a == b || impl_->disabled.count({std::min(a, b), std::max(a, b)})) continue;
+      ++impl_->stats.pair_tests;
+      fcl::CollisionRequestd req;
+      fcl::CollisionResultd res;
+      if (fcl::collide(parts[i].first, parts[j].first, req, res) > 0) return true;
+    }
+  }
+  return false;
+}
+
+std::vector<std::string> CollisionWorld::touching_movables(const std::vector<Isometry>& link_poses) const {
+  impl_->pose_robot(link_poses);
+  std::set<std::string> names;
+  impl_->any_part([&](fcl::CollisionObjectd* part) {
+    Impl::HitData d;
+    d.world = impl_.get();
+    d.stop_at_first = false;
+    impl_->part_hits(part, impl_->movable_mgr, d);
+    for (int slot : d.hits) names.insert(impl_->objects[slot]->name);
+    return false;
+  });
+  return {names.begin(), names.end()};
+}
+
+double CollisionWorld::clearance(const std::vector<Isometry>& link_poses, CheckMode mode) const {
+  if (robot_in_collision(link_poses, mode)) return 0.0;
+  double best = std::numeric_limits<double>::infinity();
+  impl_->any_part([&](fcl::CollisionObjectd* part) {
+    impl_->static_mgr.distance(part, &best, &Impl::distance_cb);
+    if (mode == CheckMode::kAll) impl_->movable_mgr.distance(part, &best, &Impl::distance_cb);
+    return false;
+  });
+  return best;
+}
+
+std::vector<PathContact> CollisionWorld::movables_along_path(
+    const std::function<void(double, std::vector<Isometry>&)>& at, int steps) const {
+  if (steps < 1) throw std::invalid_argument("collision world: a path needs at least 1 step");
+  std::vector<PathContact> out;
+  std::set<std::string> seen;
+  std::vector<Isometry> poses(static_cast<std::size_t>(impl_->num_links), Isometry::Identity());
+  for (int i = 0; i <= steps; ++i) {
+    const double s = static_cast<double>(i) / steps;
+    at(s, poses);
+    // Within one sample the order is by name: contacts at the same s are simultaneous.
+    for (const std::string& n : touching_movables(poses)) {
+      if (seen.insert(n).second) out.push_back({n, s});
+    }
+  }
+  return out;
+}
+
+double CollisionWorld::object_distance(const std::string& a, const std::string& b) const {
+  const Impl::Object& x = impl_->get(a);
+  const Impl::Object& y = impl_->get(b);
+  fcl::DistanceRequestd req = exact_distance_request();
+  fcl::DistanceResultd res;
+  const double d = fcl::distance(x.fcl.get(), y.fcl.get(), req, res);
+  return d < 0 ? 0.0 : d;
+}
+
+std::vector<std::string> CollisionWorld::objects_touching(const std::string& name) const {
+  const Impl::Object& o = impl_->get(name);
+  std::set<std::string> names;
+  for (Manager* mgr : {&impl_->static_mgr, &impl_->movable_mgr}) {
+    Impl::HitData d;
+    d.world = impl_.get();
+    d.stop_at_first = false;
+    mgr->collide(o.fcl.get(), &d, &Impl::collide_cb);
+    for (int slot : d.hits) {
+      if (slot != o.tag.index) names.insert(impl_->objects[slot]->name);
+    }
+  }
+  return {names.begin(), names.end()};
+}
+
+const CollisionStats& CollisionWorld::stats() const { return impl_->stats; }
+void CollisionWorld::reset_stats() { impl_->stats = {}; }
+
+}  // namespace ctamp::geometry

@@ -1,0 +1,1 @@
+// Placeholder: the robot and scene modules are being implemented (issue 4).
