@@ -54,3 +54,8 @@ ctamp_add_gtest(test_task SOURCES task/test_grounder.cpp task/test_search.cpp LI
 if(TARGET ctamp::geometry)
   ctamp_add_gtest(test_geometry SOURCES geometry/test_geometry.cpp LIBS ctamp::geometry)
 endif()
+
+if(TARGET ctamp::io)
+  ctamp_add_gtest(test_scene SOURCES io/test_scene.cpp LIBS ctamp::io)
+endif()
+

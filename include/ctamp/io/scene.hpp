@@ -3,7 +3,7 @@
 /// the workspace, the objects, the surfaces, named locations and the task.
 /// Paths inside a scene are relative to the scene file. Units: metres, radians.
 ///
-/// Minimal example (every key is documented in README.md, "Scene files"):
+/// Minimal example (every key is documented in docs/scene-format.md):
 ///   robot: {urdf: ../robots/mm.urdf, base: [0, 0, 0], arm: {joint_1: 0.3},
 ///           arm_root: arm_base_link, tool: tool_link, gripper: [finger_left_joint]}
 ///   workspace: {x: [-5, 5], y: [-5, 5]}
