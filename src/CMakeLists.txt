@@ -25,3 +25,8 @@ if(NOT CTAMP_SYMBOLIC_ONLY)
     PUBLIC_DEPS ctamp::geometry PRIVATE_DEPS yaml-cpp)
   target_link_libraries(ctamp_ctamp INTERFACE ctamp::geometry ctamp::robot ctamp::io)
 endif()
+
+if(NOT CTAMP_SYMBOLIC_ONLY)
+  ctamp_add_module(motion SOURCES motion/trajectory.cpp motion/effort.cpp PUBLIC_DEPS Eigen3::Eigen)
+  target_link_libraries(ctamp_ctamp INTERFACE ctamp::motion)
+endif()

@@ -59,3 +59,7 @@ if(TARGET ctamp::io)
   ctamp_add_gtest(test_scene SOURCES io/test_scene.cpp LIBS ctamp::io)
 endif()
 
+
+if(TARGET ctamp::motion)
+  ctamp_add_gtest(test_motion SOURCES motion/test_timing.cpp LIBS ctamp::motion)
+endif()
