@@ -27,6 +27,17 @@ if(NOT CTAMP_SYMBOLIC_ONLY)
 endif()
 
 if(NOT CTAMP_SYMBOLIC_ONLY)
-  ctamp_add_module(motion SOURCES motion/trajectory.cpp motion/effort.cpp PUBLIC_DEPS Eigen3::Eigen)
+  # OMPL's config gives no target and lists Boost dev libraries that may be
+  # absent (deps.md): an imported target on libompl.so alone, which already
+  # links the Boost runtime.
+  find_package(ompl REQUIRED)
+  if(NOT TARGET ctamp_ompl)
+    find_library(CTAMP_OMPL_LIBRARY NAMES ompl HINTS ${OMPL_LIBRARY_DIRS} REQUIRED)
+    add_library(ctamp_ompl INTERFACE)
+    target_include_directories(ctamp_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+    target_link_libraries(ctamp_ompl INTERFACE ${CTAMP_OMPL_LIBRARY})
+  endif()
+  ctamp_add_module(motion SOURCES motion/trajectory.cpp motion/effort.cpp motion/ompl_planner.cpp
+    PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS $<BUILD_INTERFACE:ctamp_ompl>)
   target_link_libraries(ctamp_ctamp INTERFACE ctamp::motion)
 endif()

@@ -59,7 +59,11 @@ if(TARGET ctamp::io)
   ctamp_add_gtest(test_scene SOURCES io/test_scene.cpp LIBS ctamp::io)
 endif()
 
+if(TARGET ctamp::robot)
+  ctamp_add_gtest(test_robot SOURCES robot/test_robot.cpp LIBS ctamp::robot)
+  target_compile_definitions(test_robot PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+endif()
 
 if(TARGET ctamp::motion)
-  ctamp_add_gtest(test_motion SOURCES motion/test_timing.cpp LIBS ctamp::motion)
+  ctamp_add_gtest(test_motion SOURCES motion/test_timing.cpp motion/test_planner.cpp LIBS ctamp::motion)
 endif()

@@ -1,1 +1,334 @@
-// Placeholder: the robot and scene modules are being implemented (issue 4).
+// Jacobian, damped least squares IK, grasp generation and base-pose sampling.
+
+#include "ctamp/robot/kinematics.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace ctamp::robot {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+bool is_one_dof(Joint::Type t) {
+  return t == Joint::Type::kRevolute || t == Joint::Type::kContinuous || t == Joint::Type::kPrismatic;
+}
+
+double wrap_angle(double a) {
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a < 0) a += 2.0 * kPi;
+  return a - kPi;
+}
+
+/// Position error, then rotation error as the angle-axis vector of R_target R^T (world frame).
+Eigen::Matrix<double, 6, 1> pose_error(const Isometry& target, const Isometry& current) {
+  Eigen::Matrix<double, 6, 1> e;
+  e.head<3>() = target.translation() - current.translation();
+  const Eigen::AngleAxisd aa(target.linear() * current.linear().transpose());
+  e.tail<3>() = aa.axis() * aa.angle();
+  if (!e.tail<3>().allFinite()) e.tail<3>().setZero();
+  return e;
+}
+
+Isometry make_frame(const Eigen::Vector3d& position, const Eigen::Vector3d& approach, const Eigen::Vector3d& closing) {
+  Isometry t = Isometry::Identity();
+  const Eigen::Vector3d z = approach.normalized();
+  const Eigen::Vector3d y = closing.normalized();
+  t.linear().col(0) = y.cross(z);
+  t.linear().col(1) = y;
+  t.linear().col(2) = z;
+  t.translation() = position;
+  return t;
+}
+
+void check_groups(const RobotModel& model, const PlanningGroups& groups, const char* where) {
+  if (groups.tool_link < 0 || groups.tool_link >= model.num_links() || groups.arm_joints.empty()) {
+    throw std::invalid_argument(std::string(where) + ": groups have no arm (use make_groups)");
+  }
+}
+
+}  // namespace
+
+Eigen::MatrixXd tool_jacobian(const RobotModel& model, const PlanningGroups& groups, const KinematicsData& data) {
+  check_groups(model, groups, "tool_jacobian");
+  const int n = static_cast<int>(groups.arm_joints.size());
+  Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(6, n);
+  const std::vector<Joint>& joints = model.joints();
+  const Eigen::Vector3d tip = data.link_poses[groups.tool_link].translation();
+  // Walk up from the tool: every 1-dof joint on the chain adds to the column of the
+  // arm joint that drives it (itself, or the source of a mimic).
+  int link = groups.tool_link;
+  while (true) {
+    const int ji = model.links()[link].parent_joint;
+    if (ji < 0) break;
+    const Joint& j = joints[ji];
+    if (is_one_dof(j.type)) {
+      const int src = j.mimic_of >= 0 ? j.mimic_of : ji;
+      const double gain = j.mimic_of >= 0 ? j.mimic_multiplier : 1.0;
+      int col = -1;
+      for (int c = 0; c < n; ++c) {
+        if (groups.arm_joints[c] == src) col = c;
+      }
+      if (col >= 0) {
+        // The child link frame is the joint frame after its motion; the axis is fixed in it.
+        const Isometry& frame = data.link_poses[j.child_link];
+        const Eigen::Vector3d a = frame.linear() * j.axis;
+        if (j.type == Joint::Type::kPrismatic) {
+          jac.block<3, 1>(0, col) += gain * a;
+        } else {
+          jac.block<3, 1>(0, col) += gain * a.cross(tip - frame.translation());
+          jac.block<3, 1>(3, col) += gain * a;
+        }
+      }
+    }
+    link = j.parent_link;
+  }
+  return jac;
+}
+
+std::optional<Eigen::VectorXd> solve_ik(const RobotModel& model, const PlanningGroups& groups,
+                                        const Isometry& target, const Eigen::VectorXd& seed, std::mt19937_64& rng,
+                                        const IkOptions& options) {
+  check_groups(model, groups, "solve_ik");
+  if (seed.size() != model.nq()) {
+    std::ostringstream os;
+    os << "solve_ik: seed has size " << seed.size() << " but robot '" << model.name() << "' has nq = " << model.nq();
+    throw std::invalid_argument(os.str());
+  }
+  const std::vector<int> qi = arm_q_indices(model, groups);
+  const int n = static_cast<int>(qi.size());
+  std::vector<double> lo(n), hi(n);
+  std::vector<bool> wraps(n);
+  for (int c = 0; c < n; ++c) {
+    const Joint& j = model.joints()[groups.arm_joints[c]];
+    lo[c] = j.lower[0];
+    hi[c] = j.upper[0];
+    wraps[c] = j.type == Joint::Type::kContinuous;
+  }
+  KinematicsData data = model.make_data();
+  Eigen::VectorXd q = seed;
+  // Steps are capped so that one iteration far from the goal cannot fling the arm
+  // across its range (DLS steps grow near singularities).
+  constexpr double kMaxStep = 0.4;  // rad or m per joint per iteration
+
+  auto converged = [&](const Eigen::Matrix<double, 6, 1>& e) {
+    return e.head<3>().norm() <= options.position_tolerance && e.tail<3>().norm() <= options.orientation_tolerance;
+  };
+  // Levenberg-Marquardt style damping: `damping` is the starting value; it shrinks
+  // after a step that lowers the error (fast convergence near the goal, where a
+  // fixed damping only slows the last digits) and grows after one that does not
+  // (the step is undone), which keeps the step safe near singularities and limits.
+  auto clamp_arm = [&](Eigen::VectorXd& v) {
+    for (int c = 0; c < n; ++c) v[qi[c]] = wraps[c] ? wrap_angle(v[qi[c]]) : std::clamp(v[qi[c]], lo[c], hi[c]);
+  };
+  auto attempt = [&]() -> bool {
+    clamp_arm(q);
+    forward_kinematics(model, q, data);
+    Eigen::Matrix<double, 6, 1> e = pose_error(target, data.link_poses[groups.tool_link]);
+    double lambda = std::max(options.damping, 1e-6);
+    Eigen::VectorXd trial = q;
+    for (int it = 0; it < options.max_iterations; ++it) {
+      if (converged(e)) return true;
+      const Eigen::MatrixXd jac = tool_jacobian(model, groups, data);
+      Eigen::Matrix<double, 6, 6> a = jac * jac.transpose();
+      a.diagonal().array() += lambda * lambda;
+      Eigen::VectorXd dq = jac.transpose() * a.ldlt().solve(e);
+      const double biggest = dq.cwiseAbs().maxCoeff();
+      if (biggest > kMaxStep) dq *= kMaxStep / biggest;
+      trial = q;
+      for (int c = 0; c < n; ++c) trial[qi[c]] += dq[c];
+      clamp_arm(trial);
+      forward_kinematics(model, trial, data);
+      const Eigen::Matrix<double, 6, 1> e_new = pose_error(target, data.link_poses[groups.tool_link]);
+      if (e_new.squaredNorm() < e.squaredNorm()) {
+        q = trial;
+        e = e_new;
+        lambda = std::max(lambda * 0.5, 1e-6);
+      } else {
+        lambda *= 4.0;
+        if (lambda > 1e3) break;  // no descent direction left within the limits: restart
+        forward_kinematics(model, q, data);
+      }
+    }
+    return converged(e);
+  };
+
+  if (attempt()) return q;
+  for (int r = 0; r < options.restarts; ++r) {
+    q = seed;
+    for (int c = 0; c < n; ++c) {
+      // Unbounded joints are drawn over one turn.
+      const double a = std::isfinite(lo[c]) ? lo[c] : -kPi;
+      const double b = std::isfinite(hi[c]) ? hi[c] : kPi;
+      q[qi[c]] = std::uniform_real_distribution<double>(a, b)(rng);
+    }
+    if (attempt()) return q;
+  }
+  return std::nullopt;
+}
+
+std::vector<Isometry> grasps_for(const geometry::Shape& object, const GraspOptions& options) {
+  std::vector<Isometry> grasps;
+  const Eigen::Vector3d ez = Eigen::Vector3d::UnitZ();
+  switch (object.type) {
+    case geometry::Shape::Type::kBox: {
+      const Eigen::Vector3d h = object.box_size / 2.0;
+      if (options.side) {
+        // Vertical faces +x, -x, +y, -y. The fingers close across the face, along
+        // its horizontal edge, so the face's width is what must fit.
+        for (int axis = 0; axis < 2; ++axis) {
+          const int across = 1 - axis;
+          if (object.box_size[across] > options.max_width) continue;
+          for (double sign : {1.0, -1.0}) {
+            Eigen::Vector3d n = Eigen::Vector3d::Zero();
+            n[axis] = sign;
+            Eigen::Vector3d closing = Eigen::Vector3d::Zero();
+            closing[across] = 1.0;
+            const Eigen::Vector3d p = n * (h[axis] + options.standoff);
+            // Both roll angles about the approach axis: same contact, different arm poses.
+            grasps.push_back(make_frame(p, -n, closing));
+            grasps.push_back(make_frame(p, -n, -closing));
+          }
+        }
+      }
+      if (options.top) {
+        const Eigen::Vector3d p = ez * (h.z() + options.standoff);
+        for (int across = 0; across < 2; ++across) {
+          if (object.box_size[across] > options.max_width) continue;
+          Eigen::Vector3d closing = Eigen::Vector3d::Zero();
+          closing[across] = 1.0;
+          grasps.push_back(make_frame(p, -ez, closing));
+          grasps.push_back(make_frame(p, -ez, -closing));
+        }
+      }
+      break;
+    }
+    case geometry::Shape::Type::kCylinder: {
+      if (2.0 * object.radius > options.max_width || options.samples_around <= 0) break;
+      const int k = options.samples_around;
+      if (options.side) {
+        for (int i = 0; i < k; ++i) {
+          const double t = 2.0 * kPi * i / k;
+          const Eigen::Vector3d n(std::cos(t), std::sin(t), 0.0);
+          const Eigen::Vector3d tangent(-std::sin(t), std::cos(t), 0.0);
+          grasps.push_back(make_frame(n * (object.radius + options.standoff), -n, tangent));
+        }
+      }
+      if (options.top) {
+        const Eigen::Vector3d p = ez * (object.length / 2.0 + options.standoff);
+        for (int i = 0; i < k; ++i) {
+          const double t = 2.0 * kPi * i / k;
+          grasps.push_back(make_frame(p, -ez, Eigen::Vector3d(std::cos(t), std::sin(t), 0.0)));
+        }
+      }
+      break;
+    }
+    case geometry::Shape::Type::kSphere:
+      throw geometry::GeometryError("grasps_for: sphere objects are not supported yet (only boxes and cylinders)");
+    case geometry::Shape::Type::kMesh:
+      throw geometry::GeometryError(
+          "grasps_for: mesh objects" + (object.mesh ? " ('" + object.mesh->source + "')" : std::string()) +
+          " are not supported yet (only boxes and cylinders)");
+  }
+  return grasps;
+}
+
+std::vector<BaseSample> sample_base_poses(const RobotModel& model, const PlanningGroups& groups,
+                                          const geometry::CollisionWorld& world, const std::string& object_name,
+                                          const Isometry& object_pose, const std::vector<Isometry>& grasps,
+                                          const Eigen::VectorXd& seed, std::mt19937_64& rng, int count,
+                                          int max_tries, double min_radius, double max_radius) {
+  check_groups(model, groups, "sample_base_poses");
+  if (groups.base_joint < 0) throw std::invalid_argument("sample_base_poses: the groups have no planar base joint");
+  if (seed.size() != model.nq()) {
+    std::ostringstream os;
+    os << "sample_base_poses: seed has size " << seed.size() << " but robot '" << model.name()
+       << "' has nq = " << model.nq();
+    throw std::invalid_argument(os.str());
+  }
+  if (!(min_radius >= 0.0 && max_radius >= min_radius)) {
+    throw std::invalid_argument("sample_base_poses: need 0 <= min_radius <= max_radius");
+  }
+  std::vector<BaseSample> out;
+  if (count <= 0 || grasps.empty()) return out;
+
+  // The target is what we grasp: it must not count as an obstacle.
+  geometry::CollisionWorld w = world;
+  if (!object_name.empty() && w.has_object(object_name)) w.remove_object(object_name);
+  if (w.robot_bodies().empty()) {
+    w.set_robot(model.collision_bodies(), model.num_links());
+    for (const auto& [a, b] : model.adjacent_links()) w.disable_self_collision(a, b);
+  }
+
+  const Joint& base = model.joints()[groups.base_joint];
+  const int bq = base.q_index;
+  KinematicsData data = model.make_data();
+  // x, y, yaw are in the planar joint's frame; find where that frame is (it does
+  // not depend on the base's own values) and express the object in it.
+  Eigen::VectorXd q0 = seed;
+  forward_kinematics(model, q0, data);
+  const Isometry joint_frame = data.link_poses[base.parent_link] * base.origin;
+  const Eigen::Vector3d obj = joint_frame.inverse() * object_pose.translation();
+
+  // A cheap reach bound prunes bases from which IK is hopeless: the sum of the
+  // chain's joint offsets plus prismatic travel, from the first arm joint to the tool.
+  double reach = 0.0;
+  {
+    int link = groups.tool_link;
+    const int first_parent = model.joints()[groups.arm_joints.front()].parent_link;
+    while (link != first_parent && model.links()[link].parent_joint >= 0) {
+      const Joint& j = model.joints()[model.links()[link].parent_joint];
+      reach += j.origin.translation().norm();
+      if (j.type == Joint::Type::kPrismatic) reach += std::max(std::abs(j.lower[0]), std::abs(j.upper[0]));
+      link = j.parent_link;
+    }
+    reach += 0.05;  // slack for rounding in the bound
+  }
+  const int arm_root_link = model.joints()[groups.arm_joints.front()].parent_link;
+
+  IkOptions ik;
+  ik.restarts = 4;  // many bases are tried: a failed base is cheaper to replace than to retry
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> yaw_noise(0.0, 0.25);
+  const int ng = static_cast<int>(grasps.size());
+  for (int attempt = 0; attempt < max_tries && static_cast<int>(out.size()) < count; ++attempt) {
+    // Uniform over the annulus' area, not its radius.
+    const double r = std::sqrt(min_radius * min_radius + unit(rng) * (max_radius * max_radius - min_radius * min_radius));
+    const double theta = 2.0 * kPi * unit(rng);
+    const double x = obj.x() + r * std::cos(theta);
+    const double y = obj.y() + r * std::sin(theta);
+    const double yaw = wrap_angle(std::atan2(obj.y() - y, obj.x() - x) + yaw_noise(rng));
+    Eigen::VectorXd q = seed;
+    q[bq] = x;
+    q[bq + 1] = y;
+    q[bq + 2] = yaw;
+    forward_kinematics(model, q, data);
+    const Eigen::Vector3d shoulder = data.link_poses[arm_root_link].translation();
+    const int start = std::uniform_int_distribution<int>(0, ng - 1)(rng);
+    for (int k = 0; k < ng; ++k) {
+      const int gi = (start + k) % ng;
+      const Isometry target = object_pose * grasps[gi];
+      if ((target.translation() - shoulder).norm() > reach) continue;
+      std::optional<Eigen::VectorXd> sol = solve_ik(model, groups, target, q, rng, ik);
+      if (!sol) continue;
+      forward_kinematics(model, *sol, data);
+      if (w.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) continue;
+      if (w.robot_self_collision(data.link_poses)) continue;
+      BaseSample s;
+      s.x = x;
+      s.y = y;
+      s.yaw = yaw;
+      s.q = *sol;
+      s.grasp = gi;
+      out.push_back(std::move(s));
+      break;
+    }
+  }
+  return out;
+}
+
+}  // namespace ctamp::robot

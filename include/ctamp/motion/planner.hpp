@@ -1,0 +1,71 @@
+#pragma once
+/// Motion planning with OMPL on a configuration space described without OMPL
+/// types: an optional planar base (x, y, yaw) followed by bounded joints.
+/// Planners by name: "kpiece" (geometric KPIECE1), "lbkpiece" (lazy
+/// bi-directional KPIECE1), "rrtconnect", "prm", and "control-kpiece" (control
+/// KPIECE1 driving the base as a unicycle; base-only spaces). Every query is
+/// bounded by a ctamp::Termination and returns a status; only exact solutions count.
+///
+/// Configuration layout: [x, y, yaw, q_1 ... q_n] with a base, [q_1 ... q_n] without.
+/// Units: metres and radians.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "ctamp/core/termination.hpp"
+
+namespace ctamp::motion {
+
+/// The space to plan in.
+struct MotionSpace {
+  bool has_base = false;
+  double x_min = -5, x_max = 5, y_min = -5, y_max = 5;  ///< base bounds (m)
+  std::vector<double> joint_lower, joint_upper;         ///< per joint (rad or m)
+  /// Base speed limits for control-kpiece (m/s, rad/s) and its control step (s).
+  double base_linear_velocity = 0.5, base_angular_velocity = 1.0, control_step = 0.1;
+  int dimension() const { return (has_base ? 3 : 0) + static_cast<int>(joint_lower.size()); }
+};
+
+/// Validity of a configuration: true when it may be visited.
+using ValidityFn = std::function<bool(const Eigen::VectorXd&)>;
+
+/// The outcome of a query, as OMPL's PlannerStatus but only exact paths are solutions.
+enum class MotionStatus { kExact, kApproximate, kTimeout, kInvalidStart, kInvalidGoal, kFailed };
+std::string to_string(MotionStatus s);
+
+struct MotionQuery {
+  Eigen::VectorXd start, goal;
+  std::string planner = "kpiece";
+  Termination termination = Termination::after_seconds(5.0);
+  bool simplify = true;
+  /// Edge validation resolution as a fraction of the space's extent (OMPL's setting).
+  double resolution = 0.005;
+  double goal_tolerance = 1e-3;  ///< for control-kpiece (distance in the state space)
+};
+
+struct MotionResult {
+  MotionStatus status = MotionStatus::kFailed;
+  std::vector<Eigen::VectorXd> path;  ///< start ... goal when exact
+  double planning_seconds = 0.0;
+  std::uint64_t validity_checks = 0;
+  /// control-kpiece only: the sum of control durations (s), the unicycle's execution time.
+  double control_duration = 0.0;
+  bool exact() const { return status == MotionStatus::kExact; }
+};
+
+/// Plans one query. Throws std::invalid_argument for a bad space, sizes that do not
+/// match, or an unknown planner name (naming the known ones).
+MotionResult plan_motion(const MotionSpace& space, const ValidityFn& valid, const MotionQuery& query);
+
+/// Seeds OMPL and every sampler ctamp makes. OMPL accepts one seed per process,
+/// before the first planner exists; later calls with another seed throw
+/// std::logic_error instead of being silently ignored.
+void seed_motion_planning(std::uint64_t seed);
+
+/// The known planner names.
+std::vector<std::string> planner_names();
+
+}  // namespace ctamp::motion
