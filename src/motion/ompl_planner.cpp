@@ -296,7 +296,8 @@ MotionResult plan_motion(const MotionSpace& m, const ValidityFn& valid, const Mo
     from_state(mm, s, v);
     return valid(v);
   });
-  si->setStateValidityCheckingResolution(q.resolution);
+  if (!(q.resolution > 0)) throw std::invalid_argument("motion query: resolution must be positive");
+  si->setStateValidityCheckingResolution(std::min(1.0, q.resolution / space->getMaximumExtent()));
   space->registerDefaultProjection(std::make_shared<Projection>(space, m));
   si->setup();
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);

@@ -12,11 +12,14 @@ using namespace ctamp::motion;
 namespace {
 
 // A point base in a 10 x 10 m room with a wall at x = 0 that has a gap at y in [3, 4].
-bool room_valid(const Eigen::VectorXd& q) {
+// Planners see the wall padded by `margin`; the independent re-check uses the real
+// wall at a finer step, so corners clipped between two edge checks cannot hide.
+bool wall_free(const Eigen::VectorXd& q, double margin) {
   const double x = q[0], y = q[1];
-  const bool in_wall = std::fabs(x) < 0.25 && !(y > 3.0 && y < 4.0);
-  return !in_wall;
+  return !(std::fabs(x) < 0.25 + margin && !(y > 3.0 + margin && y < 4.0 - margin));
 }
+bool room_valid(const Eigen::VectorXd& q) { return wall_free(q, 0.0); }
+bool room_padded(const Eigen::VectorXd& q) { return wall_free(q, 0.01); }
 
 MotionSpace room() {
   MotionSpace m;
@@ -48,7 +51,7 @@ TEST(MotionPlanner, EveryGeometricPlannerFindsAValidPathThroughTheGap) {
     q.goal = q3(3, -3, 0);
     q.planner = name;
     q.termination = Termination::after_seconds(10.0);
-    const MotionResult r = plan_motion(room(), room_valid, q);
+    const MotionResult r = plan_motion(room(), room_padded, q);
     ASSERT_EQ(r.status, MotionStatus::kExact) << to_string(r.status);
     EXPECT_TRUE(r.path.front().isApprox(q.start));
     EXPECT_TRUE(r.path.back().isApprox(q.goal));
@@ -73,14 +76,18 @@ TEST(MotionPlanner, LowDimensionalArmSpacesWorkWithKpiece) {
   MotionSpace m;
   m.joint_lower = {-2, -2};
   m.joint_upper = {2, 2};
-  auto valid = [](const Eigen::VectorXd& q) { return !(q[0] > 0.5 && q[0] < 1.0 && q[1] < 1.0); };
+  auto forbidden = [](const Eigen::VectorXd& q, double pad) {
+    return q[0] > 0.5 - pad && q[0] < 1.0 + pad && q[1] < 1.0 + pad;
+  };
+  auto valid = [&](const Eigen::VectorXd& q) { return !forbidden(q, 0.0); };
+  auto padded = [&](const Eigen::VectorXd& q) { return !forbidden(q, 0.01); };
   MotionQuery q;
   q.start = Eigen::Vector2d(0, 0);
   q.goal = Eigen::Vector2d(1.5, 0);
   q.termination = Termination::after_seconds(10.0);
   for (const std::string name : {"kpiece", "lbkpiece"}) {
     q.planner = name;
-    const MotionResult r = plan_motion(m, valid, q);
+    const MotionResult r = plan_motion(m, padded, q);
     ASSERT_EQ(r.status, MotionStatus::kExact) << name;
     EXPECT_TRUE(path_valid(r.path, valid, 0.002));
   }

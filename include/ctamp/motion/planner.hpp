@@ -41,8 +41,10 @@ struct MotionQuery {
   std::string planner = "kpiece";
   Termination termination = Termination::after_seconds(5.0);
   bool simplify = true;
-  /// Edge validation resolution as a fraction of the space's extent (OMPL's setting).
-  double resolution = 0.005;
+  /// Edge validation step in state-space distance (m, rad): edges are checked at
+  /// least this densely. Obstacles thinner than it, or corners clipped by less,
+  /// can be missed: pad the geometry when that matters.
+  double resolution = 0.01;
   double goal_tolerance = 1e-3;  ///< for control-kpiece (distance in the state space)
 };
 

@@ -1,0 +1,90 @@
+#pragma once
+/// The motion layer on a robot and a collision world: state spaces for the
+/// base, the arm and the whole body, validity in two modes (static only = the
+/// lazy query of the paper, and full), the lazy query that also returns the
+/// movable objects the optimistic path crosses in order, the full query, and
+/// timed trajectories with their effort.
+///
+/// Lazy query choice: KPIECE1 (or any planner) run with a static-only validity
+/// checker; walls and tables are respected, movable objects ignored.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ctamp/geometry/collision_world.hpp"
+#include "ctamp/motion/effort.hpp"
+#include "ctamp/motion/planner.hpp"
+#include "ctamp/motion/trajectory.hpp"
+#include "ctamp/robot/robot_model.hpp"
+
+namespace ctamp::motion {
+
+/// Which part of the robot a query moves; the rest stays where `q` has it.
+enum class Group { kBase, kArm, kWholeBody };
+
+/// Limits of the motions, from the URDF and overridable in the scene.
+struct MotionLimits {
+  double base_linear_velocity = 0.5, base_linear_acceleration = 0.5;    ///< m/s, m/s²
+  double base_angular_velocity = 1.0, base_angular_acceleration = 1.0;  ///< rad/s, rad/s²
+  double arm_acceleration_factor = 2.0;  ///< joint acceleration limit = factor * velocity limit (1/s)
+  std::vector<double> arm_velocity_override;  ///< per arm joint; empty = URDF limits
+};
+
+/// The outcome of a query on the robot.
+struct RobotMotionResult {
+  MotionStatus status = MotionStatus::kFailed;
+  std::vector<Eigen::VectorXd> path;  ///< full robot configurations
+  Trajectory trajectory;              ///< of the group's coordinates
+  double effort = 0.0;                ///< under the effort model; +inf without an exact path
+  /// Lazy queries only: movable objects the path crosses, in the order met.
+  std::vector<geometry::PathContact> blocking;
+  double planning_seconds = 0.0;
+  std::uint64_t validity_checks = 0;
+  bool exact() const { return status == MotionStatus::kExact; }
+};
+
+class RobotMotion {
+ public:
+  /// `world` must already hold the robot's bodies (set_robot) or they are added here.
+  RobotMotion(std::shared_ptr<const robot::RobotModel> model, robot::PlanningGroups groups,
+              geometry::CollisionWorld world, MotionLimits limits = {});
+
+  const robot::RobotModel& model() const { return *model_; }
+  const robot::PlanningGroups& groups() const { return groups_; }
+  geometry::CollisionWorld& world() { return world_; }
+  const geometry::CollisionWorld& world() const { return world_; }
+
+  /// Workspace bounds of the base (m).
+  void set_base_bounds(double x_min, double x_max, double y_min, double y_max);
+  MotionSpace space(Group g) const;
+  /// The group's coordinates of a full configuration, and back.
+  Eigen::VectorXd extract(Group g, const Eigen::VectorXd& q) const;
+  Eigen::VectorXd insert(Group g, const Eigen::VectorXd& sub, Eigen::VectorXd q) const;
+
+  /// True if `q` is collision free against the objects of `mode`, without self
+  /// collision, and carries what is attached in the world.
+  bool valid(const Eigen::VectorXd& q, geometry::CheckMode mode) const;
+
+  /// Plans `group` from `q_start` to `goal` (group coordinates), the rest of the
+  /// robot fixed at q_start. kStaticOnly is the lazy query: its result lists the
+  /// movable objects the path crosses, in order (path sampled every `contact_step` m or rad).
+  RobotMotionResult plan(Group group, const Eigen::VectorXd& q_start, const Eigen::VectorXd& goal,
+                         geometry::CheckMode mode, const MotionQuery& options, const EffortModel& effort,
+                         const MotionContext& context = {}, double contact_step = 0.02) const;
+
+  /// The timing model of a group.
+  TimingModel timing(Group g) const;
+  /// Straight-line lower bound of a base motion (s).
+  double base_lower_bound(const Eigen::VectorXd& q_from, const Eigen::VectorXd& q_to) const;
+
+ private:
+  std::shared_ptr<const robot::RobotModel> model_;
+  robot::PlanningGroups groups_;
+  geometry::CollisionWorld world_;
+  MotionLimits limits_;
+  std::vector<int> base_q_, arm_q_;
+  double x_min_ = -5, x_max_ = 5, y_min_ = -5, y_max_ = 5;
+};
+
+}  // namespace ctamp::motion

@@ -1,0 +1,104 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ctamp/motion/robot_motion.hpp"
+
+using namespace ctamp;
+using namespace ctamp::motion;
+using geometry::CheckMode;
+using geometry::Isometry;
+using geometry::Shape;
+
+namespace {
+
+Isometry at(double x, double y, double z) {
+  Isometry p = Isometry::Identity();
+  p.translation() << x, y, z;
+  return p;
+}
+
+// A room split by a wall at x = 0 with two openings: a short one in the middle
+// (1.2 m wide, blocked by a movable box) and one near the top wall (1.1 m).
+struct Fixture {
+  std::shared_ptr<const robot::RobotModel> model =
+      robot::RobotModel::load_urdf(std::string(CTAMP_EXAMPLES_DIR) + "/robots/mobile_manipulator/mobile_manipulator.urdf");
+  robot::PlanningGroups groups = robot::make_groups(*model, "arm_base_link", "tool_link", {"left_finger_joint"});
+  std::unique_ptr<RobotMotion> motion;
+  Eigen::VectorXd q0;
+
+  Fixture() {
+    geometry::CollisionWorld w;
+    w.add_object("wall_low", Shape::box(0.3, 2.4, 1.0), at(0, -1.8, 0.5), false);   // y in [-3, -0.6]
+    w.add_object("wall_mid", Shape::box(0.3, 1.3, 1.0), at(0, 1.25, 0.5), false);   // y in [0.6, 1.9]
+    w.add_object("box", Shape::box(0.5, 0.5, 0.5), at(0, 0, 0.25), true);
+    motion = std::make_unique<RobotMotion>(model, groups, w);
+    motion->set_base_bounds(-4, 4, -3, 3);
+    q0 = model->neutral();
+    q0[0] = -2.5;
+  }
+};
+
+bool recheck(const RobotMotion& m, const std::vector<Eigen::VectorXd>& path, CheckMode mode) {
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const Eigen::VectorXd d = path[i + 1] - path[i];
+    const int n = std::max(1, static_cast<int>(std::ceil(d.head(2).norm() / 0.01 + std::fabs(d[2]) / 0.01)));
+    for (int k = 0; k <= n; ++k) {
+      if (!m.valid(path[i] + d * (static_cast<double>(k) / n), mode)) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST(RobotMotion, LazyQueryReportsTheBlockingBoxAndTheFullQueryGoesAround) {
+  seed_motion_planning(7);
+  Fixture f;
+  TimeEffort effort;
+  MotionQuery opt;
+  opt.planner = "rrtconnect";
+  opt.termination = Termination::after_seconds(20.0);
+  const Eigen::Vector3d goal(2.5, 0, 0);
+  const RobotMotionResult lazy = f.motion->plan(Group::kBase, f.q0, goal, CheckMode::kStaticOnly, opt, effort);
+  ASSERT_TRUE(lazy.exact()) << to_string(lazy.status);
+  ASSERT_FALSE(lazy.blocking.empty());
+  EXPECT_EQ(lazy.blocking.front().object, "box");
+  EXPECT_TRUE(recheck(*f.motion, lazy.path, CheckMode::kStaticOnly));
+  opt.planner = "kpiece";
+  const RobotMotionResult full = f.motion->plan(Group::kBase, f.q0, goal, CheckMode::kAll, opt, effort);
+  ASSERT_TRUE(full.exact()) << to_string(full.status);
+  EXPECT_TRUE(full.blocking.empty());
+  EXPECT_TRUE(recheck(*f.motion, full.path, CheckMode::kAll));
+  // Around through the top opening is longer than straight through the box.
+  const double bound = f.motion->base_lower_bound(f.q0, full.path.back());
+  EXPECT_NEAR(bound, trapezoid_duration(5.0, 0.5, 0.5), 1e-9);
+  EXPECT_GE(lazy.effort, bound - 1e-9);
+  EXPECT_GT(full.effort, lazy.effort);
+  EXPECT_DOUBLE_EQ(full.effort, full.trajectory.duration());
+}
+
+TEST(RobotMotion, ArmQueriesKeepTheBaseFixedAndRejectInvalidStarts) {
+  seed_motion_planning(7);
+  Fixture f;
+  TimeEffort effort;
+  MotionQuery opt;
+  opt.planner = "lbkpiece";
+  opt.termination = Termination::after_seconds(20.0);
+  Eigen::VectorXd goal = f.motion->extract(Group::kArm, f.q0);
+  goal[1] = 1.0;  // shoulder forward
+  goal[2] = 1.0;
+  const RobotMotionResult r = f.motion->plan(Group::kArm, f.q0, goal, CheckMode::kAll, opt, effort);
+  ASSERT_TRUE(r.exact()) << to_string(r.status);
+  for (const auto& q : r.path) EXPECT_DOUBLE_EQ(q[0], f.q0[0]);  // the base never moves
+  EXPECT_TRUE(recheck(*f.motion, r.path, CheckMode::kAll));
+  EXPECT_TRUE(r.path.back().segment(3, 6).isApprox(goal, 1e-9));
+  // Start in collision: the robot placed on the box.
+  Eigen::VectorXd on_box = f.q0;
+  on_box[0] = 0;
+  EXPECT_FALSE(f.motion->valid(on_box, CheckMode::kAll));
+  EXPECT_TRUE(f.motion->valid(on_box, CheckMode::kStaticOnly));
+  EXPECT_EQ(f.motion->plan(Group::kArm, on_box, goal, CheckMode::kAll, opt, effort).status, MotionStatus::kInvalidStart);
+  EXPECT_THROW(f.motion->plan(Group::kArm, Eigen::VectorXd::Zero(3), goal, CheckMode::kAll, opt, effort),
+               std::invalid_argument);
+}
