@@ -17,10 +17,13 @@
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/tools/benchmark/Benchmark.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 
@@ -164,6 +167,23 @@ bool in_bounds(const MotionSpace& m, const Eigen::VectorXd& q) {
   return true;
 }
 
+ob::PlannerPtr make_geometric_planner(const std::string& name, const ob::SpaceInformationPtr& si,
+                                     const ob::StateSpacePtr& space, const MotionSpace& m) {
+  if (name == "kpiece") {
+    auto p = std::make_shared<og::KPIECE1>(si);
+    p->setProjectionEvaluator(std::make_shared<Projection>(space, m));
+    return p;
+  }
+  if (name == "lbkpiece") {
+    auto p = std::make_shared<og::LBKPIECE1>(si);
+    p->setProjectionEvaluator(std::make_shared<Projection>(space, m));
+    return p;
+  }
+  if (name == "rrtconnect") return std::make_shared<og::RRTConnect>(si);
+  if (name == "prm") return std::make_shared<og::PRM>(si);
+  throw std::invalid_argument("planner '" + name + "' is not a geometric planner");
+}
+
 ob::PlannerTerminationCondition ptc_from(const Termination& t) {
   return ob::PlannerTerminationCondition([t] { return t.should_stop(); });
 }
@@ -305,20 +325,7 @@ MotionResult plan_motion(const MotionSpace& m, const ValidityFn& valid, const Mo
   to_state(m, q.start, start.get());
   to_state(m, q.goal, goal.get());
   pdef->setStartAndGoalStates(start, goal);
-  ob::PlannerPtr planner;
-  if (q.planner == "kpiece") {
-    auto p = std::make_shared<og::KPIECE1>(si);
-    p->setProjectionEvaluator(std::make_shared<Projection>(space, m));
-    planner = p;
-  } else if (q.planner == "lbkpiece") {
-    auto p = std::make_shared<og::LBKPIECE1>(si);
-    p->setProjectionEvaluator(std::make_shared<Projection>(space, m));
-    planner = p;
-  } else if (q.planner == "rrtconnect") {
-    planner = std::make_shared<og::RRTConnect>(si);
-  } else {
-    planner = std::make_shared<og::PRM>(si);
-  }
+  ob::PlannerPtr planner = make_geometric_planner(q.planner, si, space, m);
   planner->setProblemDefinition(pdef);
   planner->setup();
   const ob::PlannerStatus st = planner->solve(ptc_from(q.termination));
@@ -345,6 +352,70 @@ MotionResult plan_motion(const MotionSpace& m, const ValidityFn& valid, const Mo
     r.status = MotionStatus::kFailed;
   }
   return finish(r);
+}
+
+std::vector<BenchmarkRow> benchmark_motion(const MotionSpace& m, const ValidityFn& valid, const MotionQuery& q,
+                                           const std::vector<std::string>& planners, int runs, double seconds,
+                                           const std::string& log_file, const std::string& experiment,
+                                           const std::function<double(const std::vector<Eigen::VectorXd>&)>& effort) {
+  quiet_ompl();
+  check(m, q);
+  auto space = make_space(m);
+  og::SimpleSetup ss(space);
+  const MotionSpace mm = m;
+  ss.setStateValidityChecker([mm, &valid](const ob::State* s) {
+    Eigen::VectorXd v;
+    from_state(mm, s, v);
+    return valid(v);
+  });
+  ss.getSpaceInformation()->setStateValidityCheckingResolution(std::min(1.0, q.resolution / space->getMaximumExtent()));
+  space->registerDefaultProjection(std::make_shared<Projection>(space, m));
+  ob::ScopedState<> start(space), goal(space);
+  to_state(m, q.start, start.get());
+  to_state(m, q.goal, goal.get());
+  ss.setStartAndGoalStates(start, goal);
+  ss.setup();
+  ompl::tools::Benchmark bench(ss, experiment);
+  std::vector<std::pair<std::string, std::string>> names;  // ours, OMPL's
+  for (const auto& name : planners) {
+    auto p = make_geometric_planner(name, ss.getSpaceInformation(), space, m);
+    names.emplace_back(name, p->getName());
+    bench.addPlanner(p);
+  }
+  // Our own figures per run: only exact paths count, effort after simplification.
+  std::map<std::string, BenchmarkRow> rows;
+  bench.setPostRunEvent([&](const ob::PlannerPtr& planner, ompl::tools::Benchmark::RunProperties& run) {
+    BenchmarkRow& row = rows[planner->getName()];
+    row.planner = planner->getName();
+    ++row.runs;
+    const auto pdef = planner->getProblemDefinition();
+    const bool exact = pdef->hasExactSolution();
+    run["exact BOOLEAN"] = exact ? "1" : "0";
+    if (!exact) return;
+    og::PathGeometric path(*pdef->getSolutionPath()->as<og::PathGeometric>());
+    og::PathSimplifier(ss.getSpaceInformation()).shortcutPath(path, 0, 0, 0.33, 0.005);
+    std::vector<Eigen::VectorXd> waypoints;
+    for (const ob::State* s : path.getStates()) {
+      Eigen::VectorXd v;
+      from_state(mm, s, v);
+      waypoints.push_back(v);
+    }
+    const double e = effort(waypoints);
+    run["effort REAL"] = std::to_string(e);
+    ++row.exact;
+    row.efforts.push_back(e);
+    row.times.push_back(std::stod(run["time REAL"]));
+  });
+  ompl::tools::Benchmark::Request req(seconds, 4096.0, static_cast<unsigned>(runs), 0.5, false, false, false);
+  bench.benchmark(req);
+  if (!log_file.empty()) bench.saveResultsToFile(log_file.c_str());
+  std::vector<BenchmarkRow> out;
+  for (const auto& [ours, theirs] : names) {
+    BenchmarkRow row = rows[theirs];
+    row.planner = ours;
+    out.push_back(row);
+  }
+  return out;
 }
 
 }  // namespace ctamp::motion

@@ -67,6 +67,21 @@ MotionResult plan_motion(const MotionSpace& space, const ValidityFn& valid, cons
 /// std::logic_error instead of being silently ignored.
 void seed_motion_planning(std::uint64_t seed);
 
+/// Figures of one planner in benchmark_motion.
+struct BenchmarkRow {
+  std::string planner;
+  int runs = 0, exact = 0;
+  std::vector<double> times, efforts;  ///< of the exact runs (s, effort units)
+};
+
+/// Runs the geometric `planners` `runs` times each on one query through OMPL's
+/// tools::Benchmark, writing its log to `log_file` (plannerarena reads it; empty:
+/// no log). `effort` turns an exact, shortcut path into its effort.
+std::vector<BenchmarkRow> benchmark_motion(const MotionSpace& space, const ValidityFn& valid, const MotionQuery& query,
+                                           const std::vector<std::string>& planners, int runs, double seconds,
+                                           const std::string& log_file, const std::string& experiment,
+                                           const std::function<double(const std::vector<Eigen::VectorXd>&)>& effort);
+
 /// The known planner names.
 std::vector<std::string> planner_names();
 
