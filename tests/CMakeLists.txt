@@ -56,7 +56,8 @@ if(TARGET ctamp::geometry)
 endif()
 
 if(TARGET ctamp::io)
-  ctamp_add_gtest(test_scene SOURCES io/test_scene.cpp LIBS ctamp::io)
+  ctamp_add_gtest(test_scene SOURCES io/test_scene.cpp io/test_world_builder.cpp LIBS ctamp::io)
+  target_compile_definitions(test_scene PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 endif()
 
 if(TARGET ctamp::robot)

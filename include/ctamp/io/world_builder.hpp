@@ -1,0 +1,33 @@
+#pragma once
+/// From a scene file to the things the planners use: the robot model and its
+/// groups, the start configuration and the collision world. Problems the
+/// planners cannot recover from are SceneErrors naming the key; doubtful ones
+/// (objects touching each other) are warnings.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ctamp/geometry/collision_world.hpp"
+#include "ctamp/io/scene.hpp"
+#include "ctamp/robot/robot_model.hpp"
+
+namespace ctamp::io {
+
+struct LoadedScene {
+  Scene scene;
+  std::shared_ptr<const robot::RobotModel> model;
+  robot::PlanningGroups groups;
+  Eigen::VectorXd q_start;          ///< base pose and arm values of the scene, the rest neutral
+  geometry::CollisionWorld world;   ///< objects plus the robot's bodies (adjacent links disabled)
+  std::vector<std::string> warnings;
+};
+
+/// Loads the URDF (a RobotModelError becomes a SceneError at robot.urdf), makes the
+/// groups (robot.arm_root / robot.tool / robot.gripper), sets the start configuration
+/// (unknown joints in robot.arm, values outside the limits and a base outside the
+/// workspace are errors), builds the world, and refuses a robot that starts in
+/// collision (naming the objects) or in self collision.
+LoadedScene build_scene(const Scene& scene);
+
+}  // namespace ctamp::io

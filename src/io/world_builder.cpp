@@ -1,0 +1,83 @@
+#include "ctamp/io/world_builder.hpp"
+
+#include "ctamp/robot/robot_model.hpp"
+
+namespace ctamp::io {
+
+namespace {
+[[noreturn]] void fail(const Scene& s, const std::string& key, const std::string& msg) {
+  throw SceneError(s.file, 0, 0, key, msg);
+}
+}  // namespace
+
+LoadedScene build_scene(const Scene& scene) {
+  LoadedScene out;
+  out.scene = scene;
+  const RobotSpec& r = scene.robot;
+  try {
+    robot::UrdfOptions opt;
+    opt.package_paths = r.package_paths;
+    out.model = robot::RobotModel::load_urdf(r.urdf, opt);
+  } catch (const robot::RobotModelError& e) {
+    fail(scene, "robot.urdf", e.what());
+  }
+  const robot::RobotModel& m = *out.model;
+  if (r.arm_root.empty() || r.tool.empty()) fail(scene, "robot", "arm_root and tool are needed to plan the arm");
+  try {
+    out.groups = robot::make_groups(m, r.arm_root, r.tool, r.gripper);
+  } catch (const robot::RobotModelError& e) {
+    fail(scene, "robot.arm_root", e.what());
+  }
+  for (const auto& [a, b] : r.disabled_collisions) {
+    if (m.link_index(a) < 0 || m.link_index(b) < 0) {
+      fail(scene, "robot.disabled_collisions", "unknown link in the pair (" + a + ", " + b + ")");
+    }
+  }
+  out.q_start = m.neutral();
+  if (out.groups.base_joint >= 0) {
+    const int k = m.joints()[out.groups.base_joint].q_index;
+    out.q_start[k] = r.base.x;
+    out.q_start[k + 1] = r.base.y;
+    out.q_start[k + 2] = r.base.yaw;
+    if (r.base.x < scene.x_min || r.base.x > scene.x_max || r.base.y < scene.y_min || r.base.y > scene.y_max) {
+      fail(scene, "robot.base", "the start base pose is outside the workspace");
+    }
+  }
+  for (const auto& [name, value] : r.arm) {
+    const int j = m.joint_index(name);
+    if (j < 0 || m.joints()[j].nq != 1) fail(scene, "robot.arm." + name, "no 1-dof joint '" + name + "' in the URDF");
+    const robot::Joint& joint = m.joints()[j];
+    if (value < joint.lower[0] || value > joint.upper[0]) {
+      fail(scene, "robot.arm." + name,
+           "value " + std::to_string(value) + " is outside the joint limits [" + std::to_string(joint.lower[0]) +
+               ", " + std::to_string(joint.upper[0]) + "]");
+    }
+    out.q_start[joint.q_index] = value;
+  }
+  for (const auto& o : scene.objects) out.world.add_object(o.name, o.shape, o.pose, o.movable);
+  out.world.set_robot(m.collision_bodies(), m.num_links());
+  for (const auto& [a, b] : m.adjacent_links()) out.world.disable_self_collision(a, b);
+  for (const auto& [a, b] : r.disabled_collisions) out.world.disable_self_collision(m.link_index(a), m.link_index(b));
+  robot::KinematicsData data = m.make_data();
+  robot::forward_kinematics(m, out.q_start, data);
+  if (out.world.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) {
+    std::string names;
+    for (const auto& o : scene.objects) {
+      // Which objects: check each alone.
+      geometry::CollisionWorld one;
+      one.add_object(o.name, o.shape, o.pose, o.movable);
+      one.set_robot(m.collision_bodies(), m.num_links());
+      if (one.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) names += (names.empty() ? "" : ", ") + o.name;
+    }
+    fail(scene, "robot.base", "the robot starts in collision with " + names);
+  }
+  if (out.world.robot_self_collision(data.link_poses)) {
+    fail(scene, "robot.arm", "the robot starts in self collision (disable the pair in robot.disabled_collisions if intended)");
+  }
+  for (const auto& [a, b] : overlapping_objects(scene)) {
+    out.warnings.push_back(scene.file + ": objects '" + a + "' and '" + b + "' start in contact or overlap");
+  }
+  return out;
+}
+
+}  // namespace ctamp::io

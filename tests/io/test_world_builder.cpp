@@ -1,0 +1,68 @@
+#include <gtest/gtest.h>
+
+#include "ctamp/io/world_builder.hpp"
+
+using namespace ctamp;
+
+namespace {
+
+const std::string kExamples = CTAMP_EXAMPLES_DIR;
+
+// A scene around the shipped robot; `extra` is appended to the robot section,
+// `objects` is the objects list.
+io::Scene scene(const std::string& robot_extra, const std::string& objects, const std::string& base = "[0, 0, 0]") {
+  const std::string text = "robot:\n  urdf: robots/mobile_manipulator/mobile_manipulator.urdf\n  base: " + base +
+                           "\n  arm_root: arm_base_link\n  tool: tool_link\n  gripper: [left_finger_joint]\n" +
+                           robot_extra + "objects:\n" + objects +
+                           "task:\n  domain: ../pddl/mobile_manipulator/domain.pddl\n  goal: \"(hand-empty)\"\n";
+  return io::load_scene_string(text, kExamples, "scene.yaml");
+}
+
+const std::string kTwoBoxes =
+    "  - {name: crate, shape: box, size: [0.4, 0.4, 0.4], pose: [2, 0, 0.2, 0], movable: true, mass: 3}\n"
+    "  - {name: lid, shape: box, size: [0.4, 0.4, 0.05], pose: [2, 0, 0.425, 0], movable: true}\n";
+
+std::string error_of(const io::Scene& s) {
+  try {
+    io::build_scene(s);
+  } catch (const io::SceneError& e) {
+    return e.key_path() + " | " + e.message();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST(WorldBuilder, BuildsTheRobotStartAndWorld) {
+  const io::LoadedScene ls = io::build_scene(scene("  arm: {arm_joint_2: 0.5}\n", kTwoBoxes, "[-1, 0.5, 1.57]"));
+  ASSERT_TRUE(ls.model);
+  EXPECT_EQ(ls.q_start.size(), ls.model->nq());
+  EXPECT_DOUBLE_EQ(ls.q_start[0], -1.0);
+  EXPECT_DOUBLE_EQ(ls.q_start[1], 0.5);
+  EXPECT_DOUBLE_EQ(ls.q_start[2], 1.57);
+  const int j2 = ls.model->joint_index("arm_joint_2");
+  EXPECT_DOUBLE_EQ(ls.q_start[ls.model->joints()[j2].q_index], 0.5);
+  EXPECT_TRUE(ls.world.has_object("crate"));
+  EXPECT_TRUE(ls.world.is_movable("lid"));
+  EXPECT_EQ(ls.groups.arm_joints.size(), 6u);
+  // The lid rests on the crate: a warning, not an error.
+  ASSERT_EQ(ls.warnings.size(), 1u);
+  EXPECT_NE(ls.warnings[0].find("'crate' and 'lid'"), std::string::npos);
+}
+
+TEST(WorldBuilder, RefusesARobotStartingInCollision) {
+  const std::string msg = error_of(scene("", kTwoBoxes, "[2, 0, 0]"));
+  EXPECT_EQ(msg.substr(0, 13), "robot.base | ");
+  EXPECT_NE(msg.find("starts in collision with crate, lid"), std::string::npos) << msg;
+}
+
+TEST(WorldBuilder, ChecksArmValuesAndNames) {
+  EXPECT_EQ(error_of(scene("  arm: {elbow: 0.1}\n", kTwoBoxes)),
+            "robot.arm.elbow | no 1-dof joint 'elbow' in the URDF");
+  const std::string msg = error_of(scene("  arm: {arm_joint_2: 3.5}\n", kTwoBoxes));
+  EXPECT_EQ(msg.substr(0, 20), "robot.arm.arm_joint_");
+  EXPECT_NE(msg.find("outside the joint limits"), std::string::npos);
+  EXPECT_NE(error_of(scene("", kTwoBoxes, "[9, 0, 0]")).find("outside the workspace"), std::string::npos);
+  EXPECT_NE(error_of(scene("  disabled_collisions: [[base_link, nowhere]]\n", kTwoBoxes)).find("unknown link"),
+            std::string::npos);
+}
