@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   double weight = 5.0, time_limit = 0.0;
   std::uint64_t max_expansions = 0;
   double max_memory_mb = 4096;
-  bool validate = false, quiet = false;
+  bool validate = false, quiet = false, no_landmarks = false;
   app.add_option("DOMAIN", domain_path, "PDDL domain file")->required();
   app.add_option("PROBLEM", problem_path, "PDDL problem file")->required();
   app.add_option("--search", search_name, "ff | gbfs | wastar | anytime | astar")->capture_default_str();
@@ -51,6 +51,7 @@ int main(int argc, char** argv) {
   app.add_option("--plan-file", plan_file, "also write the plan to this file");
   app.add_flag("--validate", validate, "check the plan with the lifted validator before printing it");
   app.add_flag("--quiet", quiet, "print only the plan and the cost");
+  app.add_flag("--no-landmarks", no_landmarks, "greedy best-first search without the landmark-count queues");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -72,6 +73,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   opt.weight = weight;
+  opt.landmarks = !no_landmarks;
   opt.termination.set_time_limit(time_limit);
   opt.termination.set_max_expansions(max_expansions);
   opt.max_memory_bytes = static_cast<std::size_t>(max_memory_mb * 1024 * 1024);

@@ -42,3 +42,8 @@ if(NOT CTAMP_SYMBOLIC_ONLY)
     PUBLIC_DEPS ctamp::robot PRIVATE_DEPS $<BUILD_INTERFACE:ctamp_ompl>)
   target_link_libraries(ctamp_ctamp INTERFACE ctamp::motion)
 endif()
+
+if(NOT CTAMP_SYMBOLIC_ONLY)
+  ctamp_add_module(tamp SOURCES tamp/solver.cpp PUBLIC_DEPS ctamp::motion ctamp::io ctamp::task)
+  target_link_libraries(ctamp_ctamp INTERFACE ctamp::tamp)
+endif()

@@ -16,13 +16,16 @@ set(CTAMP_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # ctamp_add_gtest(NAME SOURCES ... LIBS ...)
 function(ctamp_add_gtest name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main ctamp_build_flags)
   target_compile_definitions(${name} PRIVATE
     CTAMP_BENCH_DIR="${CTAMP_BENCH_DIR}" CTAMP_TEST_DATA_DIR="${CTAMP_TEST_DATA_DIR}"
     CTAMP_PDDL_DIR="${CTAMP_PDDL_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${T_LABEL})
 endfunction()
 
 ctamp_add_gtest(test_pddl_parser SOURCES pddl/test_parser.cpp pddl/test_parse_errors.cpp LIBS ctamp::pddl)
@@ -69,4 +72,10 @@ if(TARGET ctamp::motion)
   ctamp_add_gtest(test_motion SOURCES motion/test_timing.cpp motion/test_planner.cpp motion/test_robot_motion.cpp
                   LIBS ctamp::motion)
   target_compile_definitions(test_motion PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+endif()
+
+if(TARGET ctamp::tamp)
+  # Whole planning runs: integration tests, not repeated under the sanitizers.
+  ctamp_add_gtest(test_tamp SOURCES tamp/test_namo.cpp LIBS ctamp::tamp LABEL integration)
+  target_compile_definitions(test_tamp PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 endif()

@@ -72,6 +72,7 @@ struct CollisionWorld::Impl {
     Tag tag;
     int attached_link = -1;
     Isometry attach_offset = Isometry::Identity();
+    std::vector<int> touch_links;  // links a carried object may touch (fingers)
   };
   struct Body {
     RobotBody spec;
@@ -212,6 +213,7 @@ CollisionWorld::CollisionWorld(const CollisionWorld& other) : impl_(std::make_un
       impl_->remove_from_manager(mine);
       mine.attached_link = o->attached_link;
       mine.attach_offset = o->attach_offset;
+      mine.touch_links = o->touch_links;
       impl_->attached_slots.push_back(mine.tag.index);
     }
   }
@@ -303,7 +305,8 @@ void CollisionWorld::disable_self_collision(int a, int b) { impl_->disabled.inse
 
 const std::vector<RobotBody>& CollisionWorld::robot_bodies() const { return impl_->body_specs; }
 
-void CollisionWorld::attach(const std::string& name, int link, const std::vector<Isometry>& link_poses) {
+void CollisionWorld::attach(const std::string& name, int link, const std::vector<Isometry>& link_poses,
+                            const std::vector<int>& touch_links) {
   impl_->check_poses(link_poses);
   Impl::Object& o = impl_->get(name);
   if (!o.movable) throw std::invalid_argument("collision world: cannot attach static object '" + name + "'");
@@ -312,6 +315,7 @@ void CollisionWorld::attach(const std::string& name, int link, const std::vector
   impl_->remove_from_manager(o);
   o.attached_link = link;
   o.attach_offset = link_poses[link].inverse() * o.pose;
+  o.touch_links = touch_links;
   impl_->attached_slots.push_back(o.tag.index);
 }
 
@@ -348,20 +352,31 @@ bool CollisionWorld::robot_in_collision(const std::vector<Isometry>& link_poses,
 
 bool CollisionWorld::robot_self_collision(const std::vector<Isometry>& link_poses) const {
   impl_->pose_robot(link_poses);
-  // Parts with the link each belongs to; a carried object belongs to its link.
-  std::vector<std::pair<fcl::CollisionObjectd*, int>> parts;
-  for (const auto& b : impl_->bodies) parts.emplace_back(b.fcl.get(), b.spec.link);
+  // Parts with the link each belongs to; a carried object belongs to its link
+  // and may touch its touch links.
+  struct Part {
+    fcl::CollisionObjectd* obj;
+    int link;
+    const std::vector<int>* touch;
+  };
+  std::vector<Part> parts;
+  for (const auto& b : impl_->bodies) parts.push_back({b.fcl.get(), b.spec.link, nullptr});
   for (int slot : impl_->attached_slots) {
-    parts.emplace_back(impl_->objects[slot]->fcl.get(), impl_->objects[slot]->attached_link);
+    const auto& o = *impl_->objects[slot];
+    parts.push_back({o.fcl.get(), o.attached_link, &o.touch_links});
   }
+  auto touches = [](const Part& p, int link) {
+    return p.touch && std::find(p.touch->begin(), p.touch->end(), link) != p.touch->end();
+  };
   for (std::size_t i = 0; i < parts.size(); ++i) {
     for (std::size_t j = i + 1; j < parts.size(); ++j) {
-      const int a = parts[i].second, b = parts[j].second;
+      const int a = parts[i].link, b = parts[j].link;
       if (a == b || impl_->disabled.count({std::min(a, b), std::max(a, b)})) continue;
+      if (touches(parts[i], b) || touches(parts[j], a)) continue;
       ++impl_->stats.pair_tests;
       fcl::CollisionRequestd req;
       fcl::CollisionResultd res;
-      if (fcl::collide(parts[i].first, parts[j].first, req, res) > 0) return true;
+      if (fcl::collide(parts[i].obj, parts[j].obj, req, res) > 0) return true;
     }
   }
   return false;

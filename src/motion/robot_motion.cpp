@@ -73,12 +73,14 @@ Eigen::VectorXd RobotMotion::insert(Group g, const Eigen::VectorXd& sub, Eigen::
   return q;
 }
 
-bool RobotMotion::valid(const Eigen::VectorXd& q, geometry::CheckMode mode) const {
+bool RobotMotion::valid(const Eigen::VectorXd& q, geometry::CheckMode mode) const { return valid(q, mode, true); }
+
+bool RobotMotion::valid(const Eigen::VectorXd& q, geometry::CheckMode mode, bool check_self) const {
   // One workspace per call keeps this safe to call from planners without shared state.
   thread_local robot::KinematicsData data;
   if (static_cast<int>(data.link_poses.size()) != model_->num_links()) data = model_->make_data();
   robot::forward_kinematics(*model_, q, data);
-  return !world_.robot_in_collision(data.link_poses, mode) && !world_.robot_self_collision(data.link_poses);
+  return !world_.robot_in_collision(data.link_poses, mode) && (!check_self || !world_.robot_self_collision(data.link_poses));
 }
 
 TimingModel RobotMotion::timing(Group g) const {
@@ -117,10 +119,44 @@ RobotMotionResult RobotMotion::plan(Group group, const Eigen::VectorXd& q_start,
   MotionQuery q = options;
   q.start = extract(group, q_start);
   q.goal = goal;
-  const ValidityFn fn = [this, group, &q_start, mode](const Eigen::VectorXd& sub) {
-    return valid(insert(group, sub, q_start), mode);
+  // Moving the base alone never changes self collision: check it once, not per state.
+  const bool base_only = group == Group::kBase;
+  if (base_only && !valid(q_start, mode, true) && valid(q_start, mode, false)) {
+    RobotMotionResult bad;
+    bad.status = MotionStatus::kInvalidStart;
+    bad.effort = std::numeric_limits<double>::infinity();
+    return bad;
+  }
+  const ValidityFn fn = [this, group, &q_start, mode, base_only](const Eigen::VectorXd& sub) {
+    return valid(insert(group, sub, q_start), mode, !base_only);
   };
-  const MotionResult mr = plan_motion(sp, fn, q);
+  // The straight line, when it is free, is the shortest path: try it before sampling.
+  MotionResult mr;
+  if (fn(q.start) && fn(q.goal)) {
+    const Eigen::VectorXd d = q.goal - q.start;
+    double yaw_wrap = 0.0;
+    Eigen::VectorXd step_d = d;
+    if (sp.has_base) {
+      yaw_wrap = std::remainder(d[2], 2.0 * M_PI);
+      step_d[2] = yaw_wrap;
+    }
+    const int n = std::max(1, static_cast<int>(std::ceil(step_d.norm() / q.resolution)));
+    bool free = true;
+    for (int k = 1; k < n && free; ++k) {
+      Eigen::VectorXd x = q.start + step_d * (static_cast<double>(k) / n);
+      free = fn(x);
+      ++mr.validity_checks;
+    }
+    if (free) {
+      mr.status = MotionStatus::kExact;
+      mr.path = {q.start, q.goal};
+    }
+  }
+  if (!mr.exact()) {
+    const std::uint64_t straight_checks = mr.validity_checks;
+    mr = plan_motion(sp, fn, q);
+    mr.validity_checks += straight_checks;
+  }
   RobotMotionResult r;
   r.status = mr.status;
   r.planning_seconds = mr.planning_seconds;

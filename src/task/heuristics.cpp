@@ -8,7 +8,8 @@
 namespace ctamp::task {
 namespace detail {
 
-RelaxedTask::RelaxedTask(const GroundTask& t, bool use_costs, bool merge_conditional) : num_facts(t.num_facts()) {
+RelaxedTask::RelaxedTask(const GroundTask& t, bool use_costs, bool merge_conditional, double cost_offset)
+    : num_facts(t.num_facts()) {
   auto add_op = [&](OpId o, const std::vector<FactId>& p1, const std::vector<FactId>* p2, const std::vector<FactId>& e,
                     double cost) {
     if (e.empty()) return;
@@ -28,7 +29,7 @@ RelaxedTask::RelaxedTask(const GroundTask& t, bool use_costs, bool merge_conditi
   };
   for (OpId o = 0; o < t.num_operators(); ++o) {
     const Operator& op = t.op(o);
-    const double c = use_costs ? op.cost : (op.artificial ? 0.0 : 1.0);
+    const double c = use_costs ? op.cost + (op.artificial ? 0.0 : cost_offset) : (op.artificial ? 0.0 : 1.0);
     if (merge_conditional && !op.cond.empty()) {
       std::vector<FactId> all = op.add;
       for (const ConditionalEffect& ce : op.cond) all.insert(all.end(), ce.add.begin(), ce.add.end());
@@ -76,8 +77,9 @@ using detail::RelaxedTask;
 // h_max, h_add and h_FF share one Dijkstra-style exploration.
 class RelaxationHeuristic final : public Heuristic {
  public:
-  RelaxationHeuristic(const GroundTask& t, HeuristicKind kind, bool use_costs, bool want_helpful)
-      : task_(t), rt_(t, use_costs), kind_(kind), want_helpful_(want_helpful && kind == HeuristicKind::kFF) {
+  RelaxationHeuristic(const GroundTask& t, HeuristicKind kind, bool use_costs, bool want_helpful,
+                      double cost_offset = 0.0)
+      : task_(t), rt_(t, use_costs, false, cost_offset), kind_(kind), want_helpful_(want_helpful && kind == HeuristicKind::kFF) {
     cost_.resize(static_cast<std::size_t>(rt_.num_facts));
     supporter_.resize(static_cast<std::size_t>(rt_.num_facts));
     unsat_.resize(rt_.ops.size());
@@ -235,6 +237,16 @@ std::unique_ptr<Heuristic> make_heuristic(const GroundTask& task, HeuristicKind 
     case HeuristicKind::kLmCut: return make_lmcut(task, use_costs);
     case HeuristicKind::kBlind: return std::make_unique<BlindHeuristic>(task, use_costs);
     default: return std::make_unique<RelaxationHeuristic>(task, kind, use_costs, want_helpful);
+  }
+}
+
+std::unique_ptr<Heuristic> make_heuristic_cost_offset(const GroundTask& task, HeuristicKind kind, double cost_offset,
+                                                      bool want_helpful) {
+  switch (kind) {
+    case HeuristicKind::kFF:
+    case HeuristicKind::kAdd:
+    case HeuristicKind::kMax: return std::make_unique<RelaxationHeuristic>(task, kind, true, want_helpful, cost_offset);
+    default: return make_heuristic(task, kind, true, want_helpful);
   }
 }
 

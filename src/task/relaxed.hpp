@@ -76,7 +76,8 @@ struct RelaxedTask {
   // merge_conditional: one relaxed operator per operator whose effects are all
   // its adds, conditions dropped. LM-cut needs this: charging one operator per
   // conditional effect would count its cost twice and overestimate.
-  RelaxedTask(const GroundTask& t, bool use_costs, bool merge_conditional = false);
+  // cost_offset (with use_costs): added to every non-artificial operator's cost.
+  RelaxedTask(const GroundTask& t, bool use_costs, bool merge_conditional = false, double cost_offset = 0.0);
   int num_facts = 0;
   std::vector<RelaxedOp> ops;
   std::vector<int> pre;   // fact ids, sliced by RelaxedOp::pre_*

@@ -1,5 +1,7 @@
 #include "ctamp/task/search.hpp"
 
+#include "relaxed.hpp"
+
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -130,6 +132,142 @@ std::size_t peak_rss() {
   return static_cast<std::size_t>(ru.ru_maxrss) * 1024;
 }
 
+// ------------------------------------------------------------ landmarks
+
+// Fact landmarks by backchaining from the goal (Zhu & Givan; the fact part of
+// Richter, Helmert & Westphal's method): a fact that is a precondition of every
+// possible first achiever of a landmark is a landmark ordered greedy-necessarily
+// before it. The first achievers are those reachable in the delete relaxation
+// without the landmark. The count heuristic (LAMA's h_LM with unit costs) is
+// path dependent: each node keeps the set of landmarks reached on its path.
+class Landmarks {
+ public:
+  Landmarks(const GroundTask& t, const std::uint64_t* init, const Goal& goal) : rt_(t, false) {
+    const int nf = rt_.num_facts;
+    lm_of_.assign(static_cast<std::size_t>(nf), -1);
+    auto in_init = [&](int f) { return (init[f >> 6] >> (f & 63)) & 1u; };
+    auto add = [&](int f, bool is_goal) {
+      if (lm_of_[f] < 0) {
+        lm_of_[f] = static_cast<int>(fact_.size());
+        fact_.push_back(f);
+        goal_.push_back(0);
+        pred_.emplace_back();
+        succ_.emplace_back();
+      }
+      if (is_goal) goal_[lm_of_[f]] = 1;
+      return lm_of_[f];
+    };
+    for (FactId f : goal.pos) add(f, true);
+    std::vector<char> reach(static_cast<std::size_t>(nf));
+    std::vector<int> unsat(rt_.ops.size()), stack, count(static_cast<std::size_t>(nf), 0), touched;
+    // Bounds the preprocessing on large tasks: each backchaining step is one relaxed exploration.
+    const double work = static_cast<double>(rt_.ops.size() + rt_.pre.size() + static_cast<std::size_t>(nf)) + 1.0;
+    const std::size_t max_steps = static_cast<std::size_t>(std::clamp(4e7 / work, 1.0, 4000.0));
+    for (std::size_t next = 0; next < fact_.size() && next < max_steps; ++next) {
+      const int L = fact_[next];
+      if (in_init(L)) continue;
+      // Relaxed reachability from the initial state without the achievers of L.
+      std::fill(reach.begin(), reach.end(), 0);
+      stack.clear();
+      for (int f = 0; f < nf; ++f) {
+        if (in_init(f)) reach[f] = 1, stack.push_back(f);
+      }
+      auto fire = [&](int r) {
+        const detail::RelaxedOp& op = rt_.ops[static_cast<std::size_t>(r)];
+        for (int i = op.eff_begin; i < op.eff_end; ++i) {
+          if (rt_.eff[i] == L) return;
+        }
+        for (int i = op.eff_begin; i < op.eff_end; ++i) {
+          const int e = rt_.eff[i];
+          if (!reach[e]) reach[e] = 1, stack.push_back(e);
+        }
+      };
+      for (std::size_t r = 0; r < rt_.ops.size(); ++r) unsat[r] = rt_.ops[r].pre_end - rt_.ops[r].pre_begin;
+      for (int r : rt_.no_pre) fire(r);
+      while (!stack.empty()) {
+        const int f = stack.back();
+        stack.pop_back();
+        for (int i = rt_.pre_of_begin[f]; i < rt_.pre_of_begin[f + 1]; ++i) {
+          const int r = rt_.pre_of[i];
+          if (--unsat[static_cast<std::size_t>(r)] == 0) fire(r);
+        }
+      }
+      // Preconditions shared by all first achievers.
+      int achievers = 0;
+      touched.clear();
+      for (int i = rt_.ach_begin[L]; i < rt_.ach_begin[L + 1]; ++i) {
+        const detail::RelaxedOp& op = rt_.ops[static_cast<std::size_t>(rt_.ach[i])];
+        bool ok = true;
+        for (int k = op.pre_begin; k < op.pre_end && ok; ++k) ok = reach[rt_.pre[k]];
+        if (!ok) continue;
+        ++achievers;
+        for (int k = op.pre_begin; k < op.pre_end; ++k) {
+          if (count[rt_.pre[k]]++ == 0) touched.push_back(rt_.pre[k]);
+        }
+      }
+      const int to = lm_of_[L];
+      for (int f : touched) {
+        if (count[f] == achievers && f != L) {
+          const int from = add(f, false);
+          if (std::find(pred_[to].begin(), pred_[to].end(), from) == pred_[to].end()) {
+            pred_[to].push_back(from);
+            succ_[from].push_back(to);
+          }
+        }
+        count[f] = 0;
+      }
+    }
+    words_ = std::max(1, (static_cast<int>(fact_.size()) + 63) / 64);
+  }
+
+  int size() const { return static_cast<int>(fact_.size()); }
+  int words() const { return words_; }
+
+  // The landmarks true in the initial state are reached.
+  void initial(const std::uint64_t* s, std::uint64_t* out) const {
+    std::fill(out, out + words_, 0);
+    for (int i = 0; i < size(); ++i) {
+      if (test(s, fact_[i])) set(out, i);
+    }
+  }
+  // A landmark becomes reached when it holds and all its predecessors were reached before.
+  void progress(const std::uint64_t* parent, const std::uint64_t* s, std::uint64_t* out) const {
+    std::copy(parent, parent + words_, out);
+    for (int i = 0; i < size(); ++i) {
+      if (get(parent, i) || !test(s, fact_[i])) continue;
+      bool ok = true;
+      for (int p : pred_[i]) ok = ok && get(parent, p);
+      if (ok) set(out, i);
+    }
+  }
+  // Landmarks not yet reached, plus reached ones needed again: false goals and
+  // false predecessors of landmarks not yet reached.
+  double value(const std::uint64_t* s, const std::uint64_t* reached) const {
+    int h = 0;
+    for (int i = 0; i < size(); ++i) {
+      if (!get(reached, i)) {
+        ++h;
+      } else if (!test(s, fact_[i])) {
+        bool needed = goal_[i];
+        for (int j : succ_[i]) needed = needed || !get(reached, j);
+        h += needed;
+      }
+    }
+    return h;
+  }
+
+ private:
+  static bool test(const std::uint64_t* s, int f) { return (s[f >> 6] >> (f & 63)) & 1u; }
+  static bool get(const std::uint64_t* b, int i) { return (b[i >> 6] >> (i & 63)) & 1u; }
+  static void set(std::uint64_t* b, int i) { b[i >> 6] |= std::uint64_t{1} << (i & 63); }
+
+  detail::RelaxedTask rt_;
+  std::vector<int> lm_of_, fact_;
+  std::vector<char> goal_;
+  std::vector<std::vector<int>> pred_, succ_;
+  int words_ = 1;
+};
+
 // ------------------------------------------------------------ the engine
 
 struct Node {
@@ -209,8 +347,9 @@ class Searcher {
 
   enum class Outcome { kFound, kExhausted, kLimit };
   // Best-first search with f = wg * g + wh * h; nodes with g >= bound are pruned.
+  // lm: also alternate with landmark-count queues (lazy search only), as lama-first.
   Outcome best_first(Heuristic& h, double wg, double wh, bool preferred, bool lazy, double bound,
-                     std::vector<OpId>& plan, bool& pruned);
+                     std::vector<OpId>& plan, bool& pruned, Landmarks* lm = nullptr);
   Outcome ehc(Heuristic& h, std::vector<OpId>& plan);
 
   const GroundTask& task_;
@@ -222,14 +361,18 @@ class Searcher {
   State init_, scratch_, child_;
   std::unique_ptr<StateRegistry> reg_;
   std::vector<Node> nodes_;
+  std::vector<std::uint64_t> lm_bits_;  // per node: the landmarks reached on its path
   SearchStats stats_;
   const char* why_ = "";
   std::size_t peak_search_bytes_ = 0;
 };
 
 Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool preferred, bool lazy,
-                                       double bound, std::vector<OpId>& plan, bool& pruned) {
+                                       double bound, std::vector<OpId>& plan, bool& pruned, Landmarks* lm) {
   reset_space();
+  if (!lazy) lm = nullptr;  // the landmark queues are a lazy-search feature (as in LAMA)
+  lm_bits_.clear();
+  const int lw = lm ? lm->words() : 0;
   struct Entry {
     double f, h;
     std::uint64_t tie;
@@ -242,8 +385,16 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
     return a.tie > b.tie;
   };
   using Queue = std::priority_queue<Entry, std::vector<Entry>, decltype(cmp)>;
-  Queue open[2] = {Queue(cmp), Queue(cmp)};
-  int priority[2] = {0, 0};
+  // 0: h, 1: h over preferred successors, 2: landmark count, 3: landmark count over preferred successors.
+  Queue open[4] = {Queue(cmp), Queue(cmp), Queue(cmp), Queue(cmp)};
+  int priority[4] = {0, 0, 0, 0};
+  // Alternation order on equal priorities: preferred queues first (FD's alternation).
+  std::vector<int> order = {0};
+  if (preferred) order.insert(order.begin(), 1);
+  if (lm) {
+    order.push_back(2);
+    if (preferred) order.insert(order.begin() + 1, 3);
+  }
   std::uint64_t tie = 0;
   // Optimal settings test the goal on expansion; the others as early as possible.
   const bool goal_on_expand = lazy || (wg > 0 && wh <= 1.0);
@@ -256,22 +407,45 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
     plan.clear();
     return Outcome::kFound;
   }
+  auto bits_of = [&](int id) { return lm_bits_.data() + static_cast<std::size_t>(id) * static_cast<std::size_t>(lw); };
+  auto ensure_bits = [&]() {
+    if (lm && lm_bits_.size() < nodes_.size() * static_cast<std::size_t>(lw)) {
+      lm_bits_.resize(nodes_.size() * static_cast<std::size_t>(lw) * 2, 0);
+    }
+  };
+  double best_lm = kInfinity;
+  if (lm) {
+    ensure_bits();
+    lm->initial(reg_->get(root), bits_of(root));
+    best_lm = lm->value(reg_->get(root), bits_of(root));
+  }
   open[0].push({wh * nodes_[root].h, nodes_[root].h, tie++, root, 0.0});
   double best_h = nodes_[root].h;
   std::vector<OpId> ops, helpful;
   std::vector<char> is_helpful(static_cast<std::size_t>(task_.num_operators()), 0);
-  while (!open[0].empty() || !open[1].empty()) {
+  std::vector<std::uint64_t> parent_bits(static_cast<std::size_t>(lw));
+  auto any_open = [&]() {
+    for (int q : order) {
+      if (!open[q].empty()) return true;
+    }
+    return false;
+  };
+  while (any_open()) {
     if (limit(why_)) return Outcome::kLimit;
-    int q = 0;
-    if (preferred && !open[1].empty() && (open[0].empty() || priority[1] <= priority[0])) q = 1;
+    int q = -1;
+    for (int c : order) {
+      if (!open[c].empty() && (q < 0 || priority[c] < priority[q])) q = c;
+    }
     const Entry e = open[q].top();
     open[q].pop();
     ++priority[q];
     if (nodes_[e.id].closed || e.g > nodes_[e.id].g) continue;  // stale entry
     const int parent = e.id;
     helpful.clear();
+    double parent_lm = 0.0;
     if (parent == root) {
       helpful = root_helpful;
+      if (lm) parent_lm = best_lm;
     } else if (lazy || preferred) {
       // Lazy search evaluates on expansion; eager search re-evaluates only for
       // the preferred operators (relaxation heuristics are cheap to redo).
@@ -282,9 +456,22 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
           nodes_[parent].closed = true;
           continue;
         }
+        bool progress = false;
         if (hv < best_h) {
           best_h = hv;
-          priority[1] -= 1000;  // progress: favour the preferred queue (FD's boost)
+          progress = true;
+        }
+        if (lm) {
+          parent_lm = lm->value(reg_->get(parent), bits_of(parent));
+          if (parent_lm < best_lm) {
+            best_lm = parent_lm;
+            progress = true;
+          }
+        }
+        if (progress) {
+          // progress: favour the preferred queues (FD's boost)
+          priority[1] -= 1000;
+          priority[3] -= 1000;
         }
       }
       helpful = h.helpful();
@@ -297,6 +484,7 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
     ++stats_.expansions;
     const double parent_g = nodes_[parent].g;
     const double parent_h = nodes_[parent].h;
+    if (lm) std::copy(bits_of(parent), bits_of(parent) + lw, parent_bits.begin());
     if (preferred) {
       for (OpId o : helpful) is_helpful[o] = 1;
     }
@@ -320,6 +508,12 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
       c.g = g;
       c.parent = parent;
       c.op = o;
+      bool reaches_landmark = false;
+      if (lm) {
+        ensure_bits();
+        lm->progress(parent_bits.data(), child_.words().data(), bits_of(id));
+        reaches_landmark = !std::equal(parent_bits.begin(), parent_bits.end(), bits_of(id));
+      }
       double ch = parent_h;
       if (!lazy) {
         if (c.h < 0) {
@@ -337,11 +531,19 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
         }
       }
       const double f = wg * g + wh * ch;
+      const bool pref = preferred && is_helpful[o];
       open[0].push({f, ch, tie++, id, g});
-      if (preferred && is_helpful[o]) open[1].push({f, ch, tie++, id, g});
+      if (pref) open[1].push({f, ch, tie++, id, g});
+      if (lm) {
+        const double fl = wg * g + wh * parent_lm;
+        open[2].push({fl, parent_lm, tie++, id, g});
+        // Preferred for the landmark queues: reaching a new landmark (LAMA's
+        // landmark preferred operators), else the helpful actions.
+        if (reaches_landmark || pref) open[3].push({fl, parent_lm, tie++, id, g});
+      }
     }
     for (OpId o : helpful) is_helpful[o] = 0;
-    peak_search_bytes_ = std::max(peak_search_bytes_, memory());
+    peak_search_bytes_ = std::max(peak_search_bytes_, memory() + lm_bits_.capacity() * 8);
   }
   return Outcome::kExhausted;
 }
@@ -473,17 +675,24 @@ SearchResult Searcher::run() {
   std::vector<OpId> plan;
   bool pruned = false;
   Outcome out = Outcome::kExhausted;
+  // Landmarks for the greedy searches, built on first use (EHC often needs none).
+  std::unique_ptr<Landmarks> landmarks;
+  auto lm = [&]() -> Landmarks* {
+    if (!opt_.landmarks) return nullptr;
+    if (!landmarks) landmarks = std::make_unique<Landmarks>(task_, init_.words().data(), goal_);
+    return landmarks->size() > 0 ? landmarks.get() : nullptr;
+  };
   switch (opt_.algorithm) {
     case SearchAlgorithm::kFF: {
       out = ehc(*h, plan);
       if (out == Outcome::kExhausted) {
         stats_.ehc_failed = true;
-        out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, plan, pruned);
+        out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, plan, pruned, lm());
       }
       break;
     }
     case SearchAlgorithm::kGBFS:
-      out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, plan, pruned);
+      out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, plan, pruned, lm());
       break;
     case SearchAlgorithm::kWAStar:
       out = best_first(*h, 1.0, opt_.weight, opt_.helpful_actions, false, kInfinity, plan, pruned);
@@ -496,42 +705,53 @@ SearchResult Searcher::run() {
       out = best_first(*h, 1.0, 1.0, false, false, kInfinity, plan, pruned);
       break;
     case SearchAlgorithm::kAnytime: {
+      // LAMA's schedule: a first plan from FF's mode with unit costs (as
+      // lama-first), then lazy weighted A* rounds with preferred operators,
+      // w = 5, 3, 2, 1 and then 1 again for as long as plans keep improving.
+      // The rounds measure g in the search's costs and guide with cost-aware
+      // h (cost + 1, so that zero-cost actions are not free to the heuristic);
+      // states with g >= the incumbent's cost are pruned, so every plan found
+      // is strictly cheaper, and an exhausted round proves the incumbent optimal.
       auto h_unit = make_heuristic(task_, hk, false, opt_.helpful_actions);
+      std::unique_ptr<Heuristic> h_plus_one;
+      if (use_costs_) h_plus_one = make_heuristic_cost_offset(task_, hk, 1.0, opt_.helpful_actions);
+      Heuristic& h_round = h_plus_one ? *h_plus_one : *h;
       std::vector<OpId> best;
-      double best_cost = kInfinity;
-      const double weights[] = {-1.0, 5.0, 3.0, 2.0, 1.5, 1.0};
+      bool have_best = false;
+      double best_g = kInfinity;
+      const double weights[] = {5.0, 3.0, 2.0, 1.0};
+      constexpr int kNumWeights = 4;
       Outcome last = Outcome::kExhausted;
-      for (double w : weights) {
-        std::vector<OpId> p;
-        bool pr = false;
-        // g is measured in real costs here so that the bound compares like with like.
-        // The first plan comes from FF's mode with unit costs (as lama-first); the
-        // weighted A* rounds then use the costs in g and h, bounded by the incumbent.
+      {
         const bool saved = use_costs_;
-        if (w < 0) {
-          use_costs_ = false;
-          last = ehc(*h_unit, p);
-          if (last == Outcome::kExhausted) {
-            stats_.ehc_failed = true;
-            last = best_first(*h_unit, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, p, pr);
-          }
-        } else {
-          use_costs_ = saved;
-          last = best_first(*h, 1.0, w, opt_.helpful_actions, false, best_cost, p, pr);
+        use_costs_ = false;
+        last = ehc(*h_unit, best);
+        if (last == Outcome::kExhausted) {
+          stats_.ehc_failed = true;
+          last = best_first(*h_unit, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, best, pruned, lm());
         }
         use_costs_ = saved;
-        if (last == Outcome::kFound) {
-          const double c = plan_cost(task_, p);
-          if (c < best_cost) {
-            best_cost = c;
-            best = p;
-            ++stats_.plans_found;
-          }
-        }
-        if (last == Outcome::kLimit) break;
-        if (last == Outcome::kExhausted && !pr && best.empty()) break;  // proven unsolvable
       }
-      if (!best.empty() || (best_cost < kInfinity)) {
+      if (last == Outcome::kFound) {
+        have_best = true;
+        ++stats_.plans_found;
+        best_g = 0.0;
+        for (OpId o : best) best_g += op_cost(o);
+        for (int i = 0; !(best_g <= 0.0);) {
+          std::vector<OpId> p;
+          bool pr = false;
+          last = best_first(h_round, 1.0, weights[i], opt_.helpful_actions, true, best_g, p, pr);
+          if (last != Outcome::kFound) break;  // limit, or exhausted: no cheaper plan exists
+          double g = 0.0;
+          for (OpId o : p) g += op_cost(o);
+          if (!(g < best_g)) break;  // cannot happen under the bound; guards against looping
+          best_g = g;
+          best.swap(p);
+          ++stats_.plans_found;
+          if (i + 1 < kNumWeights) ++i;
+        }
+      }
+      if (have_best) {
         plan = best;
         out = Outcome::kFound;
         if (last == Outcome::kLimit) res.message = std::string("anytime search stopped: ") + why_;

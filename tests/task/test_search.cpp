@@ -324,6 +324,19 @@ TEST_P(SearchMatrix, WithoutHelpfulActions) {
   }
 }
 
+TEST_P(SearchMatrix, GreedyWithAndWithoutLandmarks) {
+  const Bench& b = GetParam();
+  const TaskPtr t = ground_bench(b.dir, b.problem);
+  for (bool landmarks : {true, false}) {
+    SCOPED_TRACE(landmarks ? "landmarks" : "no landmarks");
+    SearchOptions o = options(SearchAlgorithm::kGBFS, HeuristicKind::kFF);
+    o.landmarks = landmarks;
+    const SearchResult r = search(*t, o);
+    ASSERT_EQ(r.status, SearchStatus::kSolved);
+    expect_valid_plan(*t, r);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Ipc, SearchMatrix, ::testing::ValuesIn(kMatrixInstances),
                          [](const ::testing::TestParamInfo<Bench>& i) {
                            std::string n = std::string(i.param.dir) + "_" + i.param.problem;
@@ -895,3 +908,38 @@ TEST(SearchFormat, PlanRoundTripsThroughThePlanReader) {
 }
 
 }  // namespace
+
+// ------------------------------------------------------------ cost-aware anytime rounds
+
+TEST(SearchAnytime, ProvesTheOptimumOnASmallCostInstance) {
+  // woodworking-sat08 p01: the cheapest plan costs 110; the bounded rounds find
+  // it and then exhaust the space under the bound, which ends the search early.
+  const TaskPtr t = ground_bench("woodworking-sat08", "p01.pddl");
+  SearchOptions o = options(SearchAlgorithm::kAnytime, HeuristicKind::kFF);
+  o.termination = Termination::after_seconds(30.0);
+  const SearchResult r = search(*t, o);
+  ASSERT_EQ(r.status, SearchStatus::kSolved);
+  expect_valid_plan(*t, r);
+  EXPECT_NEAR(r.cost, 110.0, 1e-9);
+  EXPECT_GE(r.stats.plans_found, 1u);
+  EXPECT_FALSE(contains(r.message, "stopped"));
+}
+
+TEST(HeuristicCostOffset, DominatesUnitAndPlainCosts) {
+  const TaskPtr t = ground_bench("woodworking-sat08", "p01.pddl");
+  for (HeuristicKind k : {HeuristicKind::kAdd, HeuristicKind::kMax}) {
+    SCOPED_TRACE(h_name(k));
+    const auto plus_one = make_heuristic_cost_offset(*t, k, 1.0);
+    const auto costs = make_heuristic(*t, k, true);
+    const auto unit = make_heuristic(*t, k, false);
+    const double hp = plus_one->evaluate(t->initial_state(), t->goal());
+    EXPECT_GE(hp, costs->evaluate(t->initial_state(), t->goal()) - 1e-9);
+    EXPECT_GE(hp, unit->evaluate(t->initial_state(), t->goal()) - 1e-9);
+    EXPECT_LT(hp, kInfinity);
+  }
+  // h_FF with the offset still finds relaxed plans and helpful actions.
+  const auto ff = make_heuristic_cost_offset(*t, HeuristicKind::kFF, 1.0);
+  EXPECT_GT(ff->evaluate(t->initial_state(), t->goal()), 0.0);
+  EXPECT_FALSE(ff->helpful().empty());
+}
+

@@ -75,8 +75,9 @@ class CollisionWorld {
 
   /// Attaches a movable object to `link`: it keeps its current pose relative to the
   /// link pose in `link_poses`, moves with the link, and is checked like a robot
-  /// body (but not against `link` itself). One object at a time per call.
-  void attach(const std::string& object, int link, const std::vector<Isometry>& link_poses);
+  /// body (but not against `link` itself, nor the `touch_links`, e.g. the fingers).
+  void attach(const std::string& object, int link, const std::vector<Isometry>& link_poses,
+              const std::vector<int>& touch_links = {});
   /// Detaches the object, leaving it where `link_poses` put it.
   void detach(const std::string& object, const std::vector<Isometry>& link_poses);
   /// The attached objects' names.

@@ -65,9 +65,12 @@ class RobotMotion {
   /// True if `q` is collision free against the objects of `mode`, without self
   /// collision, and carries what is attached in the world.
   bool valid(const Eigen::VectorXd& q, geometry::CheckMode mode) const;
+  /// The same, optionally without the self-collision test (it does not change while only the base moves).
+  bool valid(const Eigen::VectorXd& q, geometry::CheckMode mode, bool check_self) const;
 
   /// Plans `group` from `q_start` to `goal` (group coordinates), the rest of the
-  /// robot fixed at q_start. kStaticOnly is the lazy query: its result lists the
+  /// robot fixed at q_start. The straight line is tried first (when free it is
+  /// the shortest path), then the OMPL planner. kStaticOnly is the lazy query: its result lists the
   /// movable objects the path crosses, in order (path sampled every `contact_step` m or rad).
   RobotMotionResult plan(Group group, const Eigen::VectorXd& q_start, const Eigen::VectorXd& goal,
                          geometry::CheckMode mode, const MotionQuery& options, const EffortModel& effort,

@@ -41,4 +41,11 @@ class Heuristic {
 std::unique_ptr<Heuristic> make_heuristic(const GroundTask& task, HeuristicKind kind, bool use_costs,
                                           bool want_helpful = true);
 
+/// As make_heuristic with use_costs = true, but with `cost_offset` added to the
+/// cost of every non-artificial action in the relaxation (LAMA's "cost + 1",
+/// which keeps zero-cost actions from looking free). Applies to kFF, kAdd and
+/// kMax; the other kinds are made with plain costs.
+std::unique_ptr<Heuristic> make_heuristic_cost_offset(const GroundTask& task, HeuristicKind kind, double cost_offset,
+                                                      bool want_helpful = true);
+
 }  // namespace ctamp::task

@@ -40,6 +40,9 @@ struct SearchOptions {
   double weight = 5.0;  ///< for kWAStar and the FF fallback
   /// Use helpful actions / preferred operators where the algorithm can.
   bool helpful_actions = true;
+  /// Greedy best-first search (kGBFS, the FF fallback, the anytime mode's first
+  /// plan) also alternates with landmark-count queues, as lama-first does.
+  bool landmarks = true;
   /// Bytes of search memory (state storage and node data); 0 = unlimited.
   std::size_t max_memory_bytes = std::size_t{4} << 30;
   /// Time, expansion and cancellation bound.

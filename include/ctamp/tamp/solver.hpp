@@ -1,0 +1,89 @@
+#pragma once
+/// The TAMP engine (Castaman et al., Algorithms 1-3): a KTree of plans searched
+/// by Traverse, a depth-first branch and bound. Every move-base edge is planned
+/// lazily (movable objects ignored) for an admissible effort bound and the list
+/// of movable objects in its way, and fully (the collision-free detour). For
+/// each blocking object the engine also tries relocating it (pick it, carry it
+/// to a sampled free placement away from the lazy path, place it), planning the
+/// symbolic part with the task planner as TP(v, s) and TP(s, child). Both the
+/// detour and every manipulation are costed by effort; the cheapest complete
+/// plan wins. The baseline mode relocates an object only when no detour exists.
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ctamp/core/termination.hpp"
+#include "ctamp/io/world_builder.hpp"
+#include "ctamp/motion/trajectory.hpp"
+
+namespace ctamp::tamp {
+
+/// Effort mode (the paper) or the "relocate only when blocked" baseline.
+enum class Mode { kEffort, kBlockedOnly };
+
+struct SolverOptions {
+  Mode mode = Mode::kEffort;
+  std::string effort = "time";       ///< "time" or "energy"
+  std::uint64_t seed = 1;
+  double time_limit = 60.0;          ///< wall-clock budget of the whole solve (s)
+  int max_attempts = 200;            ///< motion queries allowed before giving up
+  int placements_per_object = 3;     ///< placement samples tried per blocking object
+  int max_relocations = 3;           ///< depth: objects moved on one branch
+  std::string planner = "rrtconnect"; ///< motion planner for every query
+  double query_time = 5.0;           ///< per motion query (s)
+  Termination stop;                  ///< shares a stop flag with the caller
+};
+
+/// One executed action of the solution.
+struct SolvedAction {
+  std::string name;                  ///< PDDL action, e.g. "move-base"
+  std::vector<std::string> args;     ///< its arguments
+  double duration = 0.0;             ///< s
+  double effort = 0.0;               ///< under the effort model
+  std::vector<Eigen::VectorXd> path; ///< full robot configurations (motions only)
+  motion::Trajectory trajectory;     ///< motions only
+  std::string object;                ///< pick/place: the object
+  geometry::Isometry object_pose = geometry::Isometry::Identity();  ///< place: where it ends
+};
+
+struct SolverStats {
+  int task_planner_calls = 0;
+  int motion_queries = 0;
+  int lazy_queries = 0;
+  std::uint64_t collision_checks = 0;
+  int ktree_nodes = 0;
+  int branches_pruned = 0;
+  double task_seconds = 0, motion_seconds = 0, total_seconds = 0;
+};
+
+enum class Status { kSolved, kUnsolvable, kLimitReached };
+
+/// A KTree node as exported: state label, cost so far, parent ids.
+struct KTreeNode {
+  int id = 0;
+  std::string label;
+  double cost = 0.0;
+  std::vector<int> parents;
+  std::string edge;  ///< the action leading here from the first parent
+  bool on_solution = false;
+};
+
+struct Solution {
+  Status status = Status::kLimitReached;
+  std::vector<SolvedAction> actions;
+  double total_effort = std::numeric_limits<double>::infinity();
+  std::vector<std::string> moved_objects;  ///< objects relocated by the plan
+  SolverStats stats;
+  std::string message;                     ///< why, when not solved; what was tried
+  std::vector<KTreeNode> ktree;
+};
+
+/// Solves the scene's task (its goal names a location or an object placement).
+Solution solve(const io::LoadedScene& scene, const SolverOptions& options);
+
+std::string to_string(Status s);
+
+}  // namespace ctamp::tamp

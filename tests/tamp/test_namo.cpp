@@ -1,0 +1,75 @@
+// The NAMO examples as behaviour tests: effort mode moves the board only where
+// moving pays, the baseline only where there is no detour.
+#include <gtest/gtest.h>
+
+#include "ctamp/tamp/solver.hpp"
+
+using namespace ctamp;
+
+namespace {
+tamp::Solution run(const std::string& scene, tamp::Mode mode) {
+  const io::LoadedScene ls = io::build_scene(io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/namo/" + scene));
+  tamp::SolverOptions opt;
+  opt.mode = mode;
+  opt.seed = 1;
+  opt.time_limit = 60;
+  return tamp::solve(ls, opt);
+}
+bool moved(const tamp::Solution& s, const std::string& o) {
+  return std::find(s.moved_objects.begin(), s.moved_objects.end(), o) != s.moved_objects.end();
+}
+}  // namespace
+
+TEST(Namo, LongDetourEffortModeMovesTheBoardAndBeatsTheBaseline) {
+  const tamp::Solution effort = run("long_detour.yaml", tamp::Mode::kEffort);
+  ASSERT_EQ(effort.status, tamp::Status::kSolved) << effort.message;
+  EXPECT_TRUE(moved(effort, "board"));
+  const tamp::Solution base = run("long_detour.yaml", tamp::Mode::kBlockedOnly);
+  ASSERT_EQ(base.status, tamp::Status::kSolved) << base.message;
+  EXPECT_FALSE(moved(base, "board"));
+  EXPECT_LT(effort.total_effort, base.total_effort);
+  // The effort is the sum of the actions' efforts, and pick precedes place.
+  double sum = 0;
+  int pick = -1, place = -1;
+  for (std::size_t i = 0; i < effort.actions.size(); ++i) {
+    sum += effort.actions[i].effort;
+    if (effort.actions[i].name == "pick") pick = static_cast<int>(i);
+    if (effort.actions[i].name == "place") place = static_cast<int>(i);
+  }
+  EXPECT_NEAR(sum, effort.total_effort, 1e-9);
+  EXPECT_GE(pick, 0);
+  EXPECT_GT(place, pick);
+  EXPECT_GT(effort.stats.task_planner_calls, 1);
+  EXPECT_GT(effort.stats.lazy_queries, 0);
+}
+
+TEST(Namo, ShortDetourNobodyMovesAnything) {
+  for (tamp::Mode m : {tamp::Mode::kEffort, tamp::Mode::kBlockedOnly}) {
+    const tamp::Solution s = run("short_detour.yaml", m);
+    ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
+    EXPECT_TRUE(s.moved_objects.empty());
+    ASSERT_EQ(s.actions.size(), 1u);
+    EXPECT_EQ(s.actions[0].name, "move-base");
+  }
+}
+
+TEST(Namo, AllBlockedIsSolvedByMovingInBothModes) {
+  for (tamp::Mode m : {tamp::Mode::kEffort, tamp::Mode::kBlockedOnly}) {
+    const tamp::Solution s = run("all_blocked.yaml", m);
+    ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
+    EXPECT_TRUE(moved(s, "board"));
+  }
+}
+
+TEST(Namo, UnsupportedGoalsAndBudgetsAreReported) {
+  io::LoadedScene ls = io::build_scene(io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/namo/all_blocked.yaml"));
+  tamp::SolverOptions opt;
+  opt.max_attempts = 2;  // the lazy and the full query, then nothing is left for a relocation
+  const tamp::Solution s = tamp::solve(ls, opt);
+  EXPECT_NE(s.status, tamp::Status::kSolved);
+  EXPECT_NE(s.message.find("Tried:"), std::string::npos) << s.message;
+  ls.scene.task.goal = "(holding board)";
+  const tamp::Solution g = tamp::solve(ls, opt);
+  EXPECT_EQ(g.status, tamp::Status::kUnsolvable);
+  EXPECT_NE(g.message.find("only goals of the form (robot-at LOCATION)"), std::string::npos);
+}
