@@ -5,6 +5,8 @@ cd "$(dirname "$0")/.."
 bash scripts/deps.sh
 cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release -DCTAMP_BUILD_TESTS=OFF -DCTAMP_BUILD_BENCH=OFF
 cmake --build build/release -j"$(nproc)"
-echo "== ctamp-task: fetch the occluded can (pddl/mobile_manipulator/fetch_can.pddl), optimal A* with LM-cut"
-build/release/apps/ctamp-task --search astar --validate \
-  pddl/mobile_manipulator/domain.pddl pddl/mobile_manipulator/fetch_can.pddl
+echo "== ctamp-plan: NAMO, a light board blocks the short way (examples/namo/long_detour.yaml)"
+build/release/apps/ctamp-plan examples/namo/long_detour.yaml --out build/demo --ktree build/demo/ktree.dot
+echo "== the same with the blocked-only baseline (moves obstacles only when no detour exists)"
+build/release/apps/ctamp-plan examples/namo/long_detour.yaml --mode blocked-only
+echo "== pictures and data: build/demo/plan.svg, build/demo/solution.json, build/demo/ktree.dot"
