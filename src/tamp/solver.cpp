@@ -139,6 +139,13 @@ class Engine {
                      const std::string& target_name);
   Branch relocate(const State& s, const std::string& object, const std::vector<Eigen::VectorXd>& lazy_path,
                   int parent);
+  Solution run_fetch(const std::string& target, Clock::time_point t0);
+  Branch clear_on_surface(const State& s, const std::string& blocker, const std::string& target,
+                          const std::vector<Eigen::VectorXd>& arm_path, int parent);
+  bool refine_plan(const std::vector<std::pair<std::string, std::vector<std::string>>>& plan,
+                   const std::map<std::string, Eigen::VectorXd>& bases, const Eigen::VectorXd& pick_q,
+                   const Eigen::VectorXd& place_q, const std::string& object, motion::RobotMotion& rm,
+                   Eigen::VectorXd& q, Branch& b);
 
   const io::LoadedScene& sc_;
   SolverOptions opt_;
@@ -289,81 +296,9 @@ Branch Engine::relocate(const State& s, const std::string& object, const std::ve
     // Refine every action of the symbolic plan geometrically.
     auto rm = motion_for(s);
     Branch b;
-    b.cost = 0;
     Eigen::VectorXd q = s.q;
-    bool ok = true;
-    double carried = 0.0;
-    for (std::size_t k = 0; k < plan.size() && ok; ++k) {
-      const auto& [name, args] = plan[k];
-      SolvedAction act;
-      act.name = name;
-      act.args = args;
-      if (name == "move-base") {
-        const Eigen::VectorXd target = (args[1] == "bp-pick" ? pick.q : args[1] == "bp-place" ? drop.q : s.q).head<3>();
-        auto r = query(*rm, motion::Group::kBase, q, target, CheckMode::kAll, carried);
-        if (!r.exact()) {
-          failures_.push_back(object + ": no collision-free base motion to " + args[1]);
-          ok = false;
-          break;
-        }
-        act.path = r.path;
-        act.trajectory = r.trajectory;
-        act.duration = r.trajectory.duration();
-        act.effort = r.effort;
-        q = r.path.back();
-      } else if (name == "move-arm") {
-        // Extended means the IK answer of the next pick or place; tucked the start arm.
-        Eigen::VectorXd goal_q = tucked_;
-        if (args[1] == "extended") {
-          for (std::size_t j = k + 1; j < plan.size(); ++j) {
-            if (plan[j].first == "pick") goal_q = pick.q;
-            if (plan[j].first == "place") goal_q = drop.q;
-            if (plan[j].first == "pick" || plan[j].first == "place") break;
-          }
-        }
-        // The fingers close on the object: the approach before a pick and the
-        // retreat after a place may touch it, so those motions ignore it.
-        const bool approach = args[1] == "extended" && k + 1 < plan.size() && plan[k + 1].first == "pick";
-        const bool retreat = args[1] == "tucked" && k > 0 && plan[k - 1].first == "place";
-        motion::RobotMotionResult r;
-        if (approach || retreat) {
-          motion::RobotMotion without(sc_.model, sc_.groups, rm->world(), limits_);
-          without.world().remove_object(object);
-          r = query(without, motion::Group::kArm, q, rm->extract(motion::Group::kArm, goal_q), CheckMode::kAll, carried);
-        } else {
-          r = query(*rm, motion::Group::kArm, q, rm->extract(motion::Group::kArm, goal_q), CheckMode::kAll, carried);
-        }
-        if (!r.exact()) {
-          failures_.push_back(object + ": no arm motion to " + args[1]);
-          ok = false;
-          break;
-        }
-        act.path = r.path;
-        act.trajectory = r.trajectory;
-        act.duration = r.trajectory.duration();
-        act.effort = r.effort;
-        q = r.path.back();
-      } else if (name == "pick") {
-        robot::KinematicsData data = sc_.model->make_data();
-        robot::forward_kinematics(*sc_.model, q, data);
-        rm->world().attach(object, sc_.groups.tool_link, data.link_poses, touch_links_);
-        carried = so->mass;
-        act.object = object;
-        act.duration = sc_.scene.durations.grasp;
-        act.effort = effort_->action(motion::DiscreteAction::kGrasp);
-      } else if (name == "place") {
-        robot::KinematicsData data = sc_.model->make_data();
-        robot::forward_kinematics(*sc_.model, q, data);
-        rm->world().detach(object, data.link_poses);
-        carried = 0.0;
-        act.object = object;
-        act.object_pose = rm->world().pose(object);
-        act.duration = sc_.scene.durations.release;
-        act.effort = effort_->action(motion::DiscreteAction::kRelease);
-      }
-      b.cost += act.effort;
-      b.actions.push_back(std::move(act));
-    }
+    const std::map<std::string, Eigen::VectorXd> bases{{"bp-cur", s.q}, {"bp-pick", pick.q}, {"bp-place", drop.q}};
+    const bool ok = refine_plan(plan, bases, pick.q, drop.q, object, *rm, q, b);
     if (!ok) continue;
     b.end = s;
     b.end.q = q;
@@ -374,6 +309,100 @@ Branch Engine::relocate(const State& s, const std::string& object, const std::ve
   }
   if (found == 0) failures_.push_back(object + ": no free, reachable placement away from the path");
   return best;
+}
+
+// Refines a symbolic relocation plan: move-base by full queries, move-arm to the
+// IK answer of the next pick or place (or back to tucked), pick attaches, place
+// detaches. Where the arm is not yet at the configuration a pick or place
+// needs (both are "extended" symbolically), an arm motion is inserted.
+bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<std::string>>>& plan,
+                         const std::map<std::string, Eigen::VectorXd>& bases, const Eigen::VectorXd& pick_q,
+                         const Eigen::VectorXd& place_q, const std::string& object, motion::RobotMotion& rm,
+                         Eigen::VectorXd& q, Branch& b) {
+  const io::SceneObject* so = sc_.scene.find_object(object);
+  double carried = 0.0;
+  b.cost = 0.0;
+  auto arm_to = [&](const Eigen::VectorXd& goal_q, bool ignore_object, const std::string& from,
+                    const std::string& to) -> bool {
+    if ((rm.extract(motion::Group::kArm, q) - rm.extract(motion::Group::kArm, goal_q)).norm() < 1e-9) return true;
+    motion::RobotMotionResult r;
+    if (ignore_object) {
+      motion::RobotMotion without(sc_.model, sc_.groups, rm.world(), limits_);
+      without.world().remove_object(object);
+      r = query(without, motion::Group::kArm, q, rm.extract(motion::Group::kArm, goal_q), CheckMode::kAll, carried);
+    } else {
+      r = query(rm, motion::Group::kArm, q, rm.extract(motion::Group::kArm, goal_q), CheckMode::kAll, carried);
+    }
+    if (!r.exact()) {
+      failures_.push_back(object + ": no arm motion to " + to);
+      return false;
+    }
+    SolvedAction act{"move-arm", {from, to}, r.trajectory.duration(), r.effort, r.path, r.trajectory, {}, Isometry::Identity()};
+    b.cost += act.effort;
+    b.actions.push_back(std::move(act));
+    q = r.path.back();
+    return true;
+  };
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    const auto& [name, args] = plan[k];
+    if (name == "move-base") {
+      const auto it = bases.find(args[1]);
+      if (it == bases.end()) return false;
+      const Eigen::VectorXd target = it->second.head<3>();
+      if ((q.head<3>() - target).norm() < 1e-9) continue;
+      auto r = query(rm, motion::Group::kBase, q, target, CheckMode::kAll, carried);
+      if (!r.exact()) {
+        failures_.push_back(object + ": no collision-free base motion to " + args[1]);
+        return false;
+      }
+      SolvedAction act{"move-base", args, r.trajectory.duration(), r.effort, r.path, r.trajectory, {}, Isometry::Identity()};
+      b.cost += act.effort;
+      b.actions.push_back(std::move(act));
+      q = r.path.back();
+    } else if (name == "move-arm") {
+      // Extended means the IK answer of the next pick or place; tucked the start arm.
+      Eigen::VectorXd goal_q = tucked_;
+      bool next_pick = false;
+      if (args[1] == "extended") {
+        for (std::size_t j = k + 1; j < plan.size(); ++j) {
+          if (plan[j].first == "pick") goal_q = pick_q, next_pick = true;
+          if (plan[j].first == "place") goal_q = place_q;
+          if (plan[j].first == "pick" || plan[j].first == "place") break;
+        }
+      }
+      goal_q.head<3>() = q.head<3>();
+      // The fingers close on the object: the approach before a pick and the
+      // retreat after a place may touch it, so those motions ignore it.
+      const bool retreat = args[1] == "tucked" && k > 0 && plan[k - 1].first == "place";
+      if (!arm_to(goal_q, next_pick || retreat, args[0], args[1])) return false;
+    } else if (name == "pick" || name == "place") {
+      const bool pick = name == "pick";
+      Eigen::VectorXd need = pick ? pick_q : place_q;
+      need.head<3>() = q.head<3>();
+      if (!arm_to(need, pick, "extended", "extended")) return false;
+      robot::KinematicsData data = sc_.model->make_data();
+      robot::forward_kinematics(*sc_.model, q, data);
+      SolvedAction act;
+      act.name = name;
+      act.args = args;
+      act.object = object;
+      if (pick) {
+        rm.world().attach(object, sc_.groups.tool_link, data.link_poses, touch_links_);
+        carried = so ? so->mass : 0.0;
+        act.duration = sc_.scene.durations.grasp;
+        act.effort = effort_->action(motion::DiscreteAction::kGrasp);
+      } else {
+        rm.world().detach(object, data.link_poses);
+        carried = 0.0;
+        act.object_pose = rm.world().pose(object);
+        act.duration = sc_.scene.durations.release;
+        act.effort = effort_->action(motion::DiscreteAction::kRelease);
+      }
+      b.cost += act.effort;
+      b.actions.push_back(std::move(act));
+    }
+  }
+  return true;
 }
 
 Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,
@@ -448,16 +477,260 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
   return best;
 }
 
+// TP(v, s) for an occluding object at the current base pose: pick it and place
+// it elsewhere on its surface, away from the arm's lazy path to the target.
+Branch Engine::clear_on_surface(const State& s, const std::string& blocker, const std::string& target,
+                                const std::vector<Eigen::VectorXd>& arm_path, int parent) {
+  Branch best;
+  const io::SceneObject* so = sc_.scene.find_object(blocker);
+  if (!so || !so->graspable) {
+    failures_.push_back(blocker + ": occludes " + target + " but is not graspable");
+    return best;
+  }
+  const Isometry pose = s.poses.at(blocker);
+  const io::Surface* surface = nullptr;
+  for (const auto& sf : sc_.scene.surfaces) {
+    const Eigen::Vector3d p = pose.translation();
+    if (p.x() >= sf.x_min && p.x() <= sf.x_max && p.y() >= sf.y_min && p.y() <= sf.y_max &&
+        std::fabs(p.z() - so->shape.half_extents().z() - sf.z) < 0.02) {
+      surface = &sf;
+    }
+  }
+  if (!surface) {
+    failures_.push_back(blocker + ": not standing on a surface of the scene");
+    return best;
+  }
+  robot::GraspOptions go;
+  go.top = so->shape.type != geometry::Shape::Type::kCylinder;  // cans and cups: side grasps
+  std::vector<Isometry> grasps;
+  try {
+    grasps = robot::grasps_for(so->shape, go);
+  } catch (const std::exception& e) {
+    failures_.push_back(blocker + ": " + e.what());
+    return best;
+  }
+  auto rm = motion_for(s);
+  // Pick from here: an IK answer for a grasp whose arm pose is collision free
+  // apart from the fingers touching the blocker.
+  motion::RobotMotion without(sc_.model, sc_.groups, rm->world(), limits_);
+  without.world().remove_object(blocker);
+  Eigen::VectorXd pick_q;
+  int grasp = -1;
+  for (std::size_t g = 0; g < grasps.size() && grasp < 0; ++g) {
+    auto ik = robot::solve_ik(*sc_.model, sc_.groups, pose * grasps[g], s.q, rng_);
+    if (ik && without.valid(*ik, CheckMode::kAll)) pick_q = *ik, grasp = static_cast<int>(g);
+  }
+  if (grasp < 0) {
+    failures_.push_back(blocker + ": no collision-free grasp from this base pose");
+    return best;
+  }
+  // Tool positions along the lazy arm path: the volume to keep clear.
+  std::vector<Eigen::Vector3d> swept;
+  {
+    robot::KinematicsData data = sc_.model->make_data();
+    for (const auto& qa : arm_path) {
+      robot::forward_kinematics(*sc_.model, qa, data);
+      swept.push_back(data.link_poses[sc_.groups.tool_link].translation());
+    }
+  }
+  std::uniform_real_distribution<double> ux(surface->x_min, surface->x_max), uy(surface->y_min, surface->y_max);
+  const double radius = so->shape.half_extents().head<2>().norm();
+  int found = 0;
+  for (int attempt = 0; attempt < 120 && found < opt_.placements_per_object; ++attempt) {
+    std::string why;
+    if (out_of_budget(why)) break;
+    Isometry place = pose;
+    place.translation().x() = ux(rng_);
+    place.translation().y() = uy(rng_);
+    const Eigen::Vector3d c = place.translation();
+    if (c.x() - radius < surface->x_min || c.x() + radius > surface->x_max || c.y() - radius < surface->y_min ||
+        c.y() + radius > surface->y_max) {
+      continue;
+    }
+    bool near = false;
+    for (const auto& t : swept) near = near || (t.head<2>() - c.head<2>()).norm() < radius + 0.12;
+    near = near || (s.poses.at(target).translation().head<2>() - c.head<2>()).norm() < radius + 0.15;
+    if (near) continue;
+    State s2 = s;
+    s2.poses[blocker] = place;
+    auto m2 = motion_for(s2);
+    if (!m2->world().objects_touching(blocker).empty()) {
+      // Resting on the surface touches it; only other movables and walls count.
+      bool bad = false;
+      for (const auto& o : m2->world().objects_touching(blocker)) bad = bad || o != surface->object;
+      if (bad) continue;
+    }
+    auto ik = robot::solve_ik(*sc_.model, sc_.groups, place * grasps[grasp], pick_q, rng_);
+    if (!ik) continue;
+    motion::RobotMotion w2(sc_.model, sc_.groups, m2->world(), limits_);
+    w2.world().remove_object(blocker);
+    if (!w2.valid(*ik, CheckMode::kAll)) continue;
+    ++found;
+    std::ostringstream pr;
+    pr << "(define (problem clear) (:domain " << domain_.name << ")\n(:objects bp-cur - base-pose p-old p-new - place "
+       << blocker << " - item)\n(:init (robot-at bp-cur) (arm-at tucked) (hand-empty) (item-at " << blocker
+       << " p-old) (place-free p-new) (reachable p-old bp-cur) (reachable p-new bp-cur) (= (drive-cost bp-cur bp-cur) 0)"
+       << " (= (arm-cost tucked extended) 2) (= (arm-cost extended tucked) 2) (= (arm-cost tucked tucked) 0) (= (arm-cost extended extended) 0)";
+    for (const char* pl : {"p-old", "p-new"}) {
+      pr << " (= (grasp-cost " << pl << ") " << fmt(effort_->action(motion::DiscreteAction::kGrasp)) << ") (= (release-cost "
+         << pl << ") " << fmt(effort_->action(motion::DiscreteAction::kRelease)) << ")";
+    }
+    pr << ")\n(:goal (and (item-at " << blocker << " p-new) (arm-at tucked) (hand-empty)))\n(:metric minimize (total-cost)))";
+    const auto plan = task_plan(pr.str());
+    if (plan.empty()) continue;
+    auto rm2 = motion_for(s);
+    Branch b;
+    Eigen::VectorXd q = s.q;
+    if (!refine_plan(plan, {{"bp-cur", s.q}}, pick_q, *ik, blocker, *rm2, q, b)) continue;
+    b.end = s;
+    b.end.q = q;
+    b.end.poses[blocker] = rm2->world().pose(blocker);
+    b.moved.push_back(blocker);
+    b.node = add_node("cleared " + blocker, b.cost, parent, "relocate(" + blocker + ")");
+    if (b.cost < best.cost) best = std::move(b);
+  }
+  if (found == 0) failures_.push_back(blocker + ": no free, reachable place on " + surface->name);
+  return best;
+}
+
+// Goal (holding TARGET): drive to a base pose from which a grasp of the target
+// is reachable (Traverse over the base motion), clear what occludes the arm's
+// lazy path to the grasp, then grasp.
+Solution Engine::run_fetch(const std::string& target, Clock::time_point t0) {
+  auto finish = [&](Status st, const std::string& msg) {
+    sol_.status = st;
+    if (!msg.empty()) {
+      sol_.message = msg + ". Tried: ";
+      for (std::size_t i = 0; i < failures_.size(); ++i) sol_.message += (i ? "; " : "") + failures_[i];
+    }
+    sol_.stats.total_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    sol_.stats.ktree_nodes = static_cast<int>(sol_.ktree.size());
+    return sol_;
+  };
+  const io::SceneObject* to = sc_.scene.find_object(target);
+  if (!to || !to->graspable) return finish(Status::kUnsolvable, "'" + target + "' is not a graspable object of the scene");
+  robot::GraspOptions go;
+  go.top = to->shape.type != geometry::Shape::Type::kCylinder;
+  std::vector<Isometry> grasps;
+  try {
+    grasps = robot::grasps_for(to->shape, go);
+  } catch (const std::exception& e) {
+    return finish(Status::kUnsolvable, target + ": " + e.what());
+  }
+  // Base poses from which a grasp is reachable when movables are ignored (lazy):
+  // occluders are what the branches below deal with.
+  geometry::CollisionWorld statics = sc_.world;
+  for (const auto& [name, pose] : start_.poses) {
+    if (name != target) statics.remove_object(name);
+  }
+  auto bases = robot::sample_base_poses(*sc_.model, sc_.groups, statics, target, start_.poses.at(target), grasps,
+                                        start_.q, rng_, 4, 800, 0.45, 1.1);
+  if (bases.empty()) return finish(Status::kUnsolvable, "no base pose reaches a grasp of " + target);
+  std::sort(bases.begin(), bases.end(), [&](const robot::BaseSample& a, const robot::BaseSample& b) {
+    return base_bound(start_.q, a.q) < base_bound(start_.q, b.q);
+  });
+  const int root = add_node("start", 0.0, -1, "");
+  Branch best;
+  for (const auto& cand : bases) {
+    std::string why;
+    if (out_of_budget(why)) break;
+    if (best.cost < kInf && base_bound(start_.q, cand.q) >= best.cost) {
+      ++sol_.stats.branches_pruned;
+      continue;
+    }
+    incumbent_ = best.cost;
+    Branch drive = refine_move(start_, cand.q.head<3>(), 0, 0.0, root, "grasp pose of " + target);
+    if (drive.cost == kInf) continue;
+    State s = drive.end;
+    Branch total = drive;
+    int node = drive.node;
+    bool ok = true;
+    for (int depth = 0; ok; ++depth) {
+      Eigen::VectorXd grasp_q = cand.q;
+      grasp_q.head<3>() = s.q.head<3>();
+      auto m = motion_for(s);
+      motion::RobotMotion without(sc_.model, sc_.groups, m->world(), limits_);
+      without.world().remove_object(target);
+      auto lazy = query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, grasp_q),
+                        CheckMode::kStaticOnly);
+      if (!lazy.exact()) {
+        failures_.push_back("no arm path to the grasp of " + target + " even ignoring movables");
+        ok = false;
+        break;
+      }
+      auto full = query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, grasp_q), CheckMode::kAll);
+      double direct = full.exact() ? full.effort : kInf;
+      Branch cleared;
+      if (!lazy.blocking.empty() && depth < opt_.max_relocations &&
+          (opt_.mode == Mode::kEffort || !full.exact())) {
+        // The first occluder that can be moved: one deeper in may only be
+        // graspable once those in front of it are gone.
+        for (const auto& contact : lazy.blocking) {
+          cleared = clear_on_surface(s, contact.object, target, lazy.path, node);
+          if (cleared.cost < kInf) break;
+        }
+      }
+      if (direct <= cleared.cost || cleared.cost == kInf) {
+        if (direct == kInf) {
+          failures_.push_back("the arm cannot reach " + target + " past " +
+                              (lazy.blocking.empty() ? std::string("the obstacles") : lazy.blocking.front().object));
+          ok = false;
+          break;
+        }
+        SolvedAction arm{"move-arm", {"tucked", "extended"}, full.trajectory.duration(), full.effort, full.path, full.trajectory, {}, Isometry::Identity()};
+        SolvedAction pick;
+        pick.name = "pick";
+        pick.args = {target};
+        pick.object = target;
+        pick.duration = sc_.scene.durations.grasp;
+        pick.effort = effort_->action(motion::DiscreteAction::kGrasp);
+        total.cost += arm.effort + pick.effort;
+        total.actions.push_back(std::move(arm));
+        total.actions.push_back(std::move(pick));
+        node = add_node("holding " + target, total.cost, node, "pick(" + target + ")");
+        total.node = node;
+        break;
+      }
+      total.cost += cleared.cost;
+      total.actions.insert(total.actions.end(), cleared.actions.begin(), cleared.actions.end());
+      total.moved.insert(total.moved.end(), cleared.moved.begin(), cleared.moved.end());
+      s = cleared.end;
+      node = cleared.node;
+    }
+    if (ok && total.cost < best.cost) best = std::move(total);
+  }
+  if (best.cost == kInf) {
+    std::string why;
+    return finish(out_of_budget(why) ? Status::kLimitReached : Status::kUnsolvable, "no way to grasp " + target);
+  }
+  sol_.actions = best.actions;
+  sol_.moved_objects = best.moved;
+  sol_.total_effort = best.cost;
+  for (int n = best.node; n >= 0;) {
+    sol_.ktree[n].on_solution = true;
+    n = sol_.ktree[n].parents.empty() ? -1 : sol_.ktree[n].parents.front();
+  }
+  return finish(Status::kSolved, "");
+}
+
 Solution Engine::run() {
   const auto t0 = Clock::now();
   // The goal: a conjunction of (robot-at LOCATION) for now.
   std::string goal = sc_.scene.task.goal;
+  {
+    const std::string hk = "(holding ";
+    const auto h = goal.find(hk);
+    if (h != std::string::npos) {
+      const auto e = goal.find(')', h);
+      return run_fetch(goal.substr(h + hk.size(), e - h - hk.size()), t0);
+    }
+  }
   const std::string key = "(robot-at ";
   const auto at = goal.find(key);
   const auto close = at == std::string::npos ? std::string::npos : goal.find(')', at);
   if (at == std::string::npos || close == std::string::npos) {
     sol_.status = Status::kUnsolvable;
-    sol_.message = "only goals of the form (robot-at LOCATION) are supported yet; got " + goal;
+    sol_.message = "only goals of the form (robot-at LOCATION) or (holding OBJECT) are supported yet; got " + goal;
     return sol_;
   }
   const std::string loc = goal.substr(at + key.size(), close - at - key.size());

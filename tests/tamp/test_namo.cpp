@@ -68,8 +68,30 @@ TEST(Namo, UnsupportedGoalsAndBudgetsAreReported) {
   const tamp::Solution s = tamp::solve(ls, opt);
   EXPECT_NE(s.status, tamp::Status::kSolved);
   EXPECT_NE(s.message.find("Tried:"), std::string::npos) << s.message;
-  ls.scene.task.goal = "(holding board)";
+  ls.scene.task.goal = "(item-at board p)";
   const tamp::Solution g = tamp::solve(ls, opt);
   EXPECT_EQ(g.status, tamp::Status::kUnsolvable);
-  EXPECT_NE(g.message.find("only goals of the form (robot-at LOCATION)"), std::string::npos);
+  EXPECT_NE(g.message.find("only goals of the form (robot-at LOCATION)"), std::string::npos) << g.message;
+}
+
+TEST(ClutteredTable, TheCanIsPickedAfterTheCupsAreMovedAside) {
+  for (tamp::Mode m : {tamp::Mode::kEffort, tamp::Mode::kBlockedOnly}) {
+    const io::LoadedScene ls =
+        io::build_scene(io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/cluttered_table/table.yaml"));
+    tamp::SolverOptions opt;
+    opt.mode = m;
+    opt.time_limit = 120;
+    const tamp::Solution s = tamp::solve(ls, opt);
+    ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
+    EXPECT_EQ(s.actions.front().name, "move-base");  // drives to the table first
+    EXPECT_EQ(s.actions.back().name, "pick");
+    EXPECT_EQ(s.actions.back().object, "can");
+    EXPECT_TRUE(moved(s, "cup1"));
+    EXPECT_TRUE(moved(s, "cup2"));
+    // Manipulation effort counts: arm motions, grasps and releases are in the total.
+    double arm = 0;
+    for (const auto& a : s.actions) arm += a.name == "move-arm" ? a.effort : 0.0;
+    EXPECT_GT(arm, 0.0);
+    EXPECT_GT(s.total_effort, s.actions.front().effort + arm);
+  }
 }
