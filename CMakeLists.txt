@@ -12,6 +12,7 @@ option(CTAMP_BUILD_TESTS "Build the ctest suites" ${CTAMP_TOP_LEVEL})
 option(CTAMP_BUILD_BENCH "Build the bench programs" ${CTAMP_TOP_LEVEL})
 option(CTAMP_WERROR "Treat warnings as errors" OFF)
 option(CTAMP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CTAMP_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; instruments every ctamp library)" OFF)
 option(CTAMP_SYMBOLIC_ONLY "Build only the pddl and task modules (no OMPL, FCL, urdfdom, assimp)" OFF)
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
 option(CTAMP_INSTALL "Generate the install target" ${CTAMP_TOP_LEVEL})
@@ -37,6 +38,18 @@ if(CTAMP_SANITIZE)
                          -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(ctamp_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
+if(CTAMP_FUZZ)
+  # libFuzzer needs clang; the libraries get coverage instrumentation
+  # (fuzzer-no-link) and the sanitizers, the fuzz targets link -fsanitize=fuzzer.
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "ctamp: CTAMP_FUZZ=ON needs clang (libFuzzer), but the C++ compiler is "
+                        "${CMAKE_CXX_COMPILER_ID}. Configure a fresh build folder with "
+                        "CC=clang CXX=clang++ (or run scripts/fuzz.sh).")
+  endif()
+  target_compile_options(ctamp_build_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g)
+  target_link_options(ctamp_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
 
 set(CTAMP_PDDL_SOURCE_DIR ${PROJECT_SOURCE_DIR}/pddl)
 set(CTAMP_INSTALL_PDDL_DIR ${CMAKE_INSTALL_DATADIR}/ctamp/pddl)
@@ -50,6 +63,9 @@ if(CTAMP_BUILD_TESTS)
 endif()
 if(CTAMP_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(CTAMP_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 if(CTAMP_SYMBOLIC_ONLY)

@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages ctamp needs, only those that are missing.
 set -euo pipefail
 pkgs=(build-essential cmake pkg-config libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
-      libeigen3-dev libfcl-dev libccd-dev liburdfdom-dev libassimp-dev libyaml-cpp-dev libompl-dev nlohmann-json3-dev)
+      libeigen3-dev libfcl-dev libccd-dev liburdfdom-dev libassimp-dev libyaml-cpp-dev libompl-dev nlohmann-json3-dev
+      clang libclang-rt-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -15,3 +15,7 @@ cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCTAMP_WERROR=ON -DC
 cmake --build build/asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j"$jobs" -L unit
+
+# A short run of every libFuzzer target (clang, ASan + UBSan; only the libraries
+# they need are built): a crash, leak, hang or unexpected exception fails CI.
+bash scripts/fuzz.sh 10

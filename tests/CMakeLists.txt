@@ -53,6 +53,9 @@ if(CTAMP_PACKAGE_TESTS AND CTAMP_INSTALL)
   set_tests_properties(symbolic_modules_build_alone PROPERTIES LABELS package TIMEOUT 900)
 endif()
 ctamp_add_gtest(test_task SOURCES task/test_grounder.cpp task/test_search.cpp LIBS ctamp::task)
+# Inputs found by the fuzz targets (fuzz/), through the targets' own code paths.
+ctamp_add_gtest(test_fuzz_regressions_pddl SOURCES pddl/test_fuzz_regressions.cpp LIBS ctamp::task)
+target_include_directories(test_fuzz_regressions_pddl PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 
 if(TARGET ctamp::geometry)
   ctamp_add_gtest(test_geometry SOURCES geometry/test_geometry.cpp LIBS ctamp::geometry)
@@ -61,6 +64,8 @@ endif()
 if(TARGET ctamp::io)
   ctamp_add_gtest(test_scene SOURCES io/test_scene.cpp io/test_world_builder.cpp LIBS ctamp::io)
   target_compile_definitions(test_scene PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  ctamp_add_gtest(test_fuzz_regressions_io SOURCES io/test_fuzz_regressions.cpp LIBS ctamp::io)
+  target_include_directories(test_fuzz_regressions_io PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 endif()
 
 if(TARGET ctamp::robot)

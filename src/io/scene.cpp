@@ -1,5 +1,6 @@
 #include "ctamp/io/scene.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -549,6 +550,52 @@ Scene read_scene(const Reader& r, const YAML::Node& root, const std::string& sou
   return scene;
 }
 
+// Counts the documents of a YAML text, event by event, without building nodes.
+// yaml-cpp 0.7 loops for ever in LoadAll on text left after a top-level flow
+// collection ("[1], 2"): its parser reports empty documents that all start at
+// the same place. A document that starts where the previous one did is refused
+// here, so LoadAll only ever sees text on which it makes progress.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (count_ > 0 && mark.pos == last_.pos) stuck_ = true;
+    last_ = mark;
+    ++count_;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+  bool stuck() const { return stuck_; }
+  const YAML::Mark& last() const { return last_; }
+
+ private:
+  int count_ = 0;
+  bool stuck_ = false;
+  YAML::Mark last_ = YAML::Mark::null_mark();
+};
+
+// Throws SceneError where yaml-cpp would stop making progress (see DocumentCounter).
+void check_yaml_progress(const std::string& yaml, const std::string& source_name) {
+  std::istringstream in(yaml);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  while (parser.HandleNextDocument(counter)) {
+    if (!counter.stuck()) continue;
+    const YAML::Mark& m = counter.last();
+    std::string what = "unexpected text after the end of the document";
+    if (m.pos >= 0 && static_cast<std::size_t>(m.pos) < yaml.size()) {
+      const unsigned char c = static_cast<unsigned char>(yaml[static_cast<std::size_t>(m.pos)]);
+      if (c >= 0x21 && c < 0x7f) what = std::string("unexpected '") + static_cast<char>(c) + "' after the end of the document";
+    }
+    throw SceneError(source_name, m.line + 1, m.column + 1, "", "YAML syntax error: " + what);
+  }
+}
+
 }  // namespace
 
 SceneError::SceneError(std::string file, int line, int column, std::string key_path, std::string message)
@@ -579,6 +626,7 @@ Scene load_scene_string(const std::string& yaml, const std::string& base_dir, co
   const Reader r(source_name, base_dir.empty() ? fs::path(".") : fs::path(base_dir));
   std::vector<YAML::Node> docs;
   try {
+    check_yaml_progress(yaml, source_name);
     docs = YAML::LoadAll(yaml);
   } catch (const YAML::Exception& e) {
     const int line = e.mark.is_null() ? 0 : e.mark.line + 1;

@@ -100,6 +100,69 @@ bool regular_file_exists(const fs::path& p) {
   return fs::is_regular_file(p, ec);
 }
 
+// TinyXML parses nested elements by recursion: a hostile file nested some ten
+// thousand levels deep overflows the stack. URDF needs five levels; this many
+// is far more than any robot description and far less than a stack holds.
+constexpr int kMaxXmlDepth = 256;
+
+// The line of the first element start tag nested deeper than `limit`, or 0.
+// Skips comments, CDATA, processing instructions, declarations and quoted
+// attribute values the way TinyXML reads them; errs on the side of counting
+// an element (unknown '<' constructs count as one level).
+int line_too_deep(const std::string& xml, int limit) {
+  int depth = 0, line = 1;
+  const std::size_t n = xml.size();
+  auto skip_to = [&](std::size_t& i, const char* end) {
+    const std::size_t k = xml.find(end, i);
+    const std::size_t stop = k == std::string::npos ? n : k + std::char_traits<char>::length(end);
+    line += static_cast<int>(std::count(xml.begin() + static_cast<std::ptrdiff_t>(i),
+                                        xml.begin() + static_cast<std::ptrdiff_t>(stop), '\n'));
+    i = stop;
+  };
+  std::size_t i = 0;
+  while (i < n) {
+    const char c = xml[i];
+    if (c == '\n') ++line;
+    if (c != '<') {
+      ++i;
+      continue;
+    }
+    if (xml.compare(i, 4, "<!--") == 0) {
+      skip_to(i, "-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      skip_to(i, "]]>");
+    } else if (xml.compare(i, 2, "<?") == 0) {
+      skip_to(i, "?>");
+    } else if (xml.compare(i, 2, "<!") == 0 || xml.compare(i, 2, "</") == 0) {
+      if (xml[i + 1] == '/' && depth > 0) --depth;
+      skip_to(i, ">");
+    } else {
+      // A start tag: up to '>' outside quoted attribute values ('=' then a quote).
+      const int tag_line = line;
+      ++i;
+      bool self_closing = false, after_equals = false;
+      while (i < n && xml[i] != '>') {
+        const char t = xml[i];
+        if (t == '\n') ++line;
+        if (after_equals && (t == '"' || t == '\'')) {
+          const char quote[2] = {t, '\0'};
+          ++i;
+          skip_to(i, quote);
+          after_equals = false;
+          continue;
+        }
+        if (t == '=') after_equals = true;
+        else if (t != ' ' && t != '\t' && t != '\r' && t != '\n') after_equals = false;
+        self_closing = t == '/';
+        ++i;
+      }
+      if (i < n) ++i;  // '>'
+      if (!self_closing && ++depth > limit) return tag_line;
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 /// Builds a RobotModel from urdfdom's model. Friend of RobotModel.
@@ -135,6 +198,10 @@ class UrdfLoader {
 
   // ---- tinyxml pre-pass ----
   void prepass(const std::string& xml) {
+    if (const int deep = line_too_deep(xml, kMaxXmlDepth)) {
+      fail("not a valid URDF: XML elements nested deeper than " + std::to_string(kMaxXmlDepth) +
+           " levels (line " + std::to_string(deep) + ")");
+    }
     TiXmlDocument doc;
     doc.Parse(xml.c_str());
     if (doc.Error()) {
@@ -146,6 +213,7 @@ class UrdfLoader {
     const TiXmlElement* robot = doc.FirstChildElement("robot");
     if (!robot) fail("not a valid URDF (urdfdom could not parse it): no <robot> element");
     int order = 0;
+    std::unordered_map<std::string, std::pair<std::string, std::string>> parent_of;  // child -> parent, joint
     for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
       const char* name = j->Attribute("name");
       const char* type = j->Attribute("type");
@@ -169,6 +237,28 @@ class UrdfLoader {
       if (!jname.empty()) {
         doc_order_.emplace(jname, order++);
         line_.emplace(jname, j->Row());
+      }
+      const TiXmlElement* pe = j->FirstChildElement("parent");
+      const TiXmlElement* ce = j->FirstChildElement("child");
+      const char* parent = pe ? pe->Attribute("link") : nullptr;
+      const char* child = ce ? ce->Attribute("link") : nullptr;
+      if (!parent || !child) continue;  // urdfdom names the joint
+      std::ostringstream os;
+      os << "joint '" << jname << "' (line " << j->Row() << ")";
+      const std::string where = os.str();
+      if (std::string(parent) == child) fail(where + " has link '" + child + "' as both parent and child");
+      const auto [it, fresh] = parent_of.emplace(child, std::make_pair(std::string(parent), where));
+      if (!fresh) fail("link '" + std::string(child) + "' is the child of two joints: " + it->second.second + " and " + where);
+    }
+    // urdfdom builds a cycle of shared pointers that it never frees and leaves
+    // the links on it out of the tree: refuse a cycle here.
+    for (const auto& [start, up] : parent_of) {
+      std::string link = up.first;
+      for (std::size_t steps = 0; steps <= parent_of.size(); ++steps) {
+        if (link == start) fail("the joints form a cycle through link '" + start + "' (" + up.second + "): a URDF must be a tree");
+        const auto next = parent_of.find(link);
+        if (next == parent_of.end()) break;
+        link = next->second.first;
       }
     }
   }

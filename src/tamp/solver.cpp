@@ -43,6 +43,22 @@ struct Branch {
   int node = -1;
 };
 
+// Distance (m) in the plane from p to the polyline of the base path's (x, y).
+double distance_to_path(const std::vector<Eigen::VectorXd>& path, const Eigen::Vector2d& p) {
+  double best = kInf;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const Eigen::Vector2d a = path[i].head<2>();
+    if (i + 1 == path.size()) {
+      best = std::min(best, (p - a).norm());
+      break;
+    }
+    const Eigen::Vector2d b = path[i + 1].head<2>(), ab = b - a;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    best = std::min(best, (p - (a + t * ab)).norm());
+  }
+  return best;
+}
+
 std::string fmt(double v) {
   std::ostringstream s;
   s.precision(6);
@@ -138,7 +154,7 @@ class Engine {
   Branch refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,
                      const std::string& target_name);
   Branch relocate(const State& s, const std::string& object, const std::vector<Eigen::VectorXd>& lazy_path,
-                  int parent);
+                  int parent, const Eigen::VectorXd& target);
   Solution run_fetch(const std::string& target, Clock::time_point t0);
   Branch clear_on_surface(const State& s, const std::string& blocker, const std::string& target,
                           const std::vector<Eigen::VectorXd>& arm_path, int parent);
@@ -188,7 +204,7 @@ std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(
 // TP(v, s) for one blocking object: pick it from a sampled base pose, carry it
 // to a sampled placement away from the lazy path, place it, tuck the arm.
 Branch Engine::relocate(const State& s, const std::string& object, const std::vector<Eigen::VectorXd>& lazy_path,
-                        int parent) {
+                        int parent, const Eigen::VectorXd& target) {
   Branch best;
   const io::SceneObject* so = sc_.scene.find_object(object);
   if (!so || !so->graspable) {
@@ -208,7 +224,7 @@ Branch Engine::relocate(const State& s, const std::string& object, const std::ve
   }
   auto m = motion_for(s);
   const Isometry pose = s.poses.at(object);
-  auto picks = robot::sample_base_poses(*sc_.model, sc_.groups, m->world(), object, pose, grasps, s.q, rng_, 6, 600, 0.45, 1.1);
+  auto picks = robot::sample_base_poses(*sc_.model, sc_.groups, m->world(), object, pose, grasps, s.q, rng_, 12, 1200, 0.45, 1.1);
   if (picks.empty()) {
     failures_.push_back(object + ": no collision-free base pose reaches a grasp");
     return best;
@@ -240,8 +256,14 @@ Branch Engine::relocate(const State& s, const std::string& object, const std::ve
   const double keep_out = 0.5 + so->shape.half_extents().head<2>().norm();
   // Near the object first: far placements cost more carrying than they can save.
   std::uniform_real_distribution<double> ur(0.8, 2.5), uang(-M_PI, M_PI), uyaw(-M_PI, M_PI);
+  struct Candidate {
+    Isometry place;
+    robot::BaseSample drop;
+    double bound;
+  };
+  std::vector<Candidate> candidates;
   int found = 0;
-  for (int attempt = 0; attempt < 80 && found < opt_.placements_per_object; ++attempt) {
+  for (int attempt = 0; attempt < 200 && found < 4 * opt_.placements_per_object; ++attempt) {
     std::string why;
     if (out_of_budget(why)) break;
     Isometry place = Isometry::Identity();
@@ -254,9 +276,7 @@ Branch Engine::relocate(const State& s, const std::string& object, const std::ve
     }
     place.linear() = Eigen::AngleAxisd(uyaw(rng_), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
                      Eigen::AngleAxisd(0, Eigen::Vector3d::UnitX()).toRotationMatrix();
-    bool near_path = false;
-    for (const auto& w : lazy_path) near_path = near_path || (w.head<2>() - place.translation().head<2>()).norm() < keep_out;
-    if (near_path) continue;
+    if (distance_to_path(lazy_path, place.translation().head<2>()) < keep_out) continue;
     State s2 = s;
     s2.poses[object] = place;
     auto m2 = motion_for(s2);
@@ -269,8 +289,32 @@ Branch Engine::relocate(const State& s, const std::string& object, const std::ve
       tucked_there.head<3>() = places.front().q.head<3>();
       if (!m2->valid(tucked_there, CheckMode::kAll)) continue;
     }
+    // The placement must also stay clear of the straight way on from where it is
+    // dropped (past the first 0.8 m, where the robot stands beside it anyway).
+    {
+      const Eigen::Vector2d from = places.front().q.head<2>(), to = target.head<2>();
+      const double len = (to - from).norm();
+      if (len > 0.8) {
+        Eigen::VectorXd p0 = places.front().q, p1 = target;
+        p0.head<2>() = from + (to - from) * (0.8 / len);
+        const double clear = 0.35 + so->shape.half_extents().head<2>().norm();
+        if (distance_to_path({p0, p1}, place.translation().head<2>()) < clear) continue;
+      }
+    }
     ++found;
-    const robot::BaseSample drop = places.front();
+    candidates.push_back({place, places.front(),
+                          base_bound(s.q, pick.q) + base_bound(pick.q, places.front().q) +
+                              base_bound(places.front().q, target)});
+  }
+  // Refine the most promising placements first: the lazy bound of the whole
+  // detour through each (drive to the pick, carry, drive on to the target).
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& x, const Candidate& y) { return x.bound < y.bound; });
+  if (candidates.size() > static_cast<std::size_t>(opt_.placements_per_object)) {
+    candidates.resize(static_cast<std::size_t>(opt_.placements_per_object));
+  }
+  for (const Candidate& cand : candidates) {
+    const robot::BaseSample& drop = cand.drop;
     // The symbolic part: TP(v, s) on the generated problem.
     const double arm_t = 2.0;  // symbolic estimate only; the refinement times the real motion
     std::ostringstream pr;
@@ -454,7 +498,7 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
   if (opt_.mode == Mode::kBlockedOnly && full.exact()) return best;
   if (depth >= opt_.max_relocations) return best;
   const std::string object = lazy.blocking.front().object;
-  Branch moved = relocate(s, object, lazy.path, parent);
+  Branch moved = relocate(s, object, lazy.path, parent, target);
   if (moved.cost == kInf) return best;
   if (cost_so_far + moved.cost + base_bound(moved.end.q, target) >= incumbent_) {
     ++sol_.stats.branches_pruned;

@@ -100,6 +100,15 @@ class Grounder {
     }
     return out;
   }
+  // acc := acc AND x. A single conjunction is appended in place, so that long
+  // conjunctions (forall expansions, big `and`s) are built in linear time.
+  static void conjoin(Dnf& acc, const Dnf& x) {
+    if (x.size() == 1) {
+      for (Conj& c : acc) c.insert(c.end(), x[0].begin(), x[0].end());
+    } else {
+      acc = product(acc, x);
+    }
+  }
   Dnf dnf(const Formula& f, bool positive, std::vector<Term>& sub, std::vector<std::vector<int>>& slot_types);
   void expand_forall(const Formula& f, bool positive, std::size_t k, std::vector<Term>& sub,
                      std::vector<std::vector<int>>& slot_types, Dnf& acc);
@@ -115,6 +124,15 @@ class Grounder {
   }
 
   void build_schema(int action, const Formula& pre, int num_params, const std::vector<pddl::TypedName>& vars);
+
+  // One more candidate binding (see GroundingLimits::max_enumerations).
+  void count_enumeration() {
+    if (++enumerations_ > opt_.limits.max_enumerations) {
+      throw GroundingError("grounding exceeded the limit of " + std::to_string(opt_.limits.max_enumerations) +
+                           " enumerated bindings (quantified variables and parameters over the objects)");
+    }
+  }
+  std::size_t enumerations_ = 0;
 
   // ---- reachability ----
   FactId intern(int pred, const std::vector<int>& args) {
@@ -251,7 +269,7 @@ Dnf Grounder::dnf(const Formula& f, bool positive, std::vector<Term>& sub, std::
         if (conj && acc.empty()) break;  // already false
         Dnf x = dnf(c, positive, sub, slot_types);
         if (conj) {
-          acc = product(acc, x);
+          conjoin(acc, x);
         } else {
           if (acc.size() + x.size() > kMaxDisjuncts) throw GroundingError("condition too complex: its DNF exceeds 100000 disjuncts");
           acc.insert(acc.end(), x.begin(), x.end());
@@ -293,13 +311,14 @@ Dnf Grounder::dnf(const Formula& f, bool positive, std::vector<Term>& sub, std::
 void Grounder::expand_forall(const Formula& f, bool positive, std::size_t k, std::vector<Term>& sub,
                              std::vector<std::vector<int>>& slot_types, Dnf& acc) {
   if (k == f.vars.size()) {
-    acc = product(acc, dnf(f.children[0], positive, sub, slot_types));
+    conjoin(acc, dnf(f.children[0], positive, sub, slot_types));
     return;
   }
   const int v = f.vars[k];
   const Term saved = sub[v];
   const std::vector<int> objs = objects_of((*var_types_)[v].types);
   for (int o : objs) {
+    count_enumeration();
     sub[v] = Term::object(o);
     expand_forall(f, positive, k + 1, sub, slot_types, acc);
     if (acc.empty()) break;  // the conjunction is already false
@@ -479,6 +498,7 @@ void Grounder::join(int si, std::vector<int>& binding, std::vector<char>& done_f
   std::vector<int> newly;
   // The indexes are not modified while a fact is being processed, so `cand` stays valid.
   for (int c : *cand) {
+    count_enumeration();
     const std::vector<int>& tuple = best_static ? static_by_pred_[l.predicate][c] : facts_[c].args;
     newly.clear();
     if (unify(s, l, tuple, binding, newly)) join(si, binding, done_f, done_s);
@@ -492,6 +512,7 @@ void Grounder::finish_binding(int si, std::vector<int>& binding, std::size_t k, 
   if (k < free_slots.size()) {
     const int v = free_slots[k];
     for (int o : objects_of(s.slot_types[v])) {
+      count_enumeration();
       binding[v] = o;
       finish_binding(si, binding, k + 1, free_slots);
     }
@@ -548,6 +569,7 @@ bool Grounder::ground_condition(const Formula& cond, std::vector<int>& binding,
     std::function<void(std::size_t)> rec = [&](std::size_t k) {
       if (k < free.size()) {
         for (int o : objects_of(slot_types[free[k]])) {
+          count_enumeration();
           b[free[k]] = o;
           rec(k + 1);
         }
@@ -604,6 +626,7 @@ void Grounder::ground_effect(const Effect& e, std::vector<int>& binding, Operato
           return;
         }
         for (int o : objects_of((*var_types_)[e.vars[k]].types)) {
+          count_enumeration();
           binding[e.vars[k]] = o;
           rec(k + 1);
         }

@@ -66,6 +66,13 @@ class State {
 struct GroundingLimits {
   std::size_t max_operators = 5'000'000;
   std::size_t max_facts = 5'000'000;
+  /// Candidate bindings tried, summed over the whole grounding: objects put
+  /// for universally quantified variables (forall in conditions and effects,
+  /// existentials in conditional effects), for parameters that no positive
+  /// precondition binds, and facts tried while joining preconditions. Bounds
+  /// the work on tasks whose quantifiers or parameters explode with the number
+  /// of objects even when few operators or facts come out of it.
+  std::size_t max_enumerations = 500'000'000;
 };
 
 /// Options of the grounder.

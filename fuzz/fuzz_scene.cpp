@@ -1,0 +1,23 @@
+// fuzz_scene: the scene reader, resolved against a folder holding a tiny URDF,
+// a mesh and a PDDL domain that the fuzzed YAML may reference (robot_paths.hpp).
+#include <stdexcept>
+
+#include "ctamp/geometry/shapes.hpp"
+#include "fuzz_common.hpp"
+#include "robot_paths.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace ctamp;
+  try {
+    fuzz::run_scene(fuzz::as_string(data, size));
+  } catch (const io::SceneError& e) {
+    fuzz::note(e);
+  } catch (const robot::RobotModelError& e) {
+    fuzz::note(e);
+  } catch (const geometry::GeometryError& e) {
+    fuzz::note(e);
+  } catch (const std::invalid_argument& e) {
+    fuzz::note(e);
+  }
+  return 0;
+}
