@@ -33,6 +33,10 @@ LoadedScene build_scene(const Scene& scene) {
       fail(scene, "robot.disabled_collisions", "unknown link in the pair (" + a + ", " + b + ")");
     }
   }
+  for (const auto& [name, v] : r.velocity_limits) {
+    (void)v;
+    if (m.joint_index(name) < 0) fail(scene, "robot.velocity_limits." + name, "no joint '" + name + "' in the URDF");
+  }
   out.q_start = m.neutral();
   if (out.groups.base_joint >= 0) {
     const int k = m.joints()[out.groups.base_joint].q_index;

@@ -79,6 +79,16 @@ class Engine {
     limits_.base_angular_velocity = sc.scene.robot.base_angular_velocity;
     limits_.base_linear_acceleration = sc.scene.robot.base_linear_acceleration;
     limits_.base_angular_acceleration = sc.scene.robot.base_angular_acceleration;
+    // Per-joint velocity overrides of the scene replace the URDF limits of the arm.
+    if (!sc.scene.robot.velocity_limits.empty()) {
+      const Eigen::VectorXd urdf = sc.model->velocity_limits();
+      for (int j : sc.groups.arm_joints) {
+        const robot::Joint& joint = sc.model->joints()[j];
+        const auto it = sc.scene.robot.velocity_limits.find(joint.name);
+        limits_.arm_velocity_override.push_back(it != sc.scene.robot.velocity_limits.end() ? it->second
+                                                                                         : urdf[joint.q_index]);
+      }
+    }
     domain_ = pddl::parse_domain_file(sc.scene.task.domain);
     for (const char* a : {"move-base", "move-arm", "pick", "place"}) {
       if (domain_.find_action(a) < 0) {

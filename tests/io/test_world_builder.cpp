@@ -65,4 +65,6 @@ TEST(WorldBuilder, ChecksArmValuesAndNames) {
   EXPECT_NE(error_of(scene("", kTwoBoxes, "[9, 0, 0]")).find("outside the workspace"), std::string::npos);
   EXPECT_NE(error_of(scene("  disabled_collisions: [[base_link, nowhere]]\n", kTwoBoxes)).find("unknown link"),
             std::string::npos);
+  EXPECT_EQ(error_of(scene("  velocity_limits: {wrist: 1.0}\n", kTwoBoxes)),
+            "robot.velocity_limits.wrist | no joint 'wrist' in the URDF");
 }

@@ -102,3 +102,17 @@ TEST(RobotMotion, ArmQueriesKeepTheBaseFixedAndRejectInvalidStarts) {
   EXPECT_THROW(f.motion->plan(Group::kArm, Eigen::VectorXd::Zero(3), goal, CheckMode::kAll, opt, effort),
                std::invalid_argument);
 }
+
+TEST(RobotMotion, SceneVelocityOverridesReplaceTheUrdfLimits) {
+  Fixture f;
+  motion::MotionLimits limits;
+  limits.arm_velocity_override = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6};
+  RobotMotion slow(f.model, f.groups, f.motion->world(), limits);
+  const TimingModel t = slow.timing(Group::kArm);
+  ASSERT_EQ(t.max_velocity.size(), 6u);
+  EXPECT_DOUBLE_EQ(t.max_velocity[0], 0.1);
+  EXPECT_DOUBLE_EQ(t.max_acceleration[5], 2.0 * 0.6);
+  EXPECT_NE(f.motion->timing(Group::kArm).max_velocity[0], 0.1);
+  limits.arm_velocity_override = {1.0};
+  EXPECT_THROW(RobotMotion(f.model, f.groups, f.motion->world(), limits), std::invalid_argument);
+}
