@@ -166,6 +166,9 @@ class Engine {
   Branch relocate(const State& s, const std::string& object, const std::vector<Eigen::VectorXd>& lazy_path,
                   int parent, const Eigen::VectorXd& target);
   Solution run_fetch(const std::string& target, Clock::time_point t0);
+  std::string relocation_problem(const std::string& object,
+                                 const std::vector<std::pair<std::string, Eigen::VectorXd>>& bases,
+                                 const std::string& pick_base, const std::string& place_base) const;
   Branch clear_on_surface(const State& s, const std::string& blocker, const std::string& target,
                           const std::vector<Eigen::VectorXd>& arm_path, int parent);
   bool refine_plan(const std::vector<std::pair<std::string, std::vector<std::string>>>& plan,
@@ -209,6 +212,33 @@ std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(
     out.emplace_back(domain_.actions[op.action].name, args);
   }
   return out;
+}
+
+// The symbolic problem of relocating `object` from place p-old to p-new: picked
+// from `pick_base`, placed from `place_base`; bases[0] is where the robot is.
+// Drive costs are the straight-line bounds, arm and hand costs estimates: the
+// refinement measures the real ones.
+std::string Engine::relocation_problem(const std::string& object,
+                                       const std::vector<std::pair<std::string, Eigen::VectorXd>>& bases,
+                                       const std::string& pick_base, const std::string& place_base) const {
+  constexpr double kArmEstimate = 2.0;  // s, tucked <-> extended
+  std::ostringstream pr;
+  pr << "(define (problem relocate) (:domain " << domain_.name << ")\n(:objects";
+  for (const auto& b : bases) pr << " " << b.first;
+  pr << " - base-pose p-old p-new - place " << object << " - item)\n(:init (robot-at " << bases.front().first
+     << ") (arm-at tucked) (hand-empty) (item-at " << object << " p-old) (place-free p-new) (reachable p-old " << pick_base
+     << ") (reachable p-new " << place_base << ")\n";
+  for (const auto& [na, qa] : bases) {
+    for (const auto& [nb, qb] : bases) pr << " (= (drive-cost " << na << " " << nb << ") " << fmt(base_bound(qa, qb)) << ")";
+  }
+  pr << " (= (arm-cost tucked extended) " << kArmEstimate << ") (= (arm-cost extended tucked) " << kArmEstimate
+     << ") (= (arm-cost tucked tucked) 0) (= (arm-cost extended extended) 0)";
+  for (const char* p : {"p-old", "p-new"}) {
+    pr << " (= (grasp-cost " << p << ") " << fmt(effort_->action(motion::DiscreteAction::kGrasp)) << ") (= (release-cost "
+       << p << ") " << fmt(effort_->action(motion::DiscreteAction::kRelease)) << ")";
+  }
+  pr << ")\n(:goal (and (item-at " << object << " p-new) (arm-at tucked) (hand-empty)))\n(:metric minimize (total-cost)))";
+  return pr.str();
 }
 
 // TP(v, s) for one blocking object: pick it from a sampled base pose, carry it
@@ -326,23 +356,9 @@ Branch Engine::relocate(const State& s, const std::string& object, const std::ve
   for (const Candidate& cand : candidates) {
     const robot::BaseSample& drop = cand.drop;
     // The symbolic part: TP(v, s) on the generated problem.
-    const double arm_t = 2.0;  // symbolic estimate only; the refinement times the real motion
-    std::ostringstream pr;
-    pr << "(define (problem relocate) (:domain " << domain_.name << ")\n(:objects bp-cur bp-pick bp-place - base-pose "
-       << "p-old p-new - place " << object << " - item)\n(:init (robot-at bp-cur) (arm-at tucked) (hand-empty) (item-at "
-       << object << " p-old) (place-free p-new) (reachable p-old bp-pick) (reachable p-new bp-place)\n";
-    const std::vector<std::pair<std::string, Eigen::VectorXd>> bps{{"bp-cur", s.q}, {"bp-pick", pick.q}, {"bp-place", drop.q}};
-    for (const auto& [na, qa] : bps) {
-      for (const auto& [nb, qb] : bps) pr << " (= (drive-cost " << na << " " << nb << ") " << fmt(base_bound(qa, qb)) << ")";
-    }
-    pr << " (= (arm-cost tucked extended) " << arm_t << ") (= (arm-cost extended tucked) " << arm_t
-       << ") (= (arm-cost tucked tucked) 0) (= (arm-cost extended extended) 0)";
-    for (const char* p : {"p-old", "p-new"}) {
-      pr << " (= (grasp-cost " << p << ") " << fmt(effort_->action(motion::DiscreteAction::kGrasp)) << ") (= (release-cost "
-         << p << ") " << fmt(effort_->action(motion::DiscreteAction::kRelease)) << ")";
-    }
-    pr << ")\n(:goal (and (item-at " << object << " p-new) (arm-at tucked) (hand-empty)))\n(:metric minimize (total-cost)))";
-    const auto plan = task_plan(pr.str());
+    const std::string problem =
+        relocation_problem(object, {{"bp-cur", s.q}, {"bp-pick", pick.q}, {"bp-place", drop.q}}, "bp-pick", "bp-place");
+    const auto plan = task_plan(problem);
     if (plan.empty()) {
       failures_.push_back(object + ": the task planner found no relocation plan");
       continue;
@@ -620,17 +636,8 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
     w2.world().remove_object(blocker);
     if (!w2.valid(*ik, CheckMode::kAll)) continue;
     ++found;
-    std::ostringstream pr;
-    pr << "(define (problem clear) (:domain " << domain_.name << ")\n(:objects bp-cur - base-pose p-old p-new - place "
-       << blocker << " - item)\n(:init (robot-at bp-cur) (arm-at tucked) (hand-empty) (item-at " << blocker
-       << " p-old) (place-free p-new) (reachable p-old bp-cur) (reachable p-new bp-cur) (= (drive-cost bp-cur bp-cur) 0)"
-       << " (= (arm-cost tucked extended) 2) (= (arm-cost extended tucked) 2) (= (arm-cost tucked tucked) 0) (= (arm-cost extended extended) 0)";
-    for (const char* pl : {"p-old", "p-new"}) {
-      pr << " (= (grasp-cost " << pl << ") " << fmt(effort_->action(motion::DiscreteAction::kGrasp)) << ") (= (release-cost "
-         << pl << ") " << fmt(effort_->action(motion::DiscreteAction::kRelease)) << ")";
-    }
-    pr << ")\n(:goal (and (item-at " << blocker << " p-new) (arm-at tucked) (hand-empty)))\n(:metric minimize (total-cost)))";
-    const auto plan = task_plan(pr.str());
+    const std::string problem = relocation_problem(blocker, {{"bp-cur", s.q}}, "bp-cur", "bp-cur");
+    const auto plan = task_plan(problem);
     if (plan.empty()) continue;
     auto rm2 = motion_for(s);
     Branch b;
