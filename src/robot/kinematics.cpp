@@ -131,8 +131,16 @@ std::optional<Eigen::VectorXd> solve_ik(const RobotModel& model, const PlanningG
     Eigen::Matrix<double, 6, 1> e = pose_error(target, data.link_poses[groups.tool_link]);
     double lambda = std::max(options.damping, 1e-6);
     Eigen::VectorXd trial = q;
+    // An attempt that stops making progress is abandoned early: from a bad
+    // start LM creeps along a limit for its whole budget, and a restart from a
+    // fresh random configuration is the cheaper way out.
+    double checkpoint = e.squaredNorm();
     for (int it = 0; it < options.max_iterations; ++it) {
       if (converged(e)) return true;
+      if (it > 0 && it % 25 == 0) {
+        if (e.squaredNorm() > 0.5 * checkpoint) break;
+        checkpoint = e.squaredNorm();
+      }
       const Eigen::MatrixXd jac = tool_jacobian(model, groups, data);
       Eigen::Matrix<double, 6, 6> a = jac * jac.transpose();
       a.diagonal().array() += lambda * lambda;
