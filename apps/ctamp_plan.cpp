@@ -9,8 +9,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
+#include "ctamp/execution/executor.hpp"
+#include "ctamp/execution/simulated_world.hpp"
+#include "ctamp/io/events.hpp"
 #include "ctamp/io/scene.hpp"
 #include "ctamp/io/world_builder.hpp"
 #include "ctamp/tamp/solver.hpp"
@@ -62,6 +66,85 @@ void write_svg(const std::string& path, const ctamp::io::LoadedScene& ls, const 
   out << "</svg>\n";
 }
 
+
+// What happened: the true objects at the end (new ones outlined in red), the
+// base trace of every executed action in its own colour (dashed when cut
+// short), and a numbered marker at each event.
+void write_execution_svg(const std::string& path, const ctamp::io::LoadedScene& ls,
+                         const ctamp::execution::ExecutionReport& rep, const ctamp::execution::WorldState& truth) {
+  const auto& sc = ls.scene;
+  const double scale = 60.0, w = (sc.x_max - sc.x_min) * scale, h = (sc.y_max - sc.y_min) * scale;
+  auto X = [&](double x) { return (x - sc.x_min) * scale; };
+  auto Y = [&](double y) { return (sc.y_max - y) * scale; };
+  std::ofstream out(path);
+  out << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' viewBox='0 0 " << w << " " << h
+      << "'>\n<rect width='100%' height='100%' fill='white' stroke='black'/>\n";
+  for (const auto& o : truth.objects) {
+    const Eigen::Vector3d he = o.shape.half_extents();
+    const double yaw = std::atan2(o.pose.linear()(1, 0), o.pose.linear()(0, 0)) * 180.0 / M_PI;
+    const bool fresh = sc.find_object(o.name) == nullptr;
+    out << "<rect x='" << -he.x() * scale << "' y='" << -he.y() * scale << "' width='" << 2 * he.x() * scale << "' height='"
+        << 2 * he.y() * scale << "' fill='" << (o.movable ? "#f5a623" : "#888888") << "'"
+        << (fresh ? " stroke='red' stroke-width='3'" : "") << " transform='translate(" << X(o.pose.translation().x()) << ","
+        << Y(o.pose.translation().y()) << ") rotate(" << -yaw << ")'><title>" << o.name << "</title></rect>\n";
+  }
+  const char* colours[] = {"#1f77b4", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+  int k = 0;
+  for (const auto& a : rep.executed) {
+    if (a.name != "move-base" || a.base_trace.size() < 2) continue;
+    out << "<polyline fill='none' stroke-width='3' stroke='" << colours[k++ % 7] << "'"
+        << (a.completed ? "" : " stroke-dasharray='6'") << " points='";
+    for (const auto& q : a.base_trace) out << X(q[0]) << "," << Y(q[1]) << " ";
+    out << "'/>\n";
+  }
+  int n = 0;
+  for (const auto& e : rep.events) {
+    if (e.kind == "seen") continue;
+    const char* c = e.kind == "unexpected" ? "red" : e.kind == "replan" ? "purple" : "green";
+    const int row = n % 3;
+    ++n;
+    out << "<circle cx='" << X(e.x) << "' cy='" << Y(e.y) << "' r='7' fill='" << c << "'><title>" << e.kind << ": " << e.what
+        << "</title></circle><text x='" << X(e.x) + 9 << "' y='" << Y(e.y) + 14 * row << "' font-size='12' fill='" << c << "'>"
+        << n << " " << e.kind << "</text>\n";
+  }
+  out << "</svg>\n";
+}
+
+nlohmann::json execution_json(const ctamp::execution::ExecutionReport& rep, const ctamp::execution::Accounting& acc,
+                              const ctamp::execution::SimulatedWorld& sim) {
+  using nlohmann::json;
+  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  json j;
+  j["outcome"] = rep.succeeded ? "succeeded" : "failed";
+  j["message"] = rep.message;
+  j["replans"] = rep.replans;
+  j["executed_effort"] = rep.executed_effort;
+  j["executed_time"] = rep.executed_time;
+  j["planned_effort"] = rep.planned_effort;
+  j["expected_effort"] = num(rep.expected_effort);
+  j["worst_effort"] = num(rep.worst_effort);
+  j["branches_taken"] = rep.branches_taken;
+  j["events"] = json::array();
+  for (const auto& e : rep.events)
+    j["events"].push_back({{"time", e.time}, {"action", e.action}, {"kind", e.kind}, {"what", e.what}, {"x", e.x}, {"y", e.y}});
+  j["replan_log"] = json::array();
+  for (const auto& r : rep.replan_log)
+    j["replan_log"].push_back({{"time", r.time}, {"reason", r.reason}, {"seconds", r.seconds}, {"status", r.status},
+                               {"planned_effort", r.planned_effort}});
+  j["executed"] = json::array();
+  for (const auto& a : rep.executed)
+    j["executed"].push_back({{"name", a.name}, {"args", a.args}, {"start", a.start}, {"duration", a.duration},
+                             {"effort", a.effort}, {"completed", a.completed}});
+  j["faults"] = json::array();
+  for (const auto& f : sim.log())
+    j["faults"].push_back({{"type", ctamp::io::to_string(f.type)}, {"time", f.time}, {"what", f.what}, {"injected", f.injected}});
+  for (const auto& f : sim.pending())
+    j["faults"].push_back({{"type", ctamp::io::to_string(f.type)}, {"time", nullptr}, {"what", f.what}, {"injected", false}});
+  j["objects_accounted_for"] = acc.ok;
+  j["accounting_problems"] = acc.problems;
+  return j;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -79,14 +162,24 @@ int main(int argc, char** argv) {
   app.add_option("--effort", effort, "time | energy")->capture_default_str();
   app.add_option("--out", out_dir, "write solution.json and plan.svg here");
   app.add_option("--ktree", ktree_path, "write the KTree as Graphviz DOT here");
+  bool execute = false;
+  std::string faults_path, tree_path;
+  double sensor_range = 0.0;
+  int max_replans = 5;
+  app.add_flag("--execute", execute, "plan, then execute in the simulated world with monitoring and replanning");
+  app.add_option("--faults", faults_path, "faults file (YAML) injected by the simulated world (with --execute)");
+  app.add_option("--sensor-range", sensor_range, "sensor range (m) of the simulated robot; 0: unlimited")->capture_default_str();
+  app.add_option("--max-replans", max_replans, "replans allowed during execution")->capture_default_str();
+  app.add_option("--tree", tree_path, "write the conditional plan (decision tree) as Graphviz DOT here");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if ((mode != "effort" && mode != "blocked-only") || (effort != "time" && effort != "energy") || time_limit <= 0 ||
-      max_attempts <= 0) {
-    std::cerr << "ctamp-plan: --mode must be effort or blocked-only, --effort time or energy, limits positive\n";
+      max_attempts <= 0 || sensor_range < 0 || max_replans < 0 || (!faults_path.empty() && !execute)) {
+    std::cerr << "ctamp-plan: --mode must be effort or blocked-only, --effort time or energy, limits positive;"
+                 " --faults needs --execute\n";
     return 2;
   }
   io::LoadedScene ls;
@@ -97,6 +190,15 @@ int main(int argc, char** argv) {
     return 2;
   }
   for (const auto& w : ls.warnings) std::cerr << "warning: " << w << "\n";
+  io::FaultScript script;
+  if (!faults_path.empty()) {
+    try {
+      script = io::load_faults(faults_path);
+    } catch (const std::exception& e) {
+      std::cerr << e.what() << "\n";
+      return 2;
+    }
+  }
   tamp::SolverOptions opt;
   opt.mode = mode == "effort" ? tamp::Mode::kEffort : tamp::Mode::kBlockedOnly;
   opt.effort = effort;
@@ -107,8 +209,28 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   tamp::Solution sol;
+  execution::ConditionalPlan conditional;
+  execution::ExecutionReport report;
+  std::unique_ptr<execution::SimulatedWorld> sim;
   try {
-    sol = tamp::solve(ls, opt);
+    if (execute) {
+      execution::SimulationOptions so;
+      so.seed = seed;
+      if (sensor_range > 0) so.sensor_range = sensor_range;
+      else if (script.sensor_range) so.sensor_range = *script.sensor_range;
+      sim = std::make_unique<execution::SimulatedWorld>(ls, script.faults, so);
+      execution::ExecutionOptions eo;
+      eo.solver = opt;
+      eo.max_attempts = max_replans;
+      report = execution::execute(ls, *sim, eo);
+      conditional = report.first_plan;
+      sol = conditional.branches.empty() ? tamp::Solution{} : conditional.branches[0].plan;
+    } else if (!ls.scene.contingencies.empty() || !tree_path.empty()) {
+      conditional = execution::plan_conditional(ls, execution::initial_state(ls), opt);
+      sol = conditional.branches[0].plan;
+    } else {
+      sol = tamp::solve(ls, opt);
+    }
   } catch (const std::exception& e) {
     std::cerr << "ctamp-plan: " << e.what() << "\n";
     return 2;
@@ -130,6 +252,27 @@ int main(int argc, char** argv) {
               tamp::to_string(sol.status).c_str(), sol.total_effort, effort.c_str(), sol.actions.size(), moved.c_str(),
               sol.stats.task_planner_calls, sol.stats.motion_queries, sol.stats.ktree_nodes, sol.stats.total_seconds);
   if (!sol.message.empty()) std::printf("%s\n", sol.message.c_str());
+  if (conditional.branches.size() > 1 || !ls.scene.contingencies.empty()) {
+    std::printf("conditional plan: %zu branches, expected effort %.2f, worst %.2f, %d contingencies uncovered\n",
+                conditional.branches.size(), conditional.expected_effort(), conditional.worst_effort(),
+                conditional.uncovered());
+    for (const auto& b : conditional.branches) {
+      if (b.parent < 0) continue;
+      std::printf("  branch %d (from %d): if %s: %zu actions, %s, effort %.2f\n", b.id, b.parent, b.condition.c_str(),
+                  b.plan.actions.size(), tamp::to_string(b.plan.status).c_str(), b.plan.total_effort);
+    }
+  }
+  if (!tree_path.empty()) std::ofstream(tree_path) << conditional.to_dot();
+  execution::Accounting accounting;
+  if (execute) {
+    accounting = execution::account(report.belief, sim->truth(), report.ever_seen);
+    std::printf("\nexecution:\n%-8s %-6s %-13s %s\n", "time_s", "action", "kind", "event");
+    for (const auto& e : report.events) std::printf("%-8.2f %-6zu %-13s %s\n", e.time, e.action, e.kind.c_str(), e.what.c_str());
+    std::printf("%s: %s; executed effort %.2f (first plan %.2f), %d replans, %zu branches taken, objects accounted for: %s\n",
+                report.succeeded ? "succeeded" : "failed", report.message.c_str(), report.executed_effort,
+                report.planned_effort, report.replans, report.branches_taken.size(), accounting.ok ? "yes" : "NO");
+    for (const auto& p : accounting.problems) std::printf("  %s\n", p.c_str());
+  }
   if (!out_dir.empty()) {
     std::filesystem::create_directories(out_dir);
     nlohmann::json j;
@@ -155,6 +298,10 @@ int main(int argc, char** argv) {
                   {"total_seconds", sol.stats.total_seconds}};
     std::ofstream(out_dir + "/solution.json") << j.dump(2) << "\n";
     write_svg(out_dir + "/plan.svg", ls, sol);
+    if (execute) {
+      std::ofstream(out_dir + "/execution.json") << execution_json(report, accounting, *sim).dump(2) << "\n";
+      write_execution_svg(out_dir + "/execution.svg", ls, report, sim->truth());
+    }
   }
   if (!ktree_path.empty()) {
     std::ofstream dot(ktree_path);
@@ -164,6 +311,11 @@ int main(int argc, char** argv) {
       for (int p : n.parents) dot << "  n" << p << " -> n" << n.id << " [label=\"" << n.edge << "\"];\n";
     }
     dot << "}\n";
+  }
+  if (execute && sol.status == tamp::Status::kSolved) {
+    if (report.succeeded) return 0;
+    // A replan that proved the task unsolvable, or attempts and time exhausted.
+    return report.message.find("unsolvable") != std::string::npos ? 10 : 12;
   }
   switch (sol.status) {
     case tamp::Status::kSolved: return 0;

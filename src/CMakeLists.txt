@@ -45,5 +45,7 @@ endif()
 
 if(NOT CTAMP_SYMBOLIC_ONLY)
   ctamp_add_module(tamp SOURCES tamp/solver.cpp PUBLIC_DEPS ctamp::motion ctamp::io ctamp::task)
-  target_link_libraries(ctamp_ctamp INTERFACE ctamp::tamp)
+  ctamp_add_module(execution SOURCES execution/conditional.cpp execution/simulated_world.cpp execution/executor.cpp
+    PUBLIC_DEPS ctamp::tamp)
+  target_link_libraries(ctamp_ctamp INTERFACE ctamp::tamp ctamp::execution)
 endif()

@@ -1,4 +1,5 @@
 #include "ctamp/io/scene.hpp"
+#include "ctamp/io/events.hpp"
 
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
@@ -411,31 +412,41 @@ geometry::Shape read_shape(const Reader& r, const MapView& m, SceneObject& objec
   }
 }
 
+// One object map. `need_pose`: objects of a scene stand somewhere; an object
+// that may be in the hand has no pose of its own. `default_movable`: objects
+// of events (in the hand, occluders) are movable unless they say otherwise.
+SceneObject read_object(const Reader& r, const YAML::Node& node, const std::string& path, bool need_pose,
+                        bool default_movable) {
+  const MapView m(r, node, path,
+                  {"name", "shape", "size", "radius", "length", "file", "scale", "pose", "movable", "graspable",
+                   "mass"});
+  SceneObject object;
+  object.name = r.name(m.need("name"), m.at("name"));
+  object.shape = read_shape(r, m, object);
+  if (need_pose || m.has("pose")) object.pose = read_pose(r, m.need("pose"), m.at("pose"));
+  object.movable = default_movable;
+  if (auto n = m.get("movable")) object.movable = r.boolean(*n, m.at("movable"));
+  object.graspable = object.movable;
+  if (auto n = m.get("graspable")) {
+    object.graspable = r.boolean(*n, m.at("graspable"));
+    // Grasping means carrying the object away: a fixed object cannot be.
+    if (object.graspable && !object.movable) r.fail(*n, m.at("graspable"), "a graspable object must be movable");
+  }
+  if (auto n = m.get("mass")) object.mass = r.non_negative(*n, m.at("mass"));
+  return object;
+}
+
 void read_objects(const Reader& r, const YAML::Node& node, Scene& scene) {
   r.expect_list(node, "objects", "a list of objects");
   std::map<std::string, int> first_line;
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string path = index_path("objects", i);
-    const MapView m(r, node[i], path,
-                    {"name", "shape", "size", "radius", "length", "file", "scale", "pose", "movable", "graspable",
-                     "mass"});
-    SceneObject object;
-    const YAML::Node name = m.need("name");
-    object.name = r.name(name, m.at("name"));
+    const YAML::Node name = node[i].IsMap() ? node[i]["name"] : YAML::Node();
+    SceneObject object = read_object(r, node[i], path, true, false);
     if (auto it = first_line.find(object.name); it != first_line.end())
-      r.fail(name, m.at("name"),
+      r.fail(name, child_path(path, "name"),
              "duplicate object name '" + object.name + "' (first defined at line " + std::to_string(it->second) + ")");
     first_line[object.name] = name.Mark().line + 1;
-    object.shape = read_shape(r, m, object);
-    object.pose = read_pose(r, m.need("pose"), m.at("pose"));
-    if (auto n = m.get("movable")) object.movable = r.boolean(*n, m.at("movable"));
-    object.graspable = object.movable;
-    if (auto n = m.get("graspable")) {
-      object.graspable = r.boolean(*n, m.at("graspable"));
-      // Grasping means carrying the object away: a fixed object cannot be.
-      if (object.graspable && !object.movable) r.fail(*n, m.at("graspable"), "a graspable object must be movable");
-    }
-    if (auto n = m.get("mass")) object.mass = r.non_negative(*n, m.at("mass"));
     scene.objects.push_back(std::move(object));
   }
 }
@@ -532,11 +543,145 @@ ActionDurations read_durations(const Reader& r, const YAML::Node& node) {
   return d;
 }
 
+double probability(const Reader& r, const YAML::Node& n, const std::string& path) {
+  const double p = r.number(n, path);
+  if (p < 0.0 || p > 1.0) r.fail(n, path, "a probability must be in [0, 1], got " + fmt(p));
+  return p;
+}
+
+void read_contingencies(const Reader& r, const YAML::Node& node, Scene& scene) {
+  r.expect_list(node, "contingencies", "a list of contingencies");
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string path = index_path("contingencies", i);
+    const MapView m(r, node[i], path, {"event", "probability", "object", "target"});
+    Contingency c;
+    const YAML::Node ev = m.need("event");
+    const std::string e = r.string(ev, m.at("event"));
+    if (e == "gripper_not_empty") c.type = Contingency::Type::kGripperNotEmpty;
+    else if (e == "occluded") c.type = Contingency::Type::kOccluded;
+    else r.fail(ev, m.at("event"), "unknown event '" + e + "' (known: gripper_not_empty, occluded)");
+    if (auto n = m.get("probability")) c.probability = probability(r, *n, m.at("probability"));
+    const YAML::Node obj = m.need("object");
+    c.object = read_object(r, obj, m.at("object"), c.type == Contingency::Type::kOccluded, true);
+    if (scene.find_object(c.object.name))
+      r.fail(obj, child_path(m.at("object"), "name"),
+             "'" + c.object.name + "' is already an object of the scene: a contingency brings an object the plan does not know");
+    if (!c.object.graspable) r.fail(obj, m.at("object"), "the object of a contingency must be graspable (the plan handles it)");
+    if (c.type == Contingency::Type::kOccluded) {
+      const YAML::Node t = m.need("target");
+      c.target = r.name(t, m.at("target"));
+      if (!scene.find_object(c.target)) r.fail(t, m.at("target"), "unknown object '" + c.target + "'");
+    } else if (auto t = m.get("target")) {
+      r.fail(*t, m.at("target"), "only an 'occluded' contingency has a target");
+    }
+    scene.contingencies.push_back(std::move(c));
+  }
+}
+
+FaultScript read_faults(const Reader& r, const YAML::Node& root, const std::string& source_name) {
+  if (root.IsNull() || !root.IsDefined()) r.fail(root, "", "the faults file is empty: expected a map with 'faults'");
+  const MapView top(r, root, "", {"sensor_range", "faults"});
+  FaultScript script;
+  if (auto n = top.get("sensor_range")) script.sensor_range = r.positive(*n, top.at("sensor_range"));
+  const YAML::Node list = top.need("faults");
+  r.expect_list(list, "faults", "a list of faults");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string path = index_path("faults", i);
+    const MapView m(r, list[i], path,
+                    {"type", "at", "object", "count", "offset", "name", "shape", "size", "radius", "length", "pose",
+                     "mass", "ahead"});
+    FaultSpec f;
+    f.file = source_name;
+    f.line = list[i].Mark().line + 1;
+    const YAML::Node tn = m.need("type");
+    const std::string t = r.string(tn, m.at("type"));
+    using T = FaultSpec::Type;
+    if (t == "drop") f.type = T::kDrop;
+    else if (t == "new_static") f.type = T::kNewStatic;
+    else if (t == "new_movable") f.type = T::kNewMovable;
+    else if (t == "grasp_fail") f.type = T::kGraspFail;
+    else if (t == "pose_noise") f.type = T::kPoseNoise;
+    else if (t == "gripper_not_empty") f.type = T::kGripperNotEmpty;
+    else
+      r.fail(tn, m.at("type"),
+             "unknown fault '" + t + "' (known: drop, new_static, new_movable, grasp_fail, pose_noise, gripper_not_empty)");
+    if (auto n = m.get("at")) f.at = probability(r, *n, m.at("at"));
+    auto refuse = [&](const char* key, const std::string& why) {
+      if (auto n = m.get(key)) r.fail(*n, m.at(key), why);
+    };
+    const bool obstacle = f.type == T::kNewStatic || f.type == T::kNewMovable;
+    if (!obstacle) {
+      for (const char* k : {"name", "shape", "size", "radius", "length", "pose", "mass", "ahead"})
+        refuse(k, std::string("only new_static and new_movable faults have '") + k + "'");
+    }
+    if (f.type != T::kGraspFail) refuse("count", "only a grasp_fail fault has 'count'");
+    if (f.type != T::kPoseNoise) refuse("offset", "only a pose_noise fault has 'offset'");
+    switch (f.type) {
+      case T::kDrop:
+        refuse("object", "a drop fault drops what the robot holds: it names no object");
+        break;
+      case T::kGraspFail:
+        if (auto n = m.get("object")) f.target = r.name(*n, m.at("object"));
+        if (auto n = m.get("count")) {
+          const double c = r.positive(*n, m.at("count"));
+          if (c != std::floor(c) || c > 100) r.fail(*n, m.at("count"), "expected a whole number from 1 to 100, got " + fmt(c));
+          f.count = static_cast<int>(c);
+        }
+        break;
+      case T::kPoseNoise: {
+        f.target = r.name(m.need("object"), m.at("object"));
+        const auto v = r.numbers(m.need("offset"), m.at("offset"), 3, "[dx, dy, dyaw]");
+        f.dx = v[0], f.dy = v[1], f.dyaw = v[2];
+        break;
+      }
+      case T::kGripperNotEmpty:
+        f.object = read_object(r, m.need("object"), m.at("object"), false, true);
+        break;
+      case T::kNewStatic:
+      case T::kNewMovable: {
+        refuse("object", "a new obstacle is described by name, shape and size, not 'object'");
+        // The obstacle's own keys, read like a scene object (the pose is [x, y, yaw] on the floor).
+        SceneObject o;
+        o.name = m.has("name") ? r.name(m.need("name"), m.at("name"))
+                               : std::string(f.type == T::kNewStatic ? "new_static_" : "new_movable_") + std::to_string(i);
+        if (m.has("shape")) {
+          o.shape = read_shape(r, m, o);
+        } else {
+          refuse("radius", "'radius' needs 'shape: cylinder'");
+          refuse("length", "'length' needs 'shape: cylinder'");
+          Eigen::Vector3d size(0.3, 0.3, 0.5);
+          if (auto n = m.get("size")) {
+            const auto v = r.numbers(*n, m.at("size"), 3, "[x, y, z]");
+            for (int k = 0; k < 3; ++k) {
+              if (!(v[static_cast<std::size_t>(k)] > 0)) r.fail(*n, m.at("size"), "sizes must be > 0");
+              size[k] = v[static_cast<std::size_t>(k)];
+            }
+          }
+          o.shape = geometry::Shape::box(size.x(), size.y(), size.z());
+        }
+        o.movable = f.type == T::kNewMovable;
+        o.graspable = o.movable;
+        if (auto n = m.get("mass")) o.mass = r.non_negative(*n, m.at("mass"));
+        if (auto n = m.get("pose")) {
+          const auto v = r.numbers(*n, m.at("pose"), 3, "[x, y, yaw]");
+          o.pose = make_pose(v[0], v[1], o.shape.half_extents().z(), 0, 0, v[2]);
+          f.has_pose = true;
+        }
+        if (auto n = m.get("ahead")) f.ahead = r.positive(*n, m.at("ahead"));
+        f.object = o;
+        break;
+      }
+    }
+    script.faults.push_back(std::move(f));
+  }
+  return script;
+}
+
 Scene read_scene(const Reader& r, const YAML::Node& root, const std::string& source_name) {
   if (root.IsNull() || !root.IsDefined())
     r.fail(root, "", "the scene is empty: expected a map with at least 'robot' and 'task'");
   const MapView top(r, root, "",
-                    {"robot", "workspace", "objects", "surfaces", "locations", "task", "durations"});
+                    {"robot", "workspace", "objects", "surfaces", "locations", "task", "durations", "contingencies"});
   Scene scene;
   scene.file = source_name;
   // Fixed order rather than file order: surfaces refer to objects.
@@ -547,6 +692,7 @@ Scene read_scene(const Reader& r, const YAML::Node& root, const std::string& sou
   if (auto n = top.get("locations")) read_locations(r, *n, scene);
   scene.task = read_task(r, top.need("task"));
   if (auto n = top.get("durations")) scene.durations = read_durations(r, *n);
+  if (auto n = top.get("contingencies")) read_contingencies(r, *n, scene);
   return scene;
 }
 
@@ -662,6 +808,50 @@ std::vector<std::pair<std::string, std::string>> overlapping_objects(const Scene
   std::vector<std::pair<std::string, std::string>> out;
   for (const auto& [a, b] : pairs) out.emplace_back(scene.objects[a].name, scene.objects[b].name);
   return out;
+}
+
+
+FaultScript load_faults(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(path, 0, 0, "", "cannot open faults file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return load_faults_string(text.str(), path);
+}
+
+FaultScript load_faults_string(const std::string& yaml, const std::string& source_name) {
+  const Reader r(source_name, fs::path("."));
+  std::vector<YAML::Node> docs;
+  try {
+    check_yaml_progress(yaml, source_name);
+    docs = YAML::LoadAll(yaml);
+  } catch (const YAML::Exception& e) {
+    throw SceneError(source_name, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1, "",
+                     "YAML syntax error: " + e.msg);
+  }
+  if (docs.size() > 1) r.fail(docs[1], "", "a faults file holds one YAML document, found " + std::to_string(docs.size()));
+  try {
+    return read_faults(r, docs.empty() ? YAML::Node() : docs[0], source_name);
+  } catch (const YAML::Exception& e) {
+    throw SceneError(source_name, e.mark.is_null() ? 0 : e.mark.line + 1, e.mark.is_null() ? 0 : e.mark.column + 1,
+                     "", e.msg);
+  }
+}
+
+std::string to_string(FaultSpec::Type t) {
+  switch (t) {
+    case FaultSpec::Type::kDrop: return "drop";
+    case FaultSpec::Type::kNewStatic: return "new_static";
+    case FaultSpec::Type::kNewMovable: return "new_movable";
+    case FaultSpec::Type::kGraspFail: return "grasp_fail";
+    case FaultSpec::Type::kPoseNoise: return "pose_noise";
+    case FaultSpec::Type::kGripperNotEmpty: return "gripper_not_empty";
+  }
+  return "?";
+}
+
+std::string to_string(Contingency::Type t) {
+  return t == Contingency::Type::kGripperNotEmpty ? "gripper_not_empty" : "occluded";
 }
 
 }  // namespace ctamp::io

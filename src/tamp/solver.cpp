@@ -33,6 +33,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 struct State {
   Eigen::VectorXd q;
   std::map<std::string, Isometry> poses;  // movable objects
+  std::string held;                       // in the gripper (only at a replanning start)
 };
 
 struct Branch {
@@ -100,7 +101,12 @@ class Engine {
       if (o.movable) start_.poses[o.name] = o.pose;
     }
     start_.q = sc.q_start;
-    tucked_ = sc.q_start;
+    start_.held = opt.held_object;
+    if (!start_.held.empty()) {
+      const io::SceneObject* h = sc.scene.find_object(start_.held);
+      if (!h || !h->movable) throw std::invalid_argument("held object '" + start_.held + "' is not a movable object of the scene");
+    }
+    tucked_ = opt.tucked.size() == sc.q_start.size() ? opt.tucked : sc.q_start;
     for (int l = 0; l < sc.model->num_links(); ++l) {
       const std::string& n = sc.model->links()[l].name;
       if (n.find("finger") != std::string::npos || n.find("palm") != std::string::npos) touch_links_.push_back(l);
@@ -110,6 +116,9 @@ class Engine {
   Solution run();
 
  private:
+  Solution run_goal(Clock::time_point t0);
+  Branch put_down(const State& s);
+  Branch tuck(const State& s);
   bool out_of_budget(std::string& why) const {
     if (opt_.stop.stop_requested()) return why = "stopped on request", true;
     if (deadline_.should_stop()) return why = "time limit reached", true;
@@ -121,6 +130,11 @@ class Engine {
   std::unique_ptr<motion::RobotMotion> motion_for(const State& s) const {
     geometry::CollisionWorld w = sc_.world;
     for (const auto& [name, pose] : s.poses) w.set_pose(name, pose);
+    if (!s.held.empty()) {
+      robot::KinematicsData data = sc_.model->make_data();
+      robot::forward_kinematics(*sc_.model, s.q, data);
+      w.attach(s.held, sc_.groups.tool_link, data.link_poses, touch_links_);
+    }
     auto m = std::make_unique<motion::RobotMotion>(sc_.model, sc_.groups, std::move(w), limits_);
     m->set_base_bounds(sc_.scene.x_min, sc_.scene.x_max, sc_.scene.y_min, sc_.scene.y_max);
     return m;
@@ -774,8 +788,7 @@ Solution Engine::run_fetch(const std::string& target, Clock::time_point t0) {
   return finish(Status::kSolved, "");
 }
 
-Solution Engine::run() {
-  const auto t0 = Clock::now();
+Solution Engine::run_goal(Clock::time_point t0) {
   // The goal: a conjunction of (robot-at LOCATION) for now.
   std::string goal = sc_.scene.task.goal;
   {
@@ -858,6 +871,145 @@ Solution Engine::run() {
   sol_.stats.total_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   sol_.stats.ktree_nodes = static_cast<int>(sol_.ktree.size());
   return sol_;
+}
+
+// Replanning may start with the arm out (an action was interrupted): tuck it
+// before anything else, as every skill starts from the tucked arm.
+Branch Engine::tuck(const State& s) {
+  Branch b;
+  auto rm = motion_for(s);
+  // An interrupted action may leave the hand against an object (one just
+  // dropped or missed): the retreat may touch it, as after a place.
+  {
+    robot::KinematicsData data = sc_.model->make_data();
+    robot::forward_kinematics(*sc_.model, s.q, data);
+    for (const auto& name : rm->world().touching_movables(data.link_poses)) rm->world().remove_object(name);
+  }
+  Eigen::VectorXd goal_q = tucked_;
+  goal_q.head<3>() = s.q.head<3>();
+  auto r = query(*rm, motion::Group::kArm, s.q, rm->extract(motion::Group::kArm, goal_q), CheckMode::kAll);
+  if (!r.exact()) {
+    failures_.push_back("no arm motion back to tucked from the start configuration");
+    return b;
+  }
+  b.cost = r.effort;
+  b.actions.push_back({"move-arm", {"current", "tucked"}, r.trajectory.duration(), r.effort, r.path, r.trajectory, {}, Isometry::Identity()});
+  b.end = s;
+  b.end.q = r.path.back();
+  return b;
+}
+
+// The gripper holds an object at the start (Figure 1 of the paper, "gripper not
+// empty", or a replan while carrying): put it down upright on the free floor
+// beside the robot, without moving the base, then tuck the arm.
+Branch Engine::put_down(const State& s) {
+  Branch best;
+  const std::string obj = s.held;
+  const io::SceneObject* so = sc_.scene.find_object(obj);
+  robot::KinematicsData data = sc_.model->make_data();
+  robot::forward_kinematics(*sc_.model, s.q, data);
+  const Isometry tool = data.link_poses[sc_.groups.tool_link];
+  const Isometry held = s.poses.at(obj);
+  const Isometry obj_in_tool = tool.inverse() * held;
+  if (held.linear().col(2).z() < 0.99) {
+    failures_.push_back("cannot put down " + obj + ": it is not upright in the gripper");
+    return best;
+  }
+  const double half_z = so->shape.half_extents().z();
+  const double mass = so->mass;
+  std::uniform_real_distribution<double> ur(0.45, 0.95), uang(-M_PI / 2, M_PI / 2), uyaw(-M_PI, M_PI);
+  const double heading = s.q[2];
+  int tried = 0;
+  for (int attempt = 0; attempt < 150 && tried < opt_.placements_per_object; ++attempt) {
+    std::string why;
+    if (out_of_budget(why)) break;
+    const double r = ur(rng_), a = heading + uang(rng_);
+    Isometry place = Isometry::Identity();
+    place.linear() = Eigen::AngleAxisd(uyaw(rng_), Eigen::Vector3d::UnitZ()).toRotationMatrix() * held.linear();
+    place.translation() << s.q[0] + r * std::cos(a), s.q[1] + r * std::sin(a), half_z;
+    if (place.translation().x() < sc_.scene.x_min || place.translation().x() > sc_.scene.x_max ||
+        place.translation().y() < sc_.scene.y_min || place.translation().y() > sc_.scene.y_max) {
+      continue;
+    }
+    const auto ik = robot::solve_ik(*sc_.model, sc_.groups, place * obj_in_tool.inverse(), s.q, rng_);
+    if (!ik) continue;
+    auto rm = motion_for(s);
+    if (!rm->valid(*ik, CheckMode::kAll)) continue;
+    ++tried;
+    auto to_place = query(*rm, motion::Group::kArm, s.q, rm->extract(motion::Group::kArm, *ik), CheckMode::kAll, mass);
+    if (!to_place.exact()) continue;
+    Branch b;
+    b.cost = to_place.effort;
+    b.actions.push_back({"move-arm", {"current", "extended"}, to_place.trajectory.duration(), to_place.effort, to_place.path,
+                         to_place.trajectory, {}, Isometry::Identity()});
+    robot::forward_kinematics(*sc_.model, to_place.path.back(), data);
+    rm->world().detach(obj, data.link_poses);
+    SolvedAction rel;
+    rel.name = "place";
+    rel.args = {obj, "floor", "current"};
+    rel.object = obj;
+    rel.object_pose = rm->world().pose(obj);
+    rel.duration = sc_.scene.durations.release;
+    rel.effort = effort_->action(motion::DiscreteAction::kRelease);
+    b.cost += rel.effort;
+    b.actions.push_back(rel);
+    // The retreat starts with the fingers around the object: it may touch it.
+    motion::RobotMotion without(sc_.model, sc_.groups, rm->world(), limits_);
+    without.world().remove_object(obj);
+    Eigen::VectorXd goal_q = tucked_;
+    goal_q.head<3>() = s.q.head<3>();
+    auto back = query(without, motion::Group::kArm, to_place.path.back(), without.extract(motion::Group::kArm, goal_q),
+                      CheckMode::kAll);
+    if (!back.exact()) continue;
+    b.cost += back.effort;
+    b.actions.push_back({"move-arm", {"extended", "tucked"}, back.trajectory.duration(), back.effort, back.path, back.trajectory,
+                         {}, Isometry::Identity()});
+    b.end = s;
+    b.end.held.clear();
+    b.end.q = back.path.back();
+    b.end.poses[obj] = rel.object_pose;
+    b.moved.push_back(obj);
+    if (b.cost < best.cost) best = std::move(b);
+  }
+  if (best.cost == kInf) failures_.push_back("no free floor place beside the robot to put " + obj + " down");
+  return best;
+}
+
+Solution Engine::run() {
+  const auto t0 = Clock::now();
+  Branch prefix;
+  prefix.cost = 0.0;
+  prefix.end = start_;
+  if (!start_.held.empty()) {
+    if (sc_.scene.task.goal.find("(holding " + start_.held + ")") != std::string::npos) {
+      sol_.status = Status::kSolved;
+      sol_.total_effort = 0.0;
+      sol_.message = "the goal object is already in the gripper";
+      add_node("start", 0.0, -1, "");
+      sol_.stats.ktree_nodes = 1;
+      return sol_;
+    }
+    prefix = put_down(start_);
+  } else {
+    const Eigen::VectorXd arm = start_.q - tucked_;
+    bool out = false;
+    for (int j : sc_.groups.arm_joints) out = out || std::fabs(arm[sc_.model->joints()[j].q_index]) > 1e-6;
+    if (out) prefix = tuck(start_);
+  }
+  if (prefix.cost == kInf) {
+    sol_.status = Status::kUnsolvable;
+    sol_.message = "the robot cannot get ready from its start configuration. Tried: ";
+    for (std::size_t i = 0; i < failures_.size(); ++i) sol_.message += (i ? "; " : "") + failures_[i];
+    return sol_;
+  }
+  start_ = prefix.end;
+  Solution s = run_goal(t0);
+  if (!prefix.actions.empty()) {
+    s.actions.insert(s.actions.begin(), prefix.actions.begin(), prefix.actions.end());
+    s.moved_objects.insert(s.moved_objects.begin(), prefix.moved.begin(), prefix.moved.end());
+    if (s.status == Status::kSolved) s.total_effort += prefix.cost;
+  }
+  return s;
 }
 
 }  // namespace

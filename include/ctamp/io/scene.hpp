@@ -96,6 +96,20 @@ struct TaskSpec {
   std::string goal;    ///< a PDDL goal description
 };
 
+/// A contemplated event (the paper's conditional planning): the executor
+/// observes it and takes a branch planned in advance, without replanning.
+/// Scene key `contingencies` (docs/scene-format.md).
+struct Contingency {
+  enum class Type {
+    kGripperNotEmpty,  ///< at a pick, the gripper already holds `object` (Figure 1 of the paper)
+    kOccluded,         ///< `object` stands at its pose and hides `target`
+  };
+  Type type = Type::kGripperNotEmpty;
+  double probability = 0.5;  ///< of the event, at each point where it can happen (for the expected effort)
+  SceneObject object;        ///< the object in the hand (pose unused) or the occluder (with its pose)
+  std::string target;        ///< kOccluded: the object it hides
+};
+
 struct Scene {
   std::string file;
   RobotSpec robot;
@@ -105,6 +119,8 @@ struct Scene {
   std::vector<Location> locations;
   TaskSpec task;
   ActionDurations durations;
+  /// Contemplated events, planned for as branches of a conditional plan.
+  std::vector<Contingency> contingencies;
 
   const SceneObject* find_object(const std::string& name) const;
 };

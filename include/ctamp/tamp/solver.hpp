@@ -35,6 +35,13 @@ struct SolverOptions {
   std::string planner = "rrtconnect"; ///< motion planner for every query
   double query_time = 5.0;           ///< per motion query (s)
   Termination stop;                  ///< shares a stop flag with the caller
+  /// Replanning from an observed state: the scene object the gripper holds at
+  /// the start (its scene pose is its pose in the hand). The plan then begins
+  /// by putting it down on the floor beside the robot, unless it is the goal.
+  std::string held_object;
+  /// The arm's rest ("tucked") configuration, full robot vector; empty: the
+  /// scene's start. A plan that starts with the arm elsewhere first tucks it.
+  Eigen::VectorXd tucked;
 };
 
 /// One executed action of the solution.

@@ -1,0 +1,59 @@
+#pragma once
+/// What an executor runs a plan against: a World moves the robot in small
+/// steps, grasps and releases, and reports what the robot perceives. A real
+/// robot implements it with its controllers and perception; SimulatedWorld
+/// (simulated_world.hpp) implements it on the collision world with faults.
+/// Units: metres, radians, seconds.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "ctamp/io/scene.hpp"
+#include "ctamp/tamp/solver.hpp"
+
+namespace ctamp::execution {
+
+/// What the robot perceives after a step.
+struct Observation {
+  Eigen::VectorXd q;                     ///< full robot configuration
+  std::string held;                      ///< object in the gripper, empty when none
+  std::vector<io::SceneObject> objects;  ///< objects within sensor range, at their perceived poses
+};
+
+/// The result of a step.
+enum class StepStatus {
+  kOk,
+  kCollision,     ///< the step would hit something: the robot did not move
+  kGraspFailed,   ///< the fingers closed on nothing (object slipped, not there, hand busy)
+  kNotHolding,    ///< release with an empty hand
+};
+
+std::string to_string(StepStatus s);
+
+class World {
+ public:
+  virtual ~World() = default;
+  /// The executor commits to a plan (first plan, a branch, a replan): the
+  /// actions it is about to run. Simulations time their faults on the first.
+  virtual void on_plan(const std::vector<tamp::SolvedAction>& actions) { (void)actions; }
+  /// Called before each action starts.
+  virtual void begin_action(const tamp::SolvedAction& action) { (void)action; }
+  /// Moves the robot to `q`, a small step from where it is, taking `dt` seconds.
+  virtual StepStatus move_to(const Eigen::VectorXd& q, double dt) = 0;
+  /// Closes the gripper on `object` (taking `duration` s).
+  virtual StepStatus grasp(const std::string& object, double duration) = 0;
+  /// Opens the gripper: the held object stays where it is.
+  virtual StepStatus release(double duration) = 0;
+  virtual Observation observe() const = 0;
+};
+
+/// True when a tool frame at `tool` can close the fingers on an object of
+/// `shape` at `pose`: the tool point lies within the object's box grown by `margin` (m).
+bool within_grasp(const geometry::Isometry& tool, const geometry::Shape& shape, const geometry::Isometry& pose,
+                  double margin = 0.04);
+
+/// Links that may touch what the gripper closes on (fingers, palm), by name.
+std::vector<int> touch_links(const robot::RobotModel& model);
+
+}  // namespace ctamp::execution

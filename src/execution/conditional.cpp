@@ -1,0 +1,274 @@
+#include "ctamp/execution/conditional.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "ctamp/execution/world.hpp"
+#include "ctamp/robot/kinematics.hpp"
+
+namespace ctamp::execution {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+bool is_motion(const tamp::SolvedAction& a) { return a.name == "move-base" || a.name == "move-arm"; }
+
+std::string fmt(double v) {
+  if (!std::isfinite(v)) return "inf";
+  std::ostringstream s;
+  s.precision(2);
+  s << std::fixed << v;
+  return s.str();
+}
+
+}  // namespace
+
+std::string to_string(StepStatus s) {
+  switch (s) {
+    case StepStatus::kOk: return "ok";
+    case StepStatus::kCollision: return "collision";
+    case StepStatus::kGraspFailed: return "grasp failed";
+    case StepStatus::kNotHolding: return "not holding";
+  }
+  return "?";
+}
+
+bool within_grasp(const geometry::Isometry& tool, const geometry::Shape& shape, const geometry::Isometry& pose,
+                  double margin) {
+  const Eigen::Vector3d p = pose.inverse() * tool.translation();
+  const Eigen::Vector3d h = shape.half_extents();
+  if (shape.type == geometry::Shape::Type::kCylinder) {
+    return p.head<2>().norm() <= h.x() + margin && std::fabs(p.z()) <= h.z() + margin;
+  }
+  return (p.cwiseAbs() - h).maxCoeff() <= margin;
+}
+
+std::vector<int> touch_links(const robot::RobotModel& model) {
+  std::vector<int> out;
+  for (int l = 0; l < model.num_links(); ++l) {
+    const std::string& n = model.links()[l].name;
+    if (n.find("finger") != std::string::npos || n.find("palm") != std::string::npos) out.push_back(l);
+  }
+  return out;
+}
+
+const io::SceneObject* WorldState::find(const std::string& name) const {
+  for (const auto& o : objects)
+    if (o.name == name) return &o;
+  return nullptr;
+}
+
+io::SceneObject* WorldState::find(const std::string& name) {
+  for (auto& o : objects)
+    if (o.name == name) return &o;
+  return nullptr;
+}
+
+WorldState initial_state(const io::LoadedScene& scene) {
+  WorldState s;
+  s.q = scene.q_start;
+  s.objects = scene.scene.objects;
+  return s;
+}
+
+io::LoadedScene rebase(const io::LoadedScene& base, const WorldState& state) {
+  io::LoadedScene out = base;
+  out.scene.objects = state.objects;
+  out.scene.robot.base = {state.q[0], state.q[1], state.q[2]};
+  out.q_start = state.q;
+  out.warnings.clear();
+  for (const auto& name : base.world.object_names()) {
+    if (!state.find(name)) out.world.remove_object(name);
+  }
+  for (const auto& o : state.objects) {
+    if (out.world.has_object(o.name)) {
+      out.world.set_pose(o.name, o.pose);
+    } else {
+      out.world.add_object(o.name, o.shape, o.pose, o.movable);
+    }
+  }
+  return out;
+}
+
+WorldState state_after(const io::LoadedScene& base, const WorldState& start,
+                       const std::vector<tamp::SolvedAction>& actions, std::size_t count) {
+  WorldState s = start;
+  robot::KinematicsData data = base.model->make_data();
+  auto tool_at = [&](const Eigen::VectorXd& q) {
+    robot::forward_kinematics(*base.model, q, data);
+    return data.link_poses[base.groups.tool_link];
+  };
+  geometry::Isometry in_tool = geometry::Isometry::Identity();
+  if (!s.held.empty()) {
+    if (const auto* o = s.find(s.held)) in_tool = tool_at(s.q).inverse() * o->pose;
+  }
+  for (std::size_t i = 0; i < std::min(count, actions.size()); ++i) {
+    const auto& a = actions[i];
+    if (is_motion(a) && !a.path.empty()) {
+      s.q = a.path.back();
+      if (!s.held.empty()) {
+        if (auto* o = s.find(s.held)) o->pose = tool_at(s.q) * in_tool;
+      }
+    } else if (a.name == "pick") {
+      s.held = a.object;
+      if (const auto* o = s.find(a.object)) in_tool = tool_at(s.q).inverse() * o->pose;
+    } else if (a.name == "place") {
+      if (auto* o = s.find(a.object)) o->pose = a.object_pose;
+      s.held.clear();
+    }
+  }
+  return s;
+}
+
+int ConditionalPlan::uncovered() const {
+  int n = 0;
+  for (const auto& b : branches)
+    for (const auto& d : b.decisions) n += d.child < 0;
+  return n;
+}
+
+std::string ConditionalPlan::to_dot() const {
+  std::ostringstream o;
+  o << "digraph conditional_plan {\n  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n";
+  for (const auto& b : branches) {
+    o << "  b" << b.id << " [label=\"" << (b.parent < 0 ? std::string("nominal") : b.condition) << "\\n"
+      << b.plan.actions.size() << " actions, effort " << fmt(b.plan.total_effort) << "\\nexpected " << fmt(b.expected_effort)
+      << ", worst " << fmt(b.worst_effort) << "\"" << (b.plan.status == tamp::Status::kSolved ? "" : ", color=red") << "];\n";
+    for (const auto& d : b.decisions) {
+      const std::string at = d.action < b.plan.actions.size() ? b.plan.actions[d.action].name : std::string("end");
+      if (d.child >= 0) {
+        o << "  b" << b.id << " -> b" << d.child << " [label=\"before action " << d.action << " (" << at << "): "
+          << d.condition << ", p=" << fmt(d.probability) << "\"];\n";
+      } else {
+        o << "  u" << b.id << "_" << d.action << "_" << d.contingency << " [label=\"no plan\", color=red];\n  b" << b.id << " -> u"
+          << b.id << "_" << d.action << "_" << d.contingency << " [label=\"" << d.condition << "\", color=red];\n";
+      }
+    }
+  }
+  o << "}\n";
+  return o.str();
+}
+
+namespace {
+
+struct Planner {
+  const io::LoadedScene& scene;
+  tamp::SolverOptions options;
+  int max_depth;
+  ConditionalPlan out;
+
+  // Index of the action where the arm starts towards the pick at `pick`.
+  static std::size_t approach_of(const std::vector<tamp::SolvedAction>& acts, std::size_t pick) {
+    std::size_t d = pick;
+    while (d > 0 && acts[d - 1].name == "move-arm") --d;
+    return d;
+  }
+
+  int expand(const WorldState& start, int parent, const std::string& condition, std::vector<int> used, int depth) {
+    PlanBranch b;
+    b.id = static_cast<int>(out.branches.size());
+    b.parent = parent;
+    b.condition = condition;
+    b.start = start;
+    tamp::SolverOptions o = options;
+    o.held_object = start.held;
+    b.plan = tamp::solve(rebase(scene, start), o);
+    out.branches.push_back(b);
+    const int id = b.id;
+    if (b.plan.status != tamp::Status::kSolved || depth >= max_depth) return id;
+    const auto& acts = out.branches[static_cast<std::size_t>(id)].plan.actions;
+    std::vector<Decision> decisions;
+    for (std::size_t i = 0; i < acts.size(); ++i) {
+      if (acts[i].name != "pick") continue;
+      const std::size_t d = approach_of(acts, i);
+      for (std::size_t c = 0; c < scene.scene.contingencies.size(); ++c) {
+        const auto& con = scene.scene.contingencies[c];
+        if (std::count(used.begin(), used.end(), static_cast<int>(c)) || start.find(con.object.name)) continue;
+        if (con.type == io::Contingency::Type::kOccluded && con.target != acts[i].object) continue;
+        Decision dec;
+        dec.action = d;
+        dec.contingency = static_cast<int>(c);
+        dec.probability = con.probability;
+        dec.condition = con.type == io::Contingency::Type::kGripperNotEmpty
+                            ? "gripper holds " + con.object.name
+                            : con.target + " occluded by " + con.object.name;
+        const bool dup = std::any_of(decisions.begin(), decisions.end(), [&](const Decision& x) {
+          return x.action == dec.action && x.contingency == dec.contingency;
+        });
+        if (!dup) decisions.push_back(dec);
+      }
+    }
+    for (auto& dec : decisions) {
+      if (options.stop.stop_requested()) break;
+      const auto& con = scene.scene.contingencies[static_cast<std::size_t>(dec.contingency)];
+      WorldState s = state_after(scene, start, out.branches[static_cast<std::size_t>(id)].plan.actions, dec.action);
+      io::SceneObject obj = con.object;
+      if (con.type == io::Contingency::Type::kGripperNotEmpty) {
+        if (!s.held.empty()) continue;  // the plan itself holds something here: not this event
+        // In the hand as a top grasp would hold it.
+        robot::GraspOptions go;
+        go.side = false;
+        std::vector<geometry::Isometry> grasps;
+        try {
+          grasps = robot::grasps_for(obj.shape, go);
+        } catch (const std::exception&) {
+        }
+        if (grasps.empty()) continue;
+        robot::KinematicsData data = scene.model->make_data();
+        robot::forward_kinematics(*scene.model, s.q, data);
+        obj.pose = data.link_poses[scene.groups.tool_link] * grasps.front().inverse();
+        s.held = obj.name;
+      }
+      s.objects.push_back(obj);
+      std::vector<int> u = used;
+      u.push_back(dec.contingency);
+      dec.child = expand(s, id, dec.condition, u, depth + 1);
+      if (out.branches[static_cast<std::size_t>(dec.child)].plan.status != tamp::Status::kSolved) dec.child = -1;
+    }
+    out.branches[static_cast<std::size_t>(id)].decisions = decisions;
+    return id;
+  }
+
+  // Expected and worst effort, leaves first: the executor meets the decisions
+  // in order and leaves the branch at the first event that happens.
+  void cost(int id) {
+    PlanBranch& b = out.branches[static_cast<std::size_t>(id)];
+    for (const auto& d : b.decisions)
+      if (d.child >= 0) cost(d.child);
+    if (b.plan.status != tamp::Status::kSolved) {
+      b.expected_effort = b.worst_effort = kInf;
+      return;
+    }
+    std::vector<double> prefix(b.plan.actions.size() + 1, 0.0);
+    for (std::size_t i = 0; i < b.plan.actions.size(); ++i) prefix[i + 1] = prefix[i] + b.plan.actions[i].effort;
+    // Prepended actions (tuck, put down) are part of total_effort as well.
+    double stay = 1.0, expected = 0.0, worst = b.plan.total_effort;
+    for (const auto& d : b.decisions) {
+      const double child = d.child >= 0 ? out.branches[static_cast<std::size_t>(d.child)].expected_effort : kInf;
+      const double child_worst = d.child >= 0 ? out.branches[static_cast<std::size_t>(d.child)].worst_effort : kInf;
+      if (d.probability <= 0.0) continue;  // cannot happen: neither costs nor bounds anything
+      expected += stay * d.probability * (prefix[d.action] + child);
+      worst = std::max(worst, prefix[d.action] + child_worst);
+      stay *= 1.0 - d.probability;
+    }
+    b.expected_effort = expected + stay * b.plan.total_effort;
+    b.worst_effort = worst;
+  }
+};
+
+}  // namespace
+
+ConditionalPlan plan_conditional(const io::LoadedScene& scene, const WorldState& start,
+                                 const tamp::SolverOptions& options, int max_depth) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Planner p{scene, options, max_depth, {}};
+  p.expand(start, -1, "", {}, 0);
+  p.cost(0);
+  p.out.planning_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return p.out;
+}
+
+}  // namespace ctamp::execution

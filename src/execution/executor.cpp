@@ -1,0 +1,387 @@
+#include "ctamp/execution/executor.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <sstream>
+
+#include "ctamp/motion/robot_motion.hpp"
+#include "ctamp/robot/kinematics.hpp"
+
+namespace ctamp::execution {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+bool is_motion(const tamp::SolvedAction& a) { return a.name == "move-base" || a.name == "move-arm"; }
+
+double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+std::string xy(const geometry::Isometry& p) {
+  std::ostringstream s;
+  s.precision(2);
+  s << std::fixed << "(" << p.translation().x() << ", " << p.translation().y() << ")";
+  return s.str();
+}
+
+// Configurations from a (exclusive) to b (inclusive), no two further apart than
+// `step` in the base position, the base yaw or any joint.
+std::vector<Eigen::VectorXd> densify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double step) {
+  Eigen::VectorXd d = b - a;
+  d[2] = wrap(d[2]);
+  double biggest = d.head<2>().norm();
+  for (int i = 2; i < d.size(); ++i) biggest = std::max(biggest, std::fabs(d[i]));
+  const int n = std::max(1, static_cast<int>(std::ceil(biggest / step)));
+  std::vector<Eigen::VectorXd> out;
+  for (int k = 1; k <= n; ++k) {
+    Eigen::VectorXd q = a + d * (static_cast<double>(k) / n);
+    q[2] = wrap(q[2]);
+    out.push_back(q);
+  }
+  return out;
+}
+
+class Executor {
+ public:
+  Executor(const io::LoadedScene& scene, World& world, const ExecutionOptions& options)
+      : scene_(scene), world_(world), opt_(options), touch_(touch_links(*scene.model)) {
+    opt_.solver.tucked = scene.q_start;
+    belief_ = initial_state(scene);
+  }
+
+  ExecutionReport run();
+
+ private:
+  const std::vector<tamp::SolvedAction>& acts() const {
+    return plan_.branches[static_cast<std::size_t>(branch_)].plan.actions;
+  }
+  void event(std::size_t action, const std::string& kind, const std::string& what) {
+    rep_.events.push_back({time_, action, kind, what, belief_.q[0], belief_.q[1]});
+  }
+  bool is_contingency_object(const std::string& name) const {
+    for (const auto& c : scene_.scene.contingencies)
+      if (c.object.name == name) return true;
+    return false;
+  }
+  bool integrate(const Observation& obs, std::size_t idx);
+  std::string hand_problem() const;
+  bool holds(const Decision& d) const;
+  std::size_t horizon(std::size_t idx) const;
+  std::string check(std::size_t idx, const Eigen::VectorXd& q_now, std::size_t next_waypoint);
+  bool replan(const std::string& reason, std::size_t idx);
+  bool fail(const std::string& why) {
+    rep_.succeeded = false;
+    rep_.message = why;
+    return false;
+  }
+  std::string goal_problem() const;
+
+  const io::LoadedScene& scene_;
+  World& world_;
+  ExecutionOptions opt_;
+  std::vector<int> touch_;
+  ExecutionReport rep_;
+  WorldState belief_;
+  ConditionalPlan plan_;
+  int branch_ = 0;
+  std::string expected_held_;
+  double time_ = 0.0;
+};
+
+// Folds an observation into the world model. Objects are only ever added or
+// moved, never forgotten: one out of sensor range stays where it was last seen.
+bool Executor::integrate(const Observation& obs, std::size_t idx) {
+  bool changed = false;
+  belief_.q = obs.q;
+  for (const auto& o : obs.objects) {
+    if (std::find(rep_.ever_seen.begin(), rep_.ever_seen.end(), o.name) == rep_.ever_seen.end())
+      rep_.ever_seen.push_back(o.name);
+    io::SceneObject* b = belief_.find(o.name);
+    if (!b) {
+      belief_.objects.push_back(o);
+      event(idx, is_contingency_object(o.name) ? "contemplated" : "seen",
+            "new " + std::string(o.movable ? "movable" : "static") + " object " + o.name + " at " + xy(o.pose));
+      changed = true;
+      continue;
+    }
+    const double moved = (b->pose.translation() - o.pose.translation()).norm();
+    const bool in_hand = o.name == obs.held || o.name == belief_.held;
+    if (!in_hand && moved > opt_.pose_tolerance) {
+      event(idx, "seen", o.name + " is not where it was believed: at " + xy(o.pose) + ", " + std::to_string(moved).substr(0, 4) +
+                             " m from " + xy(b->pose));
+      changed = true;
+    }
+    b->pose = o.pose;
+  }
+  if (obs.held != belief_.held) changed = true;
+  belief_.held = obs.held;
+  return changed;
+}
+
+// The hand differs from what the plan expects, and no branch is waiting for it.
+std::string Executor::hand_problem() const {
+  if (belief_.held == expected_held_) return "";
+  if (belief_.held.empty()) return expected_held_ + " fell from the gripper";
+  if (is_contingency_object(belief_.held) && expected_held_.empty()) {
+    // Contemplated: fine if a decision ahead in this branch expects it.
+    for (const auto& d : plan_.branches[static_cast<std::size_t>(branch_)].decisions) {
+      const auto& c = scene_.scene.contingencies[static_cast<std::size_t>(d.contingency)];
+      if (c.type == io::Contingency::Type::kGripperNotEmpty && c.object.name == belief_.held) return "";
+    }
+  }
+  return "the gripper holds " + belief_.held + (expected_held_.empty() ? "" : " instead of " + expected_held_);
+}
+
+bool Executor::holds(const Decision& d) const {
+  const auto& c = scene_.scene.contingencies[static_cast<std::size_t>(d.contingency)];
+  if (c.type == io::Contingency::Type::kGripperNotEmpty) return belief_.held == c.object.name;
+  const io::SceneObject* o = belief_.find(c.object.name);
+  return o && (o->pose.translation() - c.object.pose.translation()).norm() <= 0.1;
+}
+
+// The plan is checked up to the first decision whose event has been seen: the
+// branch taken there replaces the rest.
+std::size_t Executor::horizon(std::size_t idx) const {
+  for (const auto& d : plan_.branches[static_cast<std::size_t>(branch_)].decisions)
+    if (d.action >= idx && holds(d)) return d.action;
+  return acts().size();
+}
+
+// Look-ahead: can the rest of the plan run in the world model? The arm's
+// approach to a pick and its retreat from a place may touch that object, as
+// the planner allowed.
+std::string Executor::check(std::size_t idx, const Eigen::VectorXd& q_now, std::size_t next_waypoint) {
+  const std::size_t end = horizon(idx);
+  const io::LoadedScene ls = rebase(scene_, belief_);
+  motion::RobotMotion rm(ls.model, ls.groups, ls.world);
+  robot::KinematicsData data = ls.model->make_data();
+  auto fk = [&](const Eigen::VectorXd& q) -> const std::vector<geometry::Isometry>& {
+    robot::forward_kinematics(*ls.model, q, data);
+    return data.link_poses;
+  };
+  std::string held = belief_.held;
+  if (!held.empty() && rm.world().has_object(held)) rm.world().attach(held, ls.groups.tool_link, fk(q_now), touch_);
+  Eigen::VectorXd q = q_now;
+  const auto& a = acts();
+  for (std::size_t i = idx; i < end; ++i) {
+    const auto& act = a[i];
+    if (is_motion(act)) {
+      // What the motion may touch: the object of the next pick, the one just
+      // placed, and whatever the hand touches where the motion starts (a
+      // retreat after a drop or a missed grasp), as the planner allowed.
+      std::vector<std::string> ignore;
+      if (i + 1 < a.size() && a[i + 1].name == "pick") ignore.push_back(a[i + 1].object);
+      if (i > 0 && a[i - 1].name == "place") ignore.push_back(a[i - 1].object);
+      if (!act.path.empty()) {
+        for (const auto& t : rm.world().touching_movables(fk(i == idx ? q : act.path.front()))) ignore.push_back(t);
+      }
+      std::unique_ptr<motion::RobotMotion> without;
+      const motion::RobotMotion* m = &rm;
+      for (const auto& name : ignore) {
+        if (!rm.world().has_object(name) || name == held) continue;
+        if (!without) without = std::make_unique<motion::RobotMotion>(ls.model, ls.groups, rm.world());
+        if (without->world().has_object(name)) without->world().remove_object(name);
+      }
+      if (without) m = without.get();
+      for (std::size_t k = i == idx ? next_waypoint : 1; k < act.path.size(); ++k) {
+        for (const auto& p : densify(q, act.path[k], opt_.step)) {
+          if (!m->valid(p, geometry::CheckMode::kAll, false)) {
+            const auto hit = m->world().touching_movables(fk(p));
+            std::string who = hit.empty() ? "a static obstacle" : hit.front();
+            return "action " + std::to_string(i) + " (" + act.name + ") would collide with " + who;
+          }
+        }
+        q = act.path[k];
+      }
+    } else if (act.name == "pick") {
+      if (!held.empty()) return "the gripper holds " + held + " at the pick of " + act.object;
+      const io::SceneObject* o = belief_.find(act.object);
+      if (!o) return act.object + " is not in the world model";
+      if (!within_grasp(fk(q)[static_cast<std::size_t>(ls.groups.tool_link)], o->shape, o->pose))
+        return act.object + " is not where its pick expects it";
+      rm.world().attach(act.object, ls.groups.tool_link, fk(q), touch_);
+      held = act.object;
+    } else if (act.name == "place") {
+      if (held.empty()) return "nothing to place at action " + std::to_string(i);
+      rm.world().detach(held, fk(q));
+      held.clear();
+    }
+  }
+  return "";
+}
+
+bool Executor::replan(const std::string& reason, std::size_t idx) {
+  event(idx, "unexpected", reason);
+  ++rep_.replans;
+  if (rep_.replans > opt_.max_attempts) {
+    return fail("gave up after " + std::to_string(opt_.max_attempts) + " replans; the last event: " + reason);
+  }
+  if (opt_.solver.stop.stop_requested()) return fail("stopped on request");
+  const auto t0 = Clock::now();
+  ConditionalPlan p = plan_conditional(scene_, belief_, opt_.solver, opt_.max_depth);
+  ReplanRecord r;
+  r.time = time_;
+  r.reason = reason;
+  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.status = p.branches.empty() ? "none" : tamp::to_string(p.branches[0].plan.status);
+  r.planned_effort = p.solved() ? p.branches[0].plan.total_effort : 0.0;
+  rep_.replan_log.push_back(r);
+  event(idx, "replan", "replanned in " + std::to_string(r.seconds).substr(0, 5) + " s: " + r.status);
+  if (!p.solved()) {
+    return fail("replanning after \"" + reason + "\" found no plan (" + r.status +
+                "): " + (p.branches.empty() ? std::string() : p.branches[0].plan.message));
+  }
+  plan_ = std::move(p);
+  branch_ = 0;
+  expected_held_ = belief_.held;
+  world_.on_plan(acts());
+  return true;
+}
+
+std::string Executor::goal_problem() const {
+  const std::string& goal = scene_.scene.task.goal;
+  const std::string hk = "(holding ", rk = "(robot-at ";
+  if (auto h = goal.find(hk); h != std::string::npos) {
+    const std::string obj = goal.substr(h + hk.size(), goal.find(')', h) - h - hk.size());
+    if (belief_.held != obj) return "the goal wants " + obj + " in the gripper";
+  }
+  if (auto r = goal.find(rk); r != std::string::npos) {
+    const std::string loc = goal.substr(r + rk.size(), goal.find(')', r) - r - rk.size());
+    for (const auto& l : scene_.scene.locations) {
+      if (l.name == loc && l.base) {
+        const double d = std::hypot(belief_.q[0] - l.base->x, belief_.q[1] - l.base->y);
+        if (d > 0.1) return "the robot is " + std::to_string(d).substr(0, 4) + " m from " + loc;
+      }
+    }
+  }
+  return "";
+}
+
+ExecutionReport Executor::run() {
+  plan_ = plan_conditional(scene_, belief_, opt_.solver, opt_.max_depth);
+  rep_.first_plan = plan_;
+  if (!plan_.solved()) {
+    rep_.message = "no plan: " + (plan_.branches.empty() ? std::string("nothing planned") : plan_.branches[0].plan.message);
+    rep_.belief = belief_;
+    return rep_;
+  }
+  rep_.planned_effort = plan_.branches[0].plan.total_effort;
+  rep_.expected_effort = plan_.expected_effort();
+  rep_.worst_effort = plan_.worst_effort();
+  world_.on_plan(acts());
+  std::size_t idx = 0;
+  bool ok = true;
+  for (int guard = 0; ok && guard < 100000; ++guard) {
+    if (opt_.solver.stop.stop_requested()) {
+      ok = fail("stopped on request");
+      break;
+    }
+    if (idx >= acts().size()) {
+      const std::string why = goal_problem();
+      if (why.empty()) {
+        rep_.succeeded = true;
+        rep_.message = "goal reached";
+        break;
+      }
+      ok = replan("the plan ended but " + why, idx);
+      idx = 0;
+      continue;
+    }
+    const tamp::SolvedAction& a = acts()[idx];
+    world_.begin_action(a);
+    integrate(world_.observe(), idx);
+    // A contemplated event: take the branch planned for it.
+    bool switched = false;
+    for (const auto& d : plan_.branches[static_cast<std::size_t>(branch_)].decisions) {
+      if (d.action != idx || !holds(d)) continue;
+      if (d.child < 0) break;  // no branch: the monitor below replans
+      event(idx, "branch", d.condition);
+      rep_.branches_taken.push_back(d.condition);
+      branch_ = d.child;
+      expected_held_ = belief_.held;
+      world_.on_plan(acts());
+      idx = 0;
+      switched = true;
+      break;
+    }
+    if (switched) continue;
+    std::string why = hand_problem();
+    if (why.empty()) why = check(idx, belief_.q, 1);
+    if (!why.empty()) {
+      ok = replan(why, idx);
+      idx = 0;
+      continue;
+    }
+    ExecutedAction ex;
+    ex.name = a.name;
+    ex.args = a.args;
+    ex.start = time_;
+    if (is_motion(a)) {
+      const auto& times = a.trajectory.times();
+      const bool timed = times.size() == a.path.size();
+      Eigen::VectorXd q = belief_.q;
+      std::string stop;
+      for (std::size_t k = 1; k < a.path.size() && stop.empty(); ++k) {
+        const auto steps = densify(q, a.path[k], opt_.step);
+        const double seg = timed ? times[k] - times[k - 1] : a.duration / static_cast<double>(a.path.size() - 1);
+        for (const auto& p : steps) {
+          const double dt = seg / static_cast<double>(steps.size());
+          const StepStatus st = world_.move_to(p, dt);
+          time_ += dt;
+          ex.duration += dt;
+          if (st != StepStatus::kOk) {
+            stop = "the robot was stopped: " + to_string(st);
+            break;
+          }
+          ex.base_trace.push_back(p.head<3>());
+          q = p;
+          if (integrate(world_.observe(), idx)) {
+            stop = hand_problem();
+            if (stop.empty()) stop = check(idx, q, k + ((p - a.path[k]).norm() < 1e-12 ? 1 : 0));
+            if (!stop.empty()) break;
+          }
+        }
+      }
+      ex.effort = a.duration > 0 ? a.effort * std::min(1.0, ex.duration / a.duration) : a.effort;
+      ex.completed = stop.empty();
+      rep_.executed.push_back(ex);
+      rep_.executed_time += ex.duration;
+      rep_.executed_effort += ex.effort;
+      if (!stop.empty()) {
+        ok = replan(stop, idx);
+        idx = 0;
+        continue;
+      }
+    } else if (a.name == "pick" || a.name == "place") {
+      const StepStatus st = a.name == "pick" ? world_.grasp(a.object, a.duration) : world_.release(a.duration);
+      time_ += a.duration;
+      ex.duration = a.duration;
+      ex.effort = a.effort;
+      integrate(world_.observe(), idx);
+      ex.completed = st == StepStatus::kOk;
+      rep_.executed.push_back(ex);
+      rep_.executed_time += ex.duration;
+      rep_.executed_effort += ex.effort;
+      if (a.name == "pick" && (st != StepStatus::kOk || belief_.held != a.object)) {
+        ok = replan("the grasp of " + a.object + " failed (" + to_string(st) + ")", idx);
+        idx = 0;
+        continue;
+      }
+      expected_held_ = a.name == "pick" ? a.object : std::string();
+    }
+    ++idx;
+  }
+  rep_.belief = belief_;
+  return rep_;
+}
+
+}  // namespace
+
+ExecutionReport execute(const io::LoadedScene& scene, World& world, const ExecutionOptions& options) {
+  Executor e(scene, world, options);
+  return e.run();
+}
+
+}  // namespace ctamp::execution

@@ -1,0 +1,312 @@
+#include "ctamp/execution/simulated_world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "ctamp/robot/kinematics.hpp"
+
+namespace ctamp::execution {
+
+namespace {
+
+std::string at_xy(const geometry::Isometry& p) {
+  std::ostringstream s;
+  s.precision(2);
+  s << std::fixed << "(" << p.translation().x() << ", " << p.translation().y() << ")";
+  return s.str();
+}
+
+double yaw_of(const geometry::Isometry& p) { return std::atan2(p.linear()(1, 0), p.linear()(0, 0)); }
+
+}  // namespace
+
+SimulatedWorld::SimulatedWorld(const io::LoadedScene& truth, std::vector<io::FaultSpec> faults, SimulationOptions options)
+    : base_(truth), world_(truth.world), state_(initial_state(truth)), options_(options), rng_(options.seed) {
+  touch_ = touch_links(*truth.model);
+  std::vector<geometry::RobotBody> bodies;
+  for (const auto& b : truth.model->collision_bodies()) {
+    if (std::find(touch_.begin(), touch_.end(), b.link) == touch_.end()) bodies.push_back(b);
+  }
+  world_.set_robot(std::move(bodies), truth.model->num_links());
+  for (auto& f : faults) faults_.push_back({std::move(f), false});
+}
+
+std::vector<geometry::Isometry> SimulatedWorld::link_poses(const Eigen::VectorXd& q) const {
+  robot::KinematicsData data = base_.model->make_data();
+  robot::forward_kinematics(*base_.model, q, data);
+  return data.link_poses;
+}
+
+void SimulatedWorld::on_plan(const std::vector<tamp::SolvedAction>& actions) {
+  path_.clear();
+  double total = 0.0;
+  for (const auto& a : actions) {
+    total += a.duration;
+    if (a.name == "move-base")
+      for (const auto& q : a.path) path_.push_back(q.head<2>());
+  }
+  if (nominal_ < 0) nominal_ = total;
+  fire_due(false);
+}
+
+void SimulatedWorld::begin_action(const tamp::SolvedAction& action) { fire_due(action.name == "move-arm"); }
+
+StepStatus SimulatedWorld::move_to(const Eigen::VectorXd& q, double dt) {
+  time_ += dt;
+  const auto lp = link_poses(q);
+  if (world_.robot_in_collision(lp, geometry::CheckMode::kAll)) {
+    fire_due(false);
+    return StepStatus::kCollision;
+  }
+  state_.q = q;
+  if (!state_.held.empty()) {
+    if (auto* o = state_.find(state_.held)) o->pose = lp[base_.groups.tool_link] * in_tool_;
+  }
+  fire_due(false);
+  return StepStatus::kOk;
+}
+
+StepStatus SimulatedWorld::grasp(const std::string& object, double duration) {
+  time_ += duration;
+  fire_due(false);
+  if (!state_.held.empty()) return StepStatus::kGraspFailed;
+  io::SceneObject* o = state_.find(object);
+  if (!o || !o->graspable) return StepStatus::kGraspFailed;
+  const auto lp = link_poses(state_.q);
+  const geometry::Isometry tool = lp[base_.groups.tool_link];
+  if (!within_grasp(tool, o->shape, o->pose, options_.grasp_margin)) return StepStatus::kGraspFailed;
+  if (grasp_failures_left_ > 0 && (grasp_fail_object_.empty() || grasp_fail_object_ == object)) {
+    --grasp_failures_left_;
+    return StepStatus::kGraspFailed;
+  }
+  world_.attach(object, base_.groups.tool_link, lp, touch_);
+  in_tool_ = tool.inverse() * o->pose;
+  state_.held = object;
+  return StepStatus::kOk;
+}
+
+StepStatus SimulatedWorld::release(double duration) {
+  time_ += duration;
+  if (state_.held.empty()) {
+    fire_due(false);
+    return StepStatus::kNotHolding;
+  }
+  world_.detach(state_.held, link_poses(state_.q));
+  state_.held.clear();
+  fire_due(false);
+  return StepStatus::kOk;
+}
+
+Observation SimulatedWorld::observe() const {
+  Observation obs;
+  obs.q = state_.q;
+  obs.held = state_.held;
+  const Eigen::Vector2d base = state_.q.head<2>();
+  for (const auto& o : state_.objects) {
+    if (o.name == state_.held || (o.pose.translation().head<2>() - base).norm() <= options_.sensor_range) {
+      obs.objects.push_back(o);
+    }
+  }
+  return obs;
+}
+
+std::vector<InjectedFault> SimulatedWorld::pending() const {
+  std::vector<InjectedFault> out;
+  for (const auto& p : faults_) {
+    if (!p.done) out.push_back({p.spec.type, time_, "never happened: " + io::to_string(p.spec.type), false});
+  }
+  return out;
+}
+
+// An object let go of (or knocked off) comes to rest upright on the highest
+// surface below it, or on the floor, and slides out of anything it would overlap.
+void SimulatedWorld::settle(const std::string& name) {
+  io::SceneObject* o = state_.find(name);
+  if (!o) return;
+  const Eigen::Vector3d p = o->pose.translation();
+  const double half = o->shape.half_extents().z();
+  double z = half;
+  std::string support;
+  for (const auto& s : base_.scene.surfaces) {
+    if (p.x() >= s.x_min && p.x() <= s.x_max && p.y() >= s.y_min && p.y() <= s.y_max && s.z <= p.z() && s.z + half > z) {
+      z = s.z + half;
+      support = s.object;
+    }
+  }
+  geometry::Isometry rest = geometry::Isometry::Identity();
+  rest.linear() = Eigen::AngleAxisd(yaw_of(o->pose), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  rest.translation() << p.x(), p.y(), z + 1e-3;
+  const auto lp = link_poses(state_.q);
+  Eigen::Vector2d away = p.head<2>() - state_.q.head<2>();
+  away = away.norm() > 1e-6 ? away.normalized() : Eigen::Vector2d(1, 0);
+  for (int k = 0; k <= 30; ++k) {
+    geometry::Isometry t = rest;
+    t.translation().head<2>() += away * (0.05 * k);
+    world_.set_pose(name, t);
+    auto touching = world_.objects_touching(name);
+    touching.erase(std::remove(touching.begin(), touching.end(), support), touching.end());
+    const auto robot = world_.touching_movables(lp);
+    if (touching.empty() && std::find(robot.begin(), robot.end(), name) == robot.end()) {
+      o->pose = t;
+      return;
+    }
+  }
+  world_.set_pose(name, rest);
+  o->pose = rest;
+}
+
+void SimulatedWorld::drop_held() {
+  const std::string name = state_.held;
+  world_.detach(name, link_poses(state_.q));
+  state_.held.clear();
+  settle(name);
+}
+
+bool SimulatedWorld::place_obstacle(io::SceneObject object, const io::FaultSpec& f, std::string& where) {
+  if (state_.find(object.name)) {
+    where = "an object named " + object.name + " already exists";
+    return false;
+  }
+  const auto lp = link_poses(state_.q);
+  auto free_at = [&](const geometry::Isometry& pose) {
+    world_.add_object(object.name, object.shape, pose, object.movable);
+    const bool ok = world_.objects_touching(object.name).empty() && !world_.robot_in_collision(lp, geometry::CheckMode::kAll);
+    if (!ok) world_.remove_object(object.name);
+    return ok;
+  };
+  std::vector<geometry::Isometry> candidates;
+  if (f.has_pose) {
+    candidates.push_back(object.pose);
+  } else if (path_.size() >= 2) {
+    // On the base path still ahead: from the point nearest the robot, `ahead` m on.
+    std::size_t near = 0;
+    for (std::size_t i = 0; i < path_.size(); ++i)
+      if ((path_[i] - state_.q.head<2>()).norm() < (path_[near] - state_.q.head<2>()).norm()) near = i;
+    for (int k = 0; k < 8; ++k) {
+      double want = f.ahead + 0.25 * k, walked = 0.0;
+      for (std::size_t i = near; i + 1 < path_.size(); ++i) {
+        const Eigen::Vector2d a = path_[i], b = path_[i + 1];
+        const double len = (b - a).norm();
+        if (walked + len >= want && len > 1e-9) {
+          const Eigen::Vector2d c = a + (b - a) * ((want - walked) / len);
+          if ((c - path_.back()).norm() < 0.6) break;  // not on the goal itself
+          geometry::Isometry t = geometry::Isometry::Identity();
+          t.linear() = Eigen::AngleAxisd(std::atan2((b - a).y(), (b - a).x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          t.translation() << c.x(), c.y(), object.shape.half_extents().z() + 1e-3;
+          candidates.push_back(t);
+          break;
+        }
+        walked += len;
+      }
+    }
+  }
+  for (const auto& pose : candidates) {
+    if (free_at(pose)) {
+      object.pose = pose;
+      where = object.name + " appeared at " + at_xy(pose);
+      state_.objects.push_back(object);
+      return true;
+    }
+  }
+  where = candidates.empty() ? "no base path ahead to put " + object.name + " on" : "no free place for " + object.name;
+  return false;
+}
+
+void SimulatedWorld::fire_due(bool arm_motion_starts) {
+  if (nominal_ < 0) return;
+  using T = io::FaultSpec::Type;
+  for (auto& p : faults_) {
+    if (p.done || time_ + 1e-9 < p.spec.at * nominal_) continue;
+    const io::FaultSpec& f = p.spec;
+    InjectedFault log{f.type, time_, "", false};
+    switch (f.type) {
+      case T::kDrop:
+        if (state_.held.empty()) continue;  // waits until something is carried
+        log.what = state_.held;
+        drop_held();
+        log.what += " fell at " + at_xy(state_.find(log.what)->pose);
+        log.injected = true;
+        break;
+      case T::kPoseNoise: {
+        io::SceneObject* o = state_.find(f.target);
+        if (!o || o->name == state_.held) {
+          log.what = f.target + ": no such object on the floor to displace";
+          break;
+        }
+        geometry::Isometry t = o->pose;
+        t.translation().x() += f.dx;
+        t.translation().y() += f.dy;
+        t.linear() = Eigen::AngleAxisd(f.dyaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * t.linear();
+        o->pose = t;
+        world_.set_pose(o->name, t);
+        log.what = o->name + " is really at " + at_xy(t);
+        log.injected = true;
+        break;
+      }
+      case T::kGraspFail:
+        grasp_failures_left_ += f.count;
+        grasp_fail_object_ = f.target;
+        log.what = "the next " + std::to_string(f.count) + " grasps" + (f.target.empty() ? "" : " of " + f.target) + " fail";
+        log.injected = true;
+        break;
+      case T::kNewStatic:
+      case T::kNewMovable:
+        log.injected = place_obstacle(*f.object, f, log.what);
+        break;
+      case T::kGripperNotEmpty: {
+        if (!arm_motion_starts || !state_.held.empty()) continue;
+        io::SceneObject o = *f.object;
+        robot::GraspOptions go;
+        go.side = false;
+        std::vector<geometry::Isometry> grasps;
+        try {
+          grasps = robot::grasps_for(o.shape, go);
+        } catch (const std::exception&) {
+        }
+        if (grasps.empty() || state_.find(o.name)) {
+          log.what = o.name + " cannot be put in the hand";
+          break;
+        }
+        const auto lp = link_poses(state_.q);
+        o.pose = lp[base_.groups.tool_link] * grasps.front().inverse();
+        world_.add_object(o.name, o.shape, o.pose, true);
+        world_.attach(o.name, base_.groups.tool_link, lp, touch_);
+        in_tool_ = grasps.front().inverse();
+        state_.objects.push_back(o);
+        state_.held = o.name;
+        log.what = o.name + " is in the gripper";
+        log.injected = true;
+        break;
+      }
+    }
+    p.done = true;
+    log_.push_back(log);
+  }
+}
+
+Accounting account(const WorldState& belief, const WorldState& truth, const std::vector<std::string>& ever_seen,
+                   double tolerance) {
+  Accounting a;
+  for (const auto& t : truth.objects) {
+    const bool seen = std::find(ever_seen.begin(), ever_seen.end(), t.name) != ever_seen.end();
+    const io::SceneObject* b = belief.find(t.name);
+    if (!b) {
+      if (seen) a.problems.push_back(t.name + ": seen but missing from the world model");
+      continue;
+    }
+    if (seen && (b->pose.translation() - t.pose.translation()).norm() > tolerance) {
+      a.problems.push_back(t.name + ": believed at " + at_xy(b->pose) + " but is at " + at_xy(t.pose));
+    }
+  }
+  for (const auto& b : belief.objects) {
+    if (!truth.find(b.name)) a.problems.push_back(b.name + ": in the world model but not in the world");
+  }
+  if (belief.held != truth.held) {
+    a.problems.push_back("believed to hold '" + belief.held + "' but holds '" + truth.held + "'");
+  }
+  a.ok = a.problems.empty();
+  return a;
+}
+
+}  // namespace ctamp::execution
