@@ -39,18 +39,23 @@ std::vector<geometry::Isometry> SimulatedWorld::link_poses(const Eigen::VectorXd
 }
 
 void SimulatedWorld::on_plan(const std::vector<tamp::SolvedAction>& actions) {
-  path_.clear();
+  plan_paths_.clear();
+  cursor_ = -1;
   double total = 0.0;
   for (const auto& a : actions) {
     total += a.duration;
+    plan_paths_.emplace_back();
     if (a.name == "move-base")
-      for (const auto& q : a.path) path_.push_back(q.head<2>());
+      for (const auto& q : a.path) plan_paths_.back().push_back(q.head<2>());
   }
   if (nominal_ < 0) nominal_ = total;
   fire_due(false);
 }
 
-void SimulatedWorld::begin_action(const tamp::SolvedAction& action) { fire_due(action.name == "move-arm"); }
+void SimulatedWorld::begin_action(const tamp::SolvedAction& action) {
+  ++cursor_;
+  fire_due(action.name == "move-arm");
+}
 
 StepStatus SimulatedWorld::move_to(const Eigen::VectorXd& q, double dt) {
   time_ += dt;
@@ -114,7 +119,7 @@ Observation SimulatedWorld::observe() const {
 std::vector<InjectedFault> SimulatedWorld::pending() const {
   std::vector<InjectedFault> out;
   for (const auto& p : faults_) {
-    if (!p.done) out.push_back({p.spec.type, time_, "never happened: " + io::to_string(p.spec.type), false});
+    if (!p.done) out.push_back({p.spec.type, time_, "never happened (nothing held, or no free place on the path ahead)", false});
   }
   return out;
 }
@@ -178,19 +183,32 @@ bool SimulatedWorld::place_obstacle(io::SceneObject object, const io::FaultSpec&
   std::vector<geometry::Isometry> candidates;
   if (f.has_pose) {
     candidates.push_back(object.pose);
-  } else if (path_.size() >= 2) {
-    // On the base path still ahead: from the point nearest the robot, `ahead` m on.
+  } else {
+    // On the base path still ahead: the rest of the current action's (from the
+    // point nearest the robot) and those of the actions after it, `ahead` m on.
+    std::vector<Eigen::Vector2d> ahead_path;
     std::size_t near = 0;
-    for (std::size_t i = 0; i < path_.size(); ++i)
-      if ((path_[i] - state_.q.head<2>()).norm() < (path_[near] - state_.q.head<2>()).norm()) near = i;
-    for (int k = 0; k < 8; ++k) {
-      double want = f.ahead + 0.25 * k, walked = 0.0;
-      for (std::size_t i = near; i + 1 < path_.size(); ++i) {
-        const Eigen::Vector2d a = path_[i], b = path_[i + 1];
+    const std::size_t first = static_cast<std::size_t>(std::max(cursor_, 0));
+    for (std::size_t a = first; a < plan_paths_.size(); ++a) {
+      for (const auto& p : plan_paths_[a]) {
+        if (a == first && (p - state_.q.head<2>()).norm() < (ahead_path.empty() ? 1e18 : (ahead_path[near] - state_.q.head<2>()).norm()))
+          near = ahead_path.size();
+        ahead_path.push_back(p);
+      }
+    }
+    if (ahead_path.empty()) ahead_path.push_back(state_.q.head<2>());
+    // Preferred distance first, then further on, then closer (never under 0.6 m).
+    std::vector<double> wants;
+    for (int k = 0; k < 8; ++k) wants.push_back(f.ahead + 0.25 * k);
+    for (double d = f.ahead - 0.2; d >= 0.6; d -= 0.2) wants.push_back(d);
+    for (double want : wants) {
+      double walked = 0.0;
+      for (std::size_t i = near; i + 1 < ahead_path.size(); ++i) {
+        const Eigen::Vector2d a = ahead_path[i], b = ahead_path[i + 1];
         const double len = (b - a).norm();
         if (walked + len >= want && len > 1e-9) {
           const Eigen::Vector2d c = a + (b - a) * ((want - walked) / len);
-          if ((c - path_.back()).norm() < 0.6) break;  // not on the goal itself
+          if ((c - ahead_path.back()).norm() < 1.0) break;  // the goal stays reachable
           geometry::Isometry t = geometry::Isometry::Identity();
           t.linear() = Eigen::AngleAxisd(std::atan2((b - a).y(), (b - a).x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
           t.translation() << c.x(), c.y(), object.shape.half_extents().z() + 1e-3;
@@ -253,6 +271,8 @@ void SimulatedWorld::fire_due(bool arm_motion_starts) {
       case T::kNewStatic:
       case T::kNewMovable:
         log.injected = place_obstacle(*f.object, f, log.what);
+        // No free spot on the path ahead yet: try again as the robot moves on.
+        if (!log.injected && !f.has_pose) continue;
         break;
       case T::kGripperNotEmpty: {
         if (!arm_motion_starts || !state_.held.empty()) continue;

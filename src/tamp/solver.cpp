@@ -901,7 +901,8 @@ Branch Engine::tuck(const State& s) {
 
 // The gripper holds an object at the start (Figure 1 of the paper, "gripper not
 // empty", or a replan while carrying): put it down upright on the free floor
-// beside the robot, without moving the base, then tuck the arm.
+// beside the robot, without moving the base, then tuck the arm. Only the arm
+// moves: a place the arm cannot reach from here is not tried.
 Branch Engine::put_down(const State& s) {
   Branch best;
   const std::string obj = s.held;
@@ -911,10 +912,6 @@ Branch Engine::put_down(const State& s) {
   const Isometry tool = data.link_poses[sc_.groups.tool_link];
   const Isometry held = s.poses.at(obj);
   const Isometry obj_in_tool = tool.inverse() * held;
-  if (held.linear().col(2).z() < 0.99) {
-    failures_.push_back("cannot put down " + obj + ": it is not upright in the gripper");
-    return best;
-  }
   const double half_z = so->shape.half_extents().z();
   const double mass = so->mass;
   std::uniform_real_distribution<double> ur(0.45, 0.95), uang(-M_PI / 2, M_PI / 2), uyaw(-M_PI, M_PI);
@@ -925,7 +922,8 @@ Branch Engine::put_down(const State& s) {
     if (out_of_budget(why)) break;
     const double r = ur(rng_), a = heading + uang(rng_);
     Isometry place = Isometry::Identity();
-    place.linear() = Eigen::AngleAxisd(uyaw(rng_), Eigen::Vector3d::UnitZ()).toRotationMatrix() * held.linear();
+    // Upright (objects stand on their z axis), any yaw; the grasp stays as it is.
+    place.linear() = Eigen::AngleAxisd(uyaw(rng_), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     place.translation() << s.q[0] + r * std::cos(a), s.q[1] + r * std::sin(a), half_z;
     if (place.translation().x() < sc_.scene.x_min || place.translation().x() > sc_.scene.x_max ||
         place.translation().y() < sc_.scene.y_min || place.translation().y() > sc_.scene.y_max) {

@@ -73,7 +73,8 @@ class SimulatedWorld : public World {
   std::vector<int> touch_;
   double time_ = 0.0;
   double nominal_ = -1.0;  // duration of the first plan (s)
-  std::vector<Eigen::Vector2d> path_;  // base path of the plan being run
+  std::vector<std::vector<Eigen::Vector2d>> plan_paths_;  // base path of each action of the plan being run
+  int cursor_ = -1;                                       // the action being run
   geometry::Isometry in_tool_ = geometry::Isometry::Identity();  // held object in the tool frame
   int grasp_failures_left_ = 0;
   std::string grasp_fail_object_;
