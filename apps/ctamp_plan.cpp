@@ -258,8 +258,9 @@ int main(int argc, char** argv) {
                 conditional.uncovered());
     for (const auto& b : conditional.branches) {
       if (b.parent < 0) continue;
-      std::printf("  branch %d (from %d): if %s: %zu actions, %s, effort %.2f\n", b.id, b.parent, b.condition.c_str(),
-                  b.plan.actions.size(), tamp::to_string(b.plan.status).c_str(), b.plan.total_effort);
+      std::printf("  branch %d (from %d): if %s: %zu actions, %s, effort %.2f%s%s\n", b.id, b.parent, b.condition.c_str(),
+                  b.plan.actions.size(), tamp::to_string(b.plan.status).c_str(), b.plan.total_effort,
+                  b.plan.message.empty() ? "" : ": ", b.plan.message.c_str());
     }
   }
   if (!tree_path.empty()) std::ofstream(tree_path) << conditional.to_dot();

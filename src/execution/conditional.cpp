@@ -160,10 +160,14 @@ struct Planner {
   int max_depth;
   ConditionalPlan out;
 
-  // Index of the action where the arm starts towards the pick at `pick`.
+  // Index of the arm motion that leaves the tucked pose towards the pick at
+  // `pick`: there the hand is free of everything, so an event can be checked.
   static std::size_t approach_of(const std::vector<tamp::SolvedAction>& acts, std::size_t pick) {
     std::size_t d = pick;
-    while (d > 0 && acts[d - 1].name == "move-arm") --d;
+    while (d > 0 && acts[d - 1].name == "move-arm") {
+      --d;
+      if (!acts[d].args.empty() && acts[d].args[0] == "tucked") break;
+    }
     return d;
   }
 
@@ -181,15 +185,20 @@ struct Planner {
     if (b.plan.status != tamp::Status::kSolved || depth >= max_depth) return id;
     const auto& acts = out.branches[static_cast<std::size_t>(id)].plan.actions;
     std::vector<Decision> decisions;
+    // An occluder is seen when the robot is about to manipulate: checked
+    // before the first pick, since clearing the others depends on it too.
+    std::size_t first_pick = acts.size();
+    for (std::size_t i = 0; i < acts.size() && first_pick == acts.size(); ++i)
+      if (acts[i].name == "pick") first_pick = approach_of(acts, i);
     for (std::size_t i = 0; i < acts.size(); ++i) {
       if (acts[i].name != "pick") continue;
-      const std::size_t d = approach_of(acts, i);
+      const std::size_t approach = approach_of(acts, i);
       for (std::size_t c = 0; c < scene.scene.contingencies.size(); ++c) {
         const auto& con = scene.scene.contingencies[c];
         if (std::count(used.begin(), used.end(), static_cast<int>(c)) || start.find(con.object.name)) continue;
         if (con.type == io::Contingency::Type::kOccluded && con.target != acts[i].object) continue;
         Decision dec;
-        dec.action = d;
+        dec.action = con.type == io::Contingency::Type::kOccluded ? first_pick : approach;
         dec.contingency = static_cast<int>(c);
         dec.probability = con.probability;
         dec.condition = con.type == io::Contingency::Type::kGripperNotEmpty
@@ -223,6 +232,15 @@ struct Planner {
         s.held = obj.name;
       }
       s.objects.push_back(obj);
+      if (con.type == io::Contingency::Type::kOccluded) {
+        // The plan itself may have put something where the occluder would
+        // stand: then the event cannot happen in that state.
+        const io::LoadedScene ls = rebase(scene, s);
+        std::vector<std::string> touching = ls.world.objects_touching(obj.name);
+        for (const auto& sf : scene.scene.surfaces)
+          touching.erase(std::remove(touching.begin(), touching.end(), sf.object), touching.end());
+        if (!touching.empty()) continue;
+      }
       std::vector<int> u = used;
       u.push_back(dec.contingency);
       dec.child = expand(s, id, dec.condition, u, depth + 1);

@@ -128,7 +128,7 @@ std::string Executor::hand_problem() const {
     // Contemplated: fine if a decision ahead in this branch expects it.
     for (const auto& d : plan_.branches[static_cast<std::size_t>(branch_)].decisions) {
       const auto& c = scene_.scene.contingencies[static_cast<std::size_t>(d.contingency)];
-      if (c.type == io::Contingency::Type::kGripperNotEmpty && c.object.name == belief_.held) return "";
+      if (c.type == io::Contingency::Type::kGripperNotEmpty && c.object.name == belief_.held && d.child >= 0) return "";
     }
   }
   return "the gripper holds " + belief_.held + (expected_held_.empty() ? "" : " instead of " + expected_held_);

@@ -543,9 +543,9 @@ ActionDurations read_durations(const Reader& r, const YAML::Node& node) {
   return d;
 }
 
-double probability(const Reader& r, const YAML::Node& n, const std::string& path) {
+double fraction(const Reader& r, const YAML::Node& n, const std::string& path, const char* what) {
   const double p = r.number(n, path);
-  if (p < 0.0 || p > 1.0) r.fail(n, path, "a probability must be in [0, 1], got " + fmt(p));
+  if (p < 0.0 || p > 1.0) r.fail(n, path, std::string(what) + " must be in [0, 1], got " + fmt(p));
   return p;
 }
 
@@ -560,7 +560,7 @@ void read_contingencies(const Reader& r, const YAML::Node& node, Scene& scene) {
     if (e == "gripper_not_empty") c.type = Contingency::Type::kGripperNotEmpty;
     else if (e == "occluded") c.type = Contingency::Type::kOccluded;
     else r.fail(ev, m.at("event"), "unknown event '" + e + "' (known: gripper_not_empty, occluded)");
-    if (auto n = m.get("probability")) c.probability = probability(r, *n, m.at("probability"));
+    if (auto n = m.get("probability")) c.probability = fraction(r, *n, m.at("probability"), "a probability");
     const YAML::Node obj = m.need("object");
     c.object = read_object(r, obj, m.at("object"), c.type == Contingency::Type::kOccluded, true);
     if (scene.find_object(c.object.name))
@@ -605,7 +605,7 @@ FaultScript read_faults(const Reader& r, const YAML::Node& root, const std::stri
     else
       r.fail(tn, m.at("type"),
              "unknown fault '" + t + "' (known: drop, new_static, new_movable, grasp_fail, pose_noise, gripper_not_empty)");
-    if (auto n = m.get("at")) f.at = probability(r, *n, m.at("at"));
+    if (auto n = m.get("at")) f.at = fraction(r, *n, m.at("at"), "'at' (a fraction of the plan's duration)");
     auto refuse = [&](const char* key, const std::string& why) {
       if (auto n = m.get(key)) r.fail(*n, m.at(key), why);
     };
@@ -663,8 +663,14 @@ FaultScript read_faults(const Reader& r, const YAML::Node& root, const std::stri
         o.graspable = o.movable;
         if (auto n = m.get("mass")) o.mass = r.non_negative(*n, m.at("mass"));
         if (auto n = m.get("pose")) {
-          const auto v = r.numbers(*n, m.at("pose"), 3, "[x, y, yaw]");
-          o.pose = make_pose(v[0], v[1], o.shape.half_extents().z(), 0, 0, v[2]);
+          // [x, y, yaw] stands it on the floor; [x, y, z, yaw] puts its centre at z (on a table).
+          if (n->IsSequence() && n->size() == 4) {
+            const auto v = r.numbers(*n, m.at("pose"), 4, "[x, y, z, yaw]");
+            o.pose = make_pose(v[0], v[1], v[2], 0, 0, v[3]);
+          } else {
+            const auto v = r.numbers(*n, m.at("pose"), 3, "[x, y, yaw] or [x, y, z, yaw]");
+            o.pose = make_pose(v[0], v[1], o.shape.half_extents().z(), 0, 0, v[2]);
+          }
           f.has_pose = true;
         }
         if (auto n = m.get("ahead")) f.ahead = r.positive(*n, m.at("ahead"));

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -141,13 +142,14 @@ class Engine {
   }
 
   motion::RobotMotionResult query(const motion::RobotMotion& m, motion::Group g, const Eigen::VectorXd& from,
-                                  const Eigen::VectorXd& goal, CheckMode mode, double carried = 0.0) {
+                                  const Eigen::VectorXd& goal, CheckMode mode, double carried = 0.0,
+                                  double seconds = -1.0) {
     ++queries_;
     ++sol_.stats.motion_queries;
     if (mode == CheckMode::kStaticOnly) ++sol_.stats.lazy_queries;
     motion::MotionQuery q;
     q.planner = opt_.planner;
-    q.termination = deadline_.sub(opt_.query_time);
+    q.termination = deadline_.sub(seconds > 0 ? std::min(seconds, opt_.query_time) : opt_.query_time);
     const auto t0 = Clock::now();
     auto r = m.plan(g, from, goal, mode, q, *effort_, {carried});
     sol_.stats.motion_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
@@ -184,7 +186,8 @@ class Engine {
                                  const std::vector<std::pair<std::string, Eigen::VectorXd>>& bases,
                                  const std::string& pick_base, const std::string& place_base) const;
   Branch clear_on_surface(const State& s, const std::string& blocker, const std::string& target,
-                          const std::vector<Eigen::VectorXd>& arm_path, int parent);
+                          const std::vector<Eigen::VectorXd>& arm_path, int parent,
+                          std::vector<std::string>* approach_blocked_by = nullptr);
   bool refine_plan(const std::vector<std::pair<std::string, std::vector<std::string>>>& plan,
                    const std::map<std::string, Eigen::VectorXd>& bases, const Eigen::VectorXd& pick_q,
                    const Eigen::VectorXd& place_q, const std::string& object, motion::RobotMotion& rm,
@@ -418,7 +421,7 @@ bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<st
       r = query(rm, motion::Group::kArm, q, rm.extract(motion::Group::kArm, goal_q), CheckMode::kAll, carried);
     }
     if (!r.exact()) {
-      failures_.push_back(object + ": no arm motion to " + to);
+      failures_.push_back(object + ": no arm motion to " + to + " (" + motion::to_string(r.status) + ")");
       return false;
     }
     SolvedAction act{"move-arm", {from, to}, r.trajectory.duration(), r.effort, r.path, r.trajectory, {}, Isometry::Identity()};
@@ -564,7 +567,8 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
 // TP(v, s) for an occluding object at the current base pose: pick it and place
 // it elsewhere on its surface, away from the arm's lazy path to the target.
 Branch Engine::clear_on_surface(const State& s, const std::string& blocker, const std::string& target,
-                                const std::vector<Eigen::VectorXd>& arm_path, int parent) {
+                                const std::vector<Eigen::VectorXd>& arm_path, int parent,
+                                std::vector<std::string>* approach_blocked_by) {
   Branch best;
   const io::SceneObject* so = sc_.scene.find_object(blocker);
   if (!so || !so->graspable) {
@@ -600,12 +604,45 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
   without.world().remove_object(blocker);
   Eigen::VectorXd pick_q;
   int grasp = -1;
+  // The arm must also get there: an IK answer in an awkward posture may have
+  // no collision-free approach, and every placement would then fail alike.
+  std::optional<Eigen::VectorXd> first_ik;
+  std::optional<std::pair<Eigen::VectorXd, int>> fallback;
   for (std::size_t g = 0; g < grasps.size() && grasp < 0; ++g) {
     auto ik = robot::solve_ik(*sc_.model, sc_.groups, pose * grasps[g], s.q, rng_);
-    if (ik && without.valid(*ik, CheckMode::kAll)) pick_q = *ik, grasp = static_cast<int>(g);
+    if (!ik || !without.valid(*ik, CheckMode::kStaticOnly)) continue;
+    if (!first_ik) first_ik = ik;
+    if (!without.valid(*ik, CheckMode::kAll)) {
+      // The grasp pose itself touches another movable: clearing that one first may open it.
+      if (approach_blocked_by) {
+        robot::KinematicsData data = sc_.model->make_data();
+        robot::forward_kinematics(*sc_.model, *ik, data);
+        for (const auto& o : without.world().touching_movables(data.link_poses)) approach_blocked_by->push_back(o);
+      }
+      continue;
+    }
+    if (!fallback) fallback = std::make_pair(*ik, static_cast<int>(g));
+    std::string why;
+    if (out_of_budget(why)) break;
+    // A short look only: the fallback below keeps the full budget for the refinement.
+    auto approach =
+        query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, *ik), CheckMode::kAll, 0.0, 1.0);
+    if (approach.exact()) pick_q = *ik, grasp = static_cast<int>(g);
   }
+  // None with an approach found in time: the first collision-free one still
+  // gets its chance in the refinement (with the planner's full budget).
+  if (grasp < 0 && fallback) pick_q = fallback->first, grasp = fallback->second;
   if (grasp < 0) {
-    failures_.push_back(blocker + ": no collision-free grasp from this base pose");
+    // Tell the caller what stands in the way of the approach: an occluder of
+    // the occluder, to be cleared first.
+    if (first_ik && approach_blocked_by) {
+      auto lazy = query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, *first_ik), CheckMode::kStaticOnly);
+      if (lazy.exact()) {
+        for (const auto& c : lazy.blocking) approach_blocked_by->push_back(c.object);
+      }
+
+    }
+    failures_.push_back(blocker + ": no collision-free grasp from this base pose" + std::string(first_ik ? "" : " (no IK answer clear of the static objects)"));
     return best;
   }
   // Tool positions along the lazy arm path: the volume to keep clear.
@@ -619,8 +656,11 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
   }
   std::uniform_real_distribution<double> ux(surface->x_min, surface->x_max), uy(surface->y_min, surface->y_max);
   const double radius = so->shape.half_extents().head<2>().norm();
-  int found = 0;
-  for (int attempt = 0; attempt < 120 && found < opt_.placements_per_object; ++attempt) {
+  // Placements whose refinement fails (the arm finds no way there in time)
+  // are replaced by others, up to three times as many as wanted.
+  int found = 0, refined = 0;
+  for (int attempt = 0; attempt < 120 && refined < opt_.placements_per_object && found < 3 * opt_.placements_per_object;
+       ++attempt) {
     std::string why;
     if (out_of_budget(why)) break;
     Isometry place = pose;
@@ -662,6 +702,7 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
     b.end.poses[blocker] = rm2->world().pose(blocker);
     b.moved.push_back(blocker);
     b.node = add_node("cleared " + blocker, b.cost, parent, "relocate(" + blocker + ")");
+    ++refined;
     if (b.cost < best.cost) best = std::move(b);
   }
   if (found == 0) failures_.push_back(blocker + ": no free, reachable place on " + surface->name);
@@ -740,9 +781,17 @@ Solution Engine::run_fetch(const std::string& target, Clock::time_point t0) {
           (opt_.mode == Mode::kEffort || !full.exact())) {
         // The first occluder that can be moved: one deeper in may only be
         // graspable once those in front of it are gone.
-        for (const auto& contact : lazy.blocking) {
-          cleared = clear_on_surface(s, contact.object, target, lazy.path, node);
+        // An occluder whose own approach is blocked puts its blockers on the
+        // list: they are cleared first (objects deeper in are reached later).
+        std::vector<std::string> candidates;
+        for (const auto& contact : lazy.blocking) candidates.push_back(contact.object);
+        for (std::size_t c = 0; c < candidates.size() && c < 8; ++c) {
+          std::vector<std::string> behind;
+          cleared = clear_on_surface(s, candidates[c], target, lazy.path, node, &behind);
           if (cleared.cost < kInf) break;
+          for (const auto& o : behind) {
+            if (o != target && std::find(candidates.begin(), candidates.end(), o) == candidates.end()) candidates.push_back(o);
+          }
         }
       }
       if (direct <= cleared.cost || cleared.cost == kInf) {
@@ -914,10 +963,12 @@ Branch Engine::put_down(const State& s) {
   const Isometry obj_in_tool = tool.inverse() * held;
   const double half_z = so->shape.half_extents().z();
   const double mass = so->mass;
-  std::uniform_real_distribution<double> ur(0.45, 0.95), uang(-M_PI / 2, M_PI / 2), uyaw(-M_PI, M_PI);
+  std::uniform_real_distribution<double> ur(0.35, 0.95), uang(-M_PI / 2, M_PI / 2), uyaw(-M_PI, M_PI);
   const double heading = s.q[2];
-  int tried = 0;
-  for (int attempt = 0; attempt < 150 && tried < opt_.placements_per_object; ++attempt) {
+  int tried = 0, no_ik = 0, in_collision = 0, no_motion = 0, found = 0;
+  std::string last_motion;
+  for (int attempt = 0; attempt < 300 && found < opt_.placements_per_object && tried < 3 * opt_.placements_per_object;
+       ++attempt) {
     std::string why;
     if (out_of_budget(why)) break;
     const double r = ur(rng_), a = heading + uang(rng_);
@@ -925,17 +976,36 @@ Branch Engine::put_down(const State& s) {
     // Upright (objects stand on their z axis), any yaw; the grasp stays as it is.
     place.linear() = Eigen::AngleAxisd(uyaw(rng_), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     place.translation() << s.q[0] + r * std::cos(a), s.q[1] + r * std::sin(a), half_z;
+    // On a surface when the spot is over one (a small object may be out of the
+    // arm's reach on the floor but not on a table), else on the floor.
+    for (const auto& sf : sc_.scene.surfaces) {
+      const Eigen::Vector3d c = place.translation();
+      const double m = so->shape.half_extents().head<2>().norm();
+      if (c.x() - m >= sf.x_min && c.x() + m <= sf.x_max && c.y() - m >= sf.y_min && c.y() + m <= sf.y_max) {
+        place.translation().z() = std::max(place.translation().z(), sf.z + half_z + 1e-3);
+      }
+    }
     if (place.translation().x() < sc_.scene.x_min || place.translation().x() > sc_.scene.x_max ||
         place.translation().y() < sc_.scene.y_min || place.translation().y() > sc_.scene.y_max) {
       continue;
     }
     const auto ik = robot::solve_ik(*sc_.model, sc_.groups, place * obj_in_tool.inverse(), s.q, rng_);
-    if (!ik) continue;
+    if (!ik) {
+      ++no_ik;
+      continue;
+    }
     auto rm = motion_for(s);
-    if (!rm->valid(*ik, CheckMode::kAll)) continue;
+    if (!rm->valid(*ik, CheckMode::kAll)) {
+      ++in_collision;
+      continue;
+    }
     ++tried;
     auto to_place = query(*rm, motion::Group::kArm, s.q, rm->extract(motion::Group::kArm, *ik), CheckMode::kAll, mass);
-    if (!to_place.exact()) continue;
+    if (!to_place.exact()) {
+      ++no_motion;
+      last_motion = "there: " + motion::to_string(to_place.status);
+      continue;
+    }
     Branch b;
     b.cost = to_place.effort;
     b.actions.push_back({"move-arm", {"current", "extended"}, to_place.trajectory.duration(), to_place.effort, to_place.path,
@@ -958,7 +1028,11 @@ Branch Engine::put_down(const State& s) {
     goal_q.head<3>() = s.q.head<3>();
     auto back = query(without, motion::Group::kArm, to_place.path.back(), without.extract(motion::Group::kArm, goal_q),
                       CheckMode::kAll);
-    if (!back.exact()) continue;
+    if (!back.exact()) {
+      ++no_motion;
+      last_motion = "back: " + motion::to_string(back.status);
+      continue;
+    }
     b.cost += back.effort;
     b.actions.push_back({"move-arm", {"extended", "tucked"}, back.trajectory.duration(), back.effort, back.path, back.trajectory,
                          {}, Isometry::Identity()});
@@ -967,9 +1041,14 @@ Branch Engine::put_down(const State& s) {
     b.end.q = back.path.back();
     b.end.poses[obj] = rel.object_pose;
     b.moved.push_back(obj);
+    ++found;
     if (b.cost < best.cost) best = std::move(b);
   }
-  if (best.cost == kInf) failures_.push_back("no free floor place beside the robot to put " + obj + " down");
+  if (best.cost == kInf) {
+    failures_.push_back("no place beside the robot to put " + obj + " down (" + std::to_string(no_ik) + " out of the arm's reach, " +
+                        std::to_string(in_collision) + " in collision, " + std::to_string(no_motion) +
+                        " with no arm motion there or back" + (last_motion.empty() ? "" : ", last " + last_motion) + ")");
+  }
   return best;
 }
 

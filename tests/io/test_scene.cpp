@@ -10,6 +10,7 @@
 #include <fstream>
 #include <string>
 
+#include "ctamp/io/events.hpp"
 #include "ctamp/io/scene.hpp"
 
 using namespace ctamp::io;
@@ -326,7 +327,7 @@ TEST_F(SceneTest, ErrorInAFileNamesTheFile) {
 TEST_F(SceneTest, UnknownTopLevelKey) {
   expect_error(kHead + "colour: red\n",
                {3, 1, "colour",
-                "unknown key 'colour' (allowed: robot, workspace, objects, surfaces, locations, task, durations)"});
+                "unknown key 'colour' (allowed: robot, workspace, objects, surfaces, locations, task, durations, contingencies)"});
 }
 
 TEST_F(SceneTest, MissingTask) {
@@ -598,3 +599,98 @@ TEST_F(SceneTest, SeparateBoxes) {
 }
 
 }  // namespace
+
+// ---- contingencies (scene) and faults files ----
+
+TEST_F(SceneTest, ContingenciesAreRead) {
+  const Scene s = load(kHead +
+                       "objects:\n"
+                       "  - {name: can, shape: box, size: [0.05, 0.05, 0.1], pose: [1, 0, 0.05, 0], movable: true}\n"
+                       "contingencies:\n"
+                       "  - {event: occluded, target: can, probability: 0.25,\n"
+                       "     object: {name: cup, shape: cylinder, radius: 0.04, length: 0.1, pose: [0.9, 0, 0.05, 0]}}\n"
+                       "  - {event: gripper_not_empty, object: {name: mug, shape: cylinder, radius: 0.04, length: 0.1}}\n");
+  ASSERT_EQ(s.contingencies.size(), 2u);
+  EXPECT_EQ(s.contingencies[0].type, Contingency::Type::kOccluded);
+  EXPECT_EQ(s.contingencies[0].target, "can");
+  EXPECT_DOUBLE_EQ(s.contingencies[0].probability, 0.25);
+  EXPECT_NEAR(s.contingencies[0].object.pose.translation().x(), 0.9, 1e-12);
+  EXPECT_TRUE(s.contingencies[0].object.movable);
+  EXPECT_EQ(s.contingencies[1].type, Contingency::Type::kGripperNotEmpty);
+  EXPECT_DOUBLE_EQ(s.contingencies[1].probability, 0.5);
+}
+
+TEST_F(SceneTest, ContingencyErrorsNameTheKey) {
+  const std::string objs =
+      "objects:\n  - {name: can, shape: box, size: [0.05, 0.05, 0.1], pose: [1, 0, 0.05, 0], movable: true}\n";
+  expect_error(kHead + objs + "contingencies:\n  - {event: lost, object: {name: m, shape: box, size: [1, 1, 1]}}\n",
+               {6, 13, "contingencies[0].event", "unknown event 'lost'"});
+  expect_error(kHead + objs + "contingencies:\n  - {event: gripper_not_empty, probability: 1.5, object: {name: m, shape: box, size: [1, 1, 1]}}\n",
+               {6, 45, "contingencies[0].probability", "a probability must be in [0, 1]"});
+  expect_error(kHead + objs + "contingencies:\n  - {event: occluded, target: can, object: {name: can, shape: box, size: [1, 1, 1], pose: [0, 0, 0, 0]}}\n",
+               {6, 44, "contingencies[0].object.name", "already an object of the scene"});
+  expect_error(kHead + objs + "contingencies:\n  - {event: occluded, target: pot, object: {name: m, shape: box, size: [1, 1, 1], pose: [0, 0, 0, 0]}}\n",
+               {6, 31, "contingencies[0].target", "unknown object 'pot'"});
+  expect_error(kHead + objs + "contingencies:\n  - {event: occluded, target: can, object: {name: m, shape: box, size: [1, 1, 1]}}\n",
+               {6, 44, "contingencies[0].object.pose", "missing required key 'pose'"});
+}
+
+TEST(Faults, EveryTypeIsRead) {
+  const FaultScript f = load_faults_string(
+      "sensor_range: 2.5\n"
+      "faults:\n"
+      "  - {type: drop, at: 0.4}\n"
+      "  - {type: new_static, at: 0.5, size: [0.4, 0.4, 0.8]}\n"
+      "  - {type: new_movable, name: crate, size: [0.3, 0.1, 0.4], pose: [1, 2, 0.5], mass: 2}\n"
+      "  - {type: grasp_fail, object: board, count: 2}\n"
+      "  - {type: pose_noise, object: board, offset: [0.3, 0.0, 0.2]}\n"
+      "  - {type: gripper_not_empty, object: {name: mug, shape: cylinder, radius: 0.04, length: 0.1}}\n"
+      "  - {type: new_movable, name: cup, shape: cylinder, radius: 0.04, length: 0.1, pose: [1, 0, 0.75, 0]}\n",
+      "f.yaml");
+  ASSERT_TRUE(f.sensor_range.has_value());
+  EXPECT_DOUBLE_EQ(*f.sensor_range, 2.5);
+  ASSERT_EQ(f.faults.size(), 7u);
+  using T = FaultSpec::Type;
+  EXPECT_EQ(f.faults[0].type, T::kDrop);
+  EXPECT_DOUBLE_EQ(f.faults[0].at, 0.4);
+  EXPECT_EQ(f.faults[1].type, T::kNewStatic);
+  EXPECT_FALSE(f.faults[1].has_pose);
+  EXPECT_FALSE(f.faults[1].object->movable);
+  EXPECT_NEAR(f.faults[1].object->shape.half_extents().z(), 0.4, 1e-12);
+  EXPECT_TRUE(f.faults[2].has_pose);
+  EXPECT_EQ(f.faults[2].object->name, "crate");
+  EXPECT_NEAR(f.faults[2].object->pose.translation().z(), 0.2, 1e-12);  // stands on the floor
+  EXPECT_EQ(f.faults[3].count, 2);
+  EXPECT_EQ(f.faults[3].target, "board");
+  EXPECT_DOUBLE_EQ(f.faults[4].dx, 0.3);
+  EXPECT_DOUBLE_EQ(f.faults[4].dyaw, 0.2);
+  EXPECT_EQ(f.faults[5].object->name, "mug");
+  EXPECT_NEAR(f.faults[6].object->pose.translation().z(), 0.75, 1e-12);  // on a table
+  EXPECT_EQ(f.faults[2].line, 5);
+}
+
+TEST(Faults, ErrorsNameFileLineAndKey) {
+  auto expect = [](const std::string& text, int line, int col, const std::string& key, const std::string& msg) {
+    try {
+      load_faults_string(text, "f.yaml");
+      ADD_FAILURE() << "no error for: " << text;
+    } catch (const SceneError& e) {
+      EXPECT_EQ(e.file(), "f.yaml");
+      EXPECT_EQ(e.line(), line) << e.what();
+      EXPECT_EQ(e.column(), col) << e.what();
+      EXPECT_EQ(e.key_path(), key) << e.what();
+      EXPECT_NE(e.message().find(msg), std::string::npos) << e.what();
+    }
+  };
+  expect("", 0, 0, "", "the faults file is empty");
+  expect("faults:\n  - {type: explode}\n", 2, 12, "faults[0].type", "unknown fault 'explode'");
+  expect("faults:\n  - {type: drop, at: 2}\n", 2, 22, "faults[0].at", "a fraction of the plan's duration");
+  expect("faults:\n  - {type: drop, object: box}\n", 2, 26, "faults[0].object", "names no object");
+  expect("faults:\n  - {type: grasp_fail, count: 2.5}\n", 2, 31, "faults[0].count", "whole number");
+  expect("faults:\n  - {type: pose_noise, object: b, offset: [1, 2]}\n", 2, 43, "faults[0].offset", "expected 3 numbers");
+  expect("faults:\n  - {type: drop, size: [1, 1, 1]}\n", 2, 24, "faults[0].size", "only new_static and new_movable");
+  expect("faults:\n  - {type: new_static, size: [1, -1, 1]}\n", 2, 30, "faults[0].size", "sizes must be > 0");
+  expect("sensor_range: -1\nfaults: []\n", 1, 15, "sensor_range", "must be > 0");
+  expect("faults:\n  - {type: drop, speed: 3}\n", 2, 18, "faults[0].speed", "unknown key 'speed'");
+  EXPECT_THROW(load_faults("/nonexistent/faults.yaml"), SceneError);
+}
