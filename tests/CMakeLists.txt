@@ -83,4 +83,6 @@ if(TARGET ctamp::tamp)
   # Whole planning runs: integration tests, not repeated under the sanitizers.
   ctamp_add_gtest(test_tamp SOURCES tamp/test_namo.cpp LIBS ctamp::tamp LABEL integration)
   target_compile_definitions(test_tamp PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  ctamp_add_gtest(test_execution SOURCES execution/test_execution.cpp LIBS ctamp::execution LABEL integration)
+  target_compile_definitions(test_execution PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 endif()

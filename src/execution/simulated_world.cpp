@@ -61,8 +61,18 @@ StepStatus SimulatedWorld::move_to(const Eigen::VectorXd& q, double dt) {
   time_ += dt;
   const auto lp = link_poses(q);
   if (world_.robot_in_collision(lp, geometry::CheckMode::kAll)) {
-    fire_due(false);
-    return StepStatus::kCollision;
+    // The hand closing on an object (or leaving one) touches it: contacts with
+    // a movable the tool is at are not simulated, any other contact stops the robot.
+    bool blocked = world_.robot_in_collision(lp, geometry::CheckMode::kStaticOnly);
+    const geometry::Isometry tool = lp[base_.groups.tool_link];
+    for (const auto& name : world_.touching_movables(lp)) {
+      const io::SceneObject* o = state_.find(name);
+      blocked = blocked || !o || !within_grasp(tool, o->shape, o->pose, 0.1);
+    }
+    if (blocked) {
+      fire_due(false);
+      return StepStatus::kCollision;
+    }
   }
   state_.q = q;
   if (!state_.held.empty()) {

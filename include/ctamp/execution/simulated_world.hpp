@@ -2,8 +2,9 @@
 /// A simulated World on the collision world: the true state of the scene
 /// (which may differ from what the planner believes), a sensor of limited
 /// range, and scripted, seeded faults (io/events.hpp). Contacts of the
-/// fingers and palm are not simulated (they close on what they grasp); every
-/// other body stops the robot before it would collide.
+/// fingers and palm, and of the hand with the object the tool is at (within
+/// 0.1 m), are not simulated: they close on what they grasp. Every other
+/// contact stops the robot before it happens. No physics: objects do not slide.
 
 #include <cstdint>
 #include <limits>

@@ -1,0 +1,259 @@
+// Conditional plans, the simulated world and the executor, on the shipped
+// NAMO and table scenes: one test per fault type and per contemplated event,
+// each asserting the outcome, the number of replans the event needs, and that
+// every object is accounted for.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+
+#include "ctamp/execution/executor.hpp"
+#include "ctamp/execution/simulated_world.hpp"
+#include "ctamp/io/events.hpp"
+
+using namespace ctamp;
+using namespace ctamp::execution;
+
+namespace {
+
+const std::string kExamples = CTAMP_EXAMPLES_DIR;
+
+struct Outcome {
+  ExecutionReport report;
+  WorldState truth;
+  std::vector<InjectedFault> log;
+  Accounting accounting;
+};
+
+Outcome run(const std::string& scene, const std::string& faults_yaml, ExecutionOptions opt = {},
+        SimulationOptions sim_opt = {}) {
+  const io::LoadedScene ls = io::build_scene(io::load_scene(kExamples + "/" + scene));
+  const io::FaultScript script = io::load_faults_string(faults_yaml.empty() ? "faults: []\n" : faults_yaml, "test faults");
+  SimulatedWorld sim(ls, script.faults, sim_opt);
+  opt.solver.time_limit = 60;
+  Outcome r;
+  r.report = execute(ls, sim, opt);
+  r.truth = sim.truth();
+  r.log = sim.log();
+  r.accounting = account(r.report.belief, r.truth, r.report.ever_seen);
+  return r;
+}
+
+bool has_event(const ExecutionReport& r, const std::string& kind, const std::string& text) {
+  return std::any_of(r.events.begin(), r.events.end(),
+                     [&](const ExecutionEvent& e) { return e.kind == kind && e.what.find(text) != std::string::npos; });
+}
+
+std::string describe(const Outcome& r) {
+  std::string s = r.report.message + "\n";
+  for (const auto& e : r.report.events) s += "  " + e.kind + ": " + e.what + "\n";
+  for (const auto& p : r.accounting.problems) s += "  accounting: " + p + "\n";
+  return s;
+}
+
+const char* const kLong = "namo/long_detour.yaml";
+
+}  // namespace
+
+TEST(Execution, FaultFreeRunExecutesThePlanAsPlanned) {
+  const Outcome r = run(kLong, "");
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_EQ(r.report.replans, 0);
+  EXPECT_NEAR(r.report.executed_effort, r.report.planned_effort, 1e-6);
+  EXPECT_TRUE(r.accounting.ok) << describe(r);
+  // The board was really moved and the robot really stands at the goal.
+  EXPECT_GT((r.truth.find("board")->pose.translation() - Eigen::Vector3d(0, 0, 0.251)).norm(), 0.3);
+  EXPECT_NEAR(r.truth.q[0], 3.0, 0.05);
+}
+
+TEST(Execution, DroppedObjectIsReplannedOnce) {
+  const Outcome r = run(kLong, "faults:\n  - {type: drop, at: 0.3}\n");
+  ASSERT_EQ(r.log.size(), 1u);
+  EXPECT_TRUE(r.log[0].injected);
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_EQ(r.report.replans, 1) << describe(r);
+  EXPECT_TRUE(has_event(r.report, "unexpected", "fell from the gripper")) << describe(r);
+  EXPECT_TRUE(r.accounting.ok) << describe(r);
+  EXPECT_TRUE(r.truth.held.empty());
+  EXPECT_NEAR(r.truth.q[0], 3.0, 0.05);
+}
+
+TEST(Execution, NewStaticObstacleOnThePathIsReplannedOnce) {
+  const Outcome r = run(kLong, "faults:\n  - {type: new_static, at: 0.5, size: [0.4, 0.4, 0.8]}\n");
+  ASSERT_EQ(r.log.size(), 1u);
+  ASSERT_TRUE(r.log[0].injected) << r.log[0].what;
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_EQ(r.report.replans, 1) << describe(r);
+  EXPECT_TRUE(has_event(r.report, "seen", "new static object")) << describe(r);
+  EXPECT_NE(r.report.belief.find("new_static_0"), nullptr);
+  EXPECT_TRUE(r.accounting.ok) << describe(r);
+}
+
+TEST(Execution, NewMovableObstacleIsReplannedOnce) {
+  const Outcome r = run(kLong, "faults:\n  - {type: new_movable, at: 0.75, name: crate, size: [0.3, 0.08, 0.4], mass: 1}\n");
+  ASSERT_TRUE(r.log.at(0).injected) << r.log[0].what;
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_EQ(r.report.replans, 1) << describe(r);
+  const io::SceneObject* crate = r.report.belief.find("crate");
+  ASSERT_NE(crate, nullptr);
+  EXPECT_TRUE(crate->movable);
+  EXPECT_TRUE(r.accounting.ok) << describe(r);
+}
+
+TEST(Execution, GraspFailingTwiceNeedsTwoReplans) {
+  const Outcome r = run(kLong, "faults:\n  - {type: grasp_fail, object: board, count: 2}\n");
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_EQ(r.report.replans, 2) << describe(r);
+  EXPECT_EQ(std::count_if(r.report.events.begin(), r.report.events.end(),
+                          [](const ExecutionEvent& e) { return e.what.find("grasp of board failed") != std::string::npos; }),
+            2);
+  EXPECT_TRUE(r.accounting.ok) << describe(r);
+}
+
+TEST(Execution, GivesUpClearlyAfterMaxAttempts) {
+  ExecutionOptions opt;
+  opt.max_attempts = 3;
+  const Outcome r = run(kLong, "faults:\n  - {type: grasp_fail, object: board, count: 50}\n", opt);
+  EXPECT_FALSE(r.report.succeeded);
+  EXPECT_EQ(r.report.replans, 4);  // the fourth event is the one given up on
+  EXPECT_NE(r.report.message.find("gave up after 3 replans"), std::string::npos) << r.report.message;
+  EXPECT_NE(r.report.message.find("grasp of board failed"), std::string::npos) << r.report.message;
+  EXPECT_TRUE(r.accounting.ok) << describe(r);
+}
+
+TEST(Execution, ObjectNotWhereBelievedIsReplannedOnce) {
+  const Outcome r = run(kLong, "faults:\n  - {type: pose_noise, object: board, offset: [0.0, 0.25, 0.3]}\n");
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_EQ(r.report.replans, 1) << describe(r);
+  EXPECT_TRUE(has_event(r.report, "seen", "board is not where it was believed")) << describe(r);
+  EXPECT_TRUE(r.accounting.ok) << describe(r);
+}
+
+TEST(Execution, LimitedSensorSeesTheDisplacementOnlyWhenNear) {
+  SimulationOptions so;
+  so.sensor_range = 2.0;  // the board is 3 m from the start
+  const Outcome r = run(kLong, "faults:\n  - {type: pose_noise, object: board, offset: [0.0, 0.25, 0.3]}\n", {}, so);
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_EQ(r.report.replans, 1) << describe(r);
+  const auto seen = std::find_if(r.report.events.begin(), r.report.events.end(), [](const ExecutionEvent& e) {
+    return e.what.find("board is not where it was believed") != std::string::npos;
+  });
+  ASSERT_NE(seen, r.report.events.end());
+  EXPECT_GT(seen->time, 0.5);  // not at the start: the robot had to drive closer
+  EXPECT_LT(std::hypot(seen->x, seen->y), 2.0 + 0.3);
+  EXPECT_TRUE(r.accounting.ok) << describe(r);
+}
+
+TEST(Execution, UnexpectedObjectInTheHandIsPutDownThenThePlanGoesOn) {
+  const Outcome r = run(kLong,
+                    "faults:\n  - {type: gripper_not_empty, object: {name: parcel, shape: box, size: [0.08, 0.3, 0.55], mass: 1}}\n");
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_EQ(r.report.replans, 1) << describe(r);  // no contingency declared: an unexpected event
+  EXPECT_TRUE(r.report.branches_taken.empty());
+  EXPECT_TRUE(r.truth.held.empty());
+  ASSERT_NE(r.truth.find("parcel"), nullptr);
+  EXPECT_LT(r.truth.find("parcel")->pose.translation().z(), 0.5);  // on the floor
+  EXPECT_TRUE(r.accounting.ok) << describe(r);
+}
+
+TEST(Execution, ContemplatedGripperNotEmptyTakesItsBranchWithoutReplanning) {
+  const Outcome r = run("replanning/namo_contingencies.yaml",
+                    "faults:\n  - {type: gripper_not_empty, object: {name: parcel, shape: box, size: [0.08, 0.3, 0.55], mass: 1}}\n");
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_EQ(r.report.replans, 0) << describe(r);
+  ASSERT_EQ(r.report.branches_taken.size(), 1u);
+  EXPECT_EQ(r.report.branches_taken[0], "gripper holds parcel");
+  EXPECT_TRUE(r.accounting.ok) << describe(r);
+}
+
+TEST(Execution, ContemplatedOcclusionTakesItsBranchWithoutReplanning) {
+  SimulationOptions so;
+  so.sensor_range = 1.5;  // the cup is seen on the way to the table, not at the start
+  const Outcome r = run("replanning/open_table.yaml",
+                        "faults:\n  - {type: new_movable, name: cup, shape: cylinder, radius: 0.04, length: 0.1,"
+                        " pose: [1.19, 0, 0.751, 0], mass: 0.2}\n",
+                        {}, so);
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_EQ(r.report.replans, 0) << describe(r);
+  ASSERT_EQ(r.report.branches_taken.size(), 1u) << describe(r);
+  EXPECT_EQ(r.report.branches_taken[0], "can occluded by cup");
+  EXPECT_TRUE(has_event(r.report, "contemplated", "new movable object cup")) << describe(r);
+  EXPECT_EQ(r.truth.held, "can");
+  EXPECT_GT((r.truth.find("cup")->pose.translation() - Eigen::Vector3d(1.19, 0, 0.751)).norm(), 0.05);  // moved aside
+  EXPECT_TRUE(r.accounting.ok) << describe(r);
+}
+
+TEST(Execution, WithoutTheOccluderTheNominalPlanRuns) {
+  const Outcome r = run("replanning/open_table.yaml", "");
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_EQ(r.report.replans, 0);
+  EXPECT_TRUE(r.report.branches_taken.empty());
+  EXPECT_NEAR(r.report.executed_effort, r.report.planned_effort, 1e-6);
+  EXPECT_LT(r.report.planned_effort, r.report.worst_effort);  // the branch costs more
+  EXPECT_EQ(r.truth.held, "can");
+}
+
+TEST(Execution, CancelledBeforeItStarts) {
+  ExecutionOptions opt;
+  opt.solver.stop.request_stop();
+  const Outcome r = run(kLong, "", opt);
+  EXPECT_FALSE(r.report.succeeded);
+  EXPECT_EQ(r.report.replans, 0);
+}
+
+TEST(ConditionalPlan, BranchesAtThePickWithExpectedAndWorstEffort) {
+  const io::LoadedScene ls = io::build_scene(io::load_scene(kExamples + "/replanning/namo_contingencies.yaml"));
+  tamp::SolverOptions opt;
+  const ConditionalPlan cp = plan_conditional(ls, initial_state(ls), opt);
+  ASSERT_TRUE(cp.solved());
+  ASSERT_EQ(cp.branches.size(), 2u);
+  ASSERT_EQ(cp.branches[0].decisions.size(), 1u);
+  const Decision& d = cp.branches[0].decisions[0];
+  ASSERT_EQ(d.child, 1);
+  EXPECT_EQ(d.condition, "gripper holds parcel");
+  // Checked where the arm leaves the tucked pose towards the board.
+  const auto& acts = cp.branches[0].plan.actions;
+  ASSERT_LT(d.action + 1, acts.size());
+  EXPECT_EQ(acts[d.action].name, "move-arm");
+  EXPECT_EQ(acts[d.action + 1].name, "pick");
+  // The branch starts with the parcel in the hand and puts it down first.
+  const PlanBranch& b = cp.branches[1];
+  EXPECT_EQ(b.start.held, "parcel");
+  ASSERT_TRUE(b.plan.status == tamp::Status::kSolved) << b.plan.message;
+  const auto place = std::find_if(b.plan.actions.begin(), b.plan.actions.end(),
+                                  [](const tamp::SolvedAction& a) { return a.name == "place"; });
+  ASSERT_NE(place, b.plan.actions.end());
+  EXPECT_EQ(place->object, "parcel");
+  // Expected effort: p (prefix + branch) + (1 - p) nominal; the worst is the larger one.
+  double prefix = 0;
+  for (std::size_t i = 0; i < d.action; ++i) prefix += acts[i].effort;
+  const double p = ls.scene.contingencies[0].probability;
+  const double nominal = cp.branches[0].plan.total_effort, branch = prefix + b.plan.total_effort;
+  EXPECT_NEAR(cp.expected_effort(), p * branch + (1 - p) * nominal, 1e-9);
+  EXPECT_NEAR(cp.worst_effort(), std::max(nominal, branch), 1e-9);
+  EXPECT_EQ(cp.uncovered(), 0);
+  const std::string dot = cp.to_dot();
+  EXPECT_NE(dot.find("gripper holds parcel"), std::string::npos);
+  EXPECT_NE(dot.find("b0 -> b1"), std::string::npos);
+}
+
+TEST(ConditionalPlan, StateAfterFollowsPicksAndPlaces) {
+  const io::LoadedScene ls = io::build_scene(io::load_scene(kExamples + "/" + kLong));
+  tamp::SolverOptions opt;
+  const tamp::Solution sol = tamp::solve(ls, opt);
+  ASSERT_EQ(sol.status, tamp::Status::kSolved);
+  const WorldState start = initial_state(ls);
+  std::size_t pick = 0, place = 0;
+  for (std::size_t i = 0; i < sol.actions.size(); ++i) {
+    if (sol.actions[i].name == "pick") pick = i;
+    if (sol.actions[i].name == "place") place = i;
+  }
+  ASSERT_LT(pick, place);
+  const WorldState carrying = state_after(ls, start, sol.actions, pick + 2);  // picked, arm tucked
+  EXPECT_EQ(carrying.held, "board");
+  EXPECT_GT(carrying.find("board")->pose.translation().z(), 0.4);  // lifted with the arm
+  const WorldState after = state_after(ls, start, sol.actions, sol.actions.size());
+  EXPECT_TRUE(after.held.empty());
+  EXPECT_TRUE(after.find("board")->pose.isApprox(sol.actions[place].object_pose));
+  EXPECT_TRUE(after.q.isApprox(sol.actions.back().path.back()));
+}
