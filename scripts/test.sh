@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # One command: dependencies, a warnings-as-errors Release build with every ctest
-# suite (unit, packaging, module isolation), then the unit tests again under
-# AddressSanitizer and UndefinedBehaviorSanitizer.
+# suite (unit, packaging, module isolation), then the unit tests, a part of the integration
+# tests and the leak check of the command-line tools under AddressSanitizer (with
+# LeakSanitizer) and UndefinedBehaviorSanitizer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/deps.sh
@@ -15,6 +16,15 @@ cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCTAMP_WERROR=ON -DC
 cmake --build build/asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j"$jobs" -L unit
+# Whole planning runs under the sanitizers: only the integration test whose outcome does not
+# depend on the wall clock. The others fail when motion queries and placement sampling run out
+# of their time budgets, several times sooner under ASan (docs/robustness.md).
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build/asan --output-on-failure -j"$jobs" -L integration \
+  -R '^Namo\.UnsupportedGoalsAndBudgetsAreReported$' --no-tests=error
+# The command-line tools over benchmarks, examples and malformed input with LeakSanitizer
+# (scripts/leakcheck.sh): expected exit statuses, no leak, no sanitizer report.
+ctest --test-dir build/asan --output-on-failure -j"$jobs" -L leakcheck --no-tests=error
 
 # A short run of every libFuzzer target (clang, ASan + UBSan; only the libraries
 # they need are built): a crash, leak, hang or unexpected exception fails CI.
