@@ -25,6 +25,11 @@ double EnergyEffort::motion(const Trajectory& t, const MotionContext& context) c
   double e = idle_power_ * t.duration();
   const double load = 1.0 + per_kg_ * context.carried_mass;
   for (const Eigen::VectorXd& d : t.channel_displacements()) {
+    // One coefficient serves every channel of every group (base: 2, arm: one per joint).
+    if (work_.size() == 1) {
+      e += work_[0] * d.sum() * load;
+      continue;
+    }
     if (static_cast<std::size_t>(d.size()) != work_.size()) {
       throw std::invalid_argument("energy effort: " + std::to_string(work_.size()) + " channels configured, trajectory has " +
                                   std::to_string(d.size()));
@@ -45,7 +50,10 @@ double EnergyEffort::action(DiscreteAction a) const {
 
 std::unique_ptr<EffortModel> make_effort_model(const std::string& name, int channels, ActionTimes times) {
   if (name == "time") return std::make_unique<TimeEffort>(times);
-  if (name == "energy") return std::make_unique<EnergyEffort>(std::vector<double>(static_cast<std::size_t>(channels), 1.0), 0.1, 20.0, times);
+  // Unit work on every channel: one coefficient, so that base, arm and
+  // whole-body trajectories (2, n and 2 + n channels) are all costed.
+  (void)channels;
+  if (name == "energy") return std::make_unique<EnergyEffort>(std::vector<double>{1.0}, 0.1, 20.0, times);
   throw std::invalid_argument("unknown effort model '" + name + "' (expected time or energy)");
 }
 

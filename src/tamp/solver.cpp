@@ -838,6 +838,19 @@ Solution Engine::run_fetch(const std::string& target, Clock::time_point t0) {
 }
 
 Solution Engine::run_goal(Clock::time_point t0) {
+  {
+    // A goal that is not even a balanced s-expression is bad input, not an unsolvable task.
+    int depth = 0;
+    bool bad = sc_.scene.task.goal.find('(') == std::string::npos;
+    for (char c : sc_.scene.task.goal) {
+      depth += c == '(' ? 1 : c == ')' ? -1 : 0;
+      bad = bad || depth < 0;
+    }
+    if (bad || depth != 0) {
+      throw std::invalid_argument(sc_.scene.file + ": task.goal: unbalanced parentheses in the goal '" +
+                                  sc_.scene.task.goal + "'");
+    }
+  }
   // The goal: a conjunction of (robot-at LOCATION) for now.
   std::string goal = sc_.scene.task.goal;
   {
@@ -876,10 +889,9 @@ Solution Engine::run_goal(Clock::time_point t0) {
   std::vector<std::pair<std::string, std::vector<std::string>>> plan;
   try {
     plan = task_plan(pr.str());
-  } catch (const std::exception& e) {
-    sol_.status = Status::kUnsolvable;
-    sol_.message = std::string("the goal cannot be read: ") + e.what();
-    return sol_;
+  } catch (const pddl::ParseError& e) {
+    // Bad input, not an unsolvable task: the caller reports it as such.
+    throw std::invalid_argument(sc_.scene.file + ": task.goal: the goal cannot be read: " + e.what());
   }
   if (plan.empty()) {
     sol_.status = Status::kUnsolvable;

@@ -114,3 +114,18 @@ TEST(Effort, TimeAndEnergyModels) {
   EXPECT_THROW(make_effort_model("money", 2), std::invalid_argument);
   EXPECT_EQ(make_effort_model("energy", 2)->name(), "energy");
 }
+
+// The engine costs base (2 channels), arm (one per joint) and whole-body
+// trajectories with one energy model: a single coefficient serves them all,
+// and a per-channel model refuses a trajectory with another channel count.
+TEST(Effort, EnergyWithOneCoefficientCostsAnyGroup) {
+  const auto base = TimingModel::planar_base(0.5, 0.5, 1.0, 1.0);
+  const Trajectory drive = time_parameterize({vec({0, 0, 0}), vec({3, 4, 0.5})}, base);
+  const auto arm = TimingModel::per_dimension(vec({1, 1, 1, 1, 1, 1}), vec({1, 1, 1, 1, 1, 1}));
+  const Trajectory reach = time_parameterize({vec({0, 0, 0, 0, 0, 0}), vec({0.5, -0.2, 0.1, 0, 0, 0.3})}, arm);
+  const auto model = make_effort_model("energy", 9);
+  EXPECT_NEAR(model->motion(drive, {}), (5.0 + 0.5) * (1 + 0.1 * 0) + 20.0 * drive.duration(), 1e-9);
+  EXPECT_NEAR(model->motion(reach, {2.0}), (0.5 + 0.2 + 0.1 + 0.3) * (1 + 0.1 * 2) + 20.0 * reach.duration(), 1e-9);
+  EnergyEffort per_channel({1.0, 2.0, 3.0});
+  EXPECT_THROW(per_channel.motion(drive, {}), std::invalid_argument);
+}

@@ -72,6 +72,14 @@ TEST(Namo, UnsupportedGoalsAndBudgetsAreReported) {
   const tamp::Solution g = tamp::solve(ls, opt);
   EXPECT_EQ(g.status, tamp::Status::kUnsolvable);
   EXPECT_NE(g.message.find("only goals of the form (robot-at LOCATION)"), std::string::npos) << g.message;
+  // A goal that does not parse is bad input, named by its key.
+  ls.scene.task.goal = "(robot-at goal";
+  try {
+    tamp::solve(ls, opt);
+    ADD_FAILURE() << "an unbalanced goal was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("task.goal: unbalanced parentheses"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ClutteredTable, TheCanIsPickedAfterTheCupsAreMovedAside) {
@@ -94,4 +102,18 @@ TEST(ClutteredTable, TheCanIsPickedAfterTheCupsAreMovedAside) {
     EXPECT_GT(arm, 0.0);
     EXPECT_GT(s.total_effort, s.actions.front().effort + arm);
   }
+}
+
+// Energy is the alternative effort: the same scene is solved with every action
+// costed in joules, and the total is the sum of the actions' efforts.
+TEST(Namo, EnergyEffortIsAccepted) {
+  const io::LoadedScene ls = io::build_scene(io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/namo/long_detour.yaml"));
+  tamp::SolverOptions opt;
+  opt.effort = "energy";
+  const tamp::Solution s = tamp::solve(ls, opt);
+  ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
+  double sum = 0, seconds = 0;
+  for (const auto& a : s.actions) sum += a.effort, seconds += a.duration;
+  EXPECT_NEAR(s.total_effort, sum, 1e-6);
+  EXPECT_GT(s.total_effort, 20.0 * seconds);  // idle power alone is 20 W
 }

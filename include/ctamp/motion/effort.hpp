@@ -52,6 +52,8 @@ class TimeEffort final : public EffortModel {
 /// coefficient (J/m or J/rad: roughly effort limit times a utilisation factor),
 /// k the extra work per carried kilogram, P_idle the power drawn while moving
 /// (W) and T the duration; discrete actions cost P_idle times their duration.
+/// A single coefficient applies to every channel of any trajectory; otherwise
+/// there is one per channel and a trajectory with another count is refused.
 class EnergyEffort final : public EffortModel {
  public:
   EnergyEffort(std::vector<double> channel_work, double per_kg = 0.1, double idle_power = 20.0, ActionTimes times = {});
@@ -65,7 +67,8 @@ class EnergyEffort final : public EffortModel {
   ActionTimes times_;
 };
 
-/// Makes "time" or "energy" (energy with unit work per channel); throws std::invalid_argument otherwise.
+/// Makes "time" or "energy" (energy with unit work on every channel; `channels` is
+/// not needed any more and ignored); throws std::invalid_argument otherwise.
 std::unique_ptr<EffortModel> make_effort_model(const std::string& name, int channels, ActionTimes times = {});
 
 }  // namespace ctamp::motion
