@@ -249,7 +249,7 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
                                           const geometry::CollisionWorld& world, const std::string& object_name,
                                           const Isometry& object_pose, const std::vector<Isometry>& grasps,
                                           const Eigen::VectorXd& seed, std::mt19937_64& rng, int count,
-                                          int max_tries, double min_radius, double max_radius) {
+                                          int max_tries, double min_radius, double max_radius, const Termination* stop) {
   check_groups(model, groups, "sample_base_poses");
   if (groups.base_joint < 0) throw std::invalid_argument("sample_base_poses: the groups have no planar base joint");
   if (seed.size() != model.nq()) {
@@ -304,6 +304,7 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
   std::normal_distribution<double> yaw_noise(0.0, 0.25);
   const int ng = static_cast<int>(grasps.size());
   for (int attempt = 0; attempt < max_tries && static_cast<int>(out.size()) < count; ++attempt) {
+    if (stop && stop->should_stop()) break;  // the caller's budget or a cancellation
     // Uniform over the annulus' area, not its radius.
     const double r = std::sqrt(min_radius * min_radius + unit(rng) * (max_radius * max_radius - min_radius * min_radius));
     const double theta = 2.0 * kPi * unit(rng);

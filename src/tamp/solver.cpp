@@ -281,7 +281,7 @@ Branch Engine::relocate(const State& s, const std::string& object, const std::ve
   }
   auto m = motion_for(s);
   const Isometry pose = s.poses.at(object);
-  auto picks = robot::sample_base_poses(*sc_.model, sc_.groups, m->world(), object, pose, grasps, s.q, rng_, 12, 1200, 0.45, 1.1);
+  auto picks = robot::sample_base_poses(*sc_.model, sc_.groups, m->world(), object, pose, grasps, s.q, rng_, 12, 1200, 0.45, 1.1, &deadline_);
   if (picks.empty()) {
     failures_.push_back(object + ": no collision-free base pose reaches a grasp");
     return best;
@@ -339,7 +339,7 @@ Branch Engine::relocate(const State& s, const std::string& object, const std::ve
     auto m2 = motion_for(s2);
     if (!m2->world().objects_touching(object).empty()) continue;
     auto places = robot::sample_base_poses(*sc_.model, sc_.groups, m2->world(), object, place, {grasps[pick.grasp]},
-                                           s.q, rng_, 1, 150, 0.45, 1.1);
+                                           s.q, rng_, 1, 150, 0.45, 1.1, &deadline_);
     if (places.empty()) continue;
     {
       Eigen::VectorXd tucked_there = s.q;
@@ -740,7 +740,7 @@ Solution Engine::run_fetch(const std::string& target, Clock::time_point t0) {
     if (name != target) statics.remove_object(name);
   }
   auto bases = robot::sample_base_poses(*sc_.model, sc_.groups, statics, target, start_.poses.at(target), grasps,
-                                        start_.q, rng_, 4, 800, 0.45, 1.1);
+                                        start_.q, rng_, 4, 800, 0.45, 1.1, &deadline_);
   if (bases.empty()) return finish(Status::kUnsolvable, "no base pose reaches a grasp of " + target);
   std::sort(bases.begin(), bases.end(), [&](const robot::BaseSample& a, const robot::BaseSample& b) {
     return base_bound(start_.q, a.q) < base_bound(start_.q, b.q);

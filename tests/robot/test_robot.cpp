@@ -543,6 +543,11 @@ TEST(BasePoses, SamplesReachTheGraspAndAreCollisionFree) {
   std::mt19937_64 rng(11);
   Eigen::VectorXd seed = m->neutral();
   seed[9] = g.gripper_open[0];
+  // A budget already spent or a cancellation stops the sampling before any IK.
+  ctamp::Termination stopped;
+  stopped.request_stop();
+  std::mt19937_64 rng_stop(11);
+  EXPECT_TRUE(sample_base_poses(*m, g, world, "cup", cup, grasps, seed, rng_stop, 3, 400, 0.3, 1.2, &stopped).empty());
   const auto samples = sample_base_poses(*m, g, world, "cup", cup, grasps, seed, rng, 3, 400, 0.3, 1.2);
   ASSERT_FALSE(samples.empty());
   EXPECT_LE(samples.size(), 3u);

@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "ctamp/core/termination.hpp"
 #include "ctamp/robot/robot_model.hpp"
 
 namespace ctamp::robot {
@@ -59,6 +60,7 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
                                           const geometry::CollisionWorld& world, const std::string& object_name,
                                           const Isometry& object_pose, const std::vector<Isometry>& grasps,
                                           const Eigen::VectorXd& seed, std::mt19937_64& rng, int count,
-                                          int max_tries = 400, double min_radius = 0.3, double max_radius = 1.2);
+                                          int max_tries = 400, double min_radius = 0.3, double max_radius = 1.2,
+                                          const Termination* stop = nullptr);
 
 }  // namespace ctamp::robot
