@@ -9,4 +9,8 @@ echo "== ctamp-plan: NAMO, a light board blocks the short way (examples/namo/lon
 build/release/apps/ctamp-plan examples/namo/long_detour.yaml --out build/demo --ktree build/demo/ktree.dot
 echo "== the same with the blocked-only baseline (moves obstacles only when no detour exists)"
 build/release/apps/ctamp-plan examples/namo/long_detour.yaml --mode blocked-only
-echo "== pictures and data: build/demo/plan.svg, build/demo/solution.json, build/demo/ktree.dot"
+echo "== executed in the simulated world: the board falls from the gripper, then an obstacle appears (replanning)"
+build/release/apps/ctamp-plan examples/namo/long_detour.yaml --execute \
+  --faults examples/replanning/dropped_and_blocked.yaml --out build/demo/execution
+echo "== pictures and data: build/demo/plan.svg, build/demo/solution.json, build/demo/ktree.dot,"
+echo "   build/demo/execution/execution.svg and execution.json"
