@@ -85,5 +85,9 @@ if(TARGET ctamp::tamp)
   target_compile_definitions(test_tamp PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
   ctamp_add_gtest(test_execution SOURCES execution/test_execution.cpp LIBS ctamp::execution LABEL integration)
   target_compile_definitions(test_execution PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  add_test(NAME cli_execute COMMAND ${CMAKE_COMMAND} -DPLAN=$<TARGET_FILE:ctamp-plan>
+           -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_execute
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/execution/cli_execute.cmake)
+  set_tests_properties(cli_execute PROPERTIES LABELS integration)
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/leakcheck.cmake)
