@@ -210,13 +210,20 @@ struct Planner {
         if (!dup) decisions.push_back(dec);
       }
     }
+    // In action order: the executor meets them so, and the costs multiply so.
+    std::stable_sort(decisions.begin(), decisions.end(),
+                     [](const Decision& x, const Decision& y) { return x.action < y.action; });
+    std::vector<Decision> kept;
     for (auto& dec : decisions) {
-      if (options.stop.stop_requested()) break;
+      if (options.stop.stop_requested()) {
+        kept.push_back(dec);  // not planned: reported as uncovered
+        continue;
+      }
       const auto& con = scene.scene.contingencies[static_cast<std::size_t>(dec.contingency)];
       WorldState s = state_after(scene, start, out.branches[static_cast<std::size_t>(id)].plan.actions, dec.action);
       io::SceneObject obj = con.object;
       if (con.type == io::Contingency::Type::kGripperNotEmpty) {
-        if (!s.held.empty()) continue;  // the plan itself holds something here: not this event
+        if (!s.held.empty()) continue;  // the plan itself holds something here: the event cannot happen
         // In the hand as a top grasp would hold it.
         robot::GraspOptions go;
         go.side = false;
@@ -225,7 +232,7 @@ struct Planner {
           grasps = robot::grasps_for(obj.shape, go);
         } catch (const std::exception&) {
         }
-        if (grasps.empty()) continue;
+        if (grasps.empty()) continue;  // not holdable: the event cannot happen
         robot::KinematicsData data = scene.model->make_data();
         robot::forward_kinematics(*scene.model, s.q, data);
         obj.pose = data.link_poses[scene.groups.tool_link] * grasps.front().inverse();
@@ -244,9 +251,14 @@ struct Planner {
       std::vector<int> u = used;
       u.push_back(dec.contingency);
       dec.child = expand(s, id, dec.condition, u, depth + 1);
-      if (out.branches[static_cast<std::size_t>(dec.child)].plan.status != tamp::Status::kSolved) dec.child = -1;
+      PlanBranch& child = out.branches[static_cast<std::size_t>(dec.child)];
+      if (child.plan.status != tamp::Status::kSolved) {
+        child.expected_effort = child.worst_effort = kInf;
+        dec.child = -1;
+      }
+      kept.push_back(dec);
     }
-    out.branches[static_cast<std::size_t>(id)].decisions = decisions;
+    out.branches[static_cast<std::size_t>(id)].decisions = kept;
     return id;
   }
 
@@ -267,7 +279,8 @@ struct Planner {
     for (const auto& d : b.decisions) {
       const double child = d.child >= 0 ? out.branches[static_cast<std::size_t>(d.child)].expected_effort : kInf;
       const double child_worst = d.child >= 0 ? out.branches[static_cast<std::size_t>(d.child)].worst_effort : kInf;
-      if (d.probability <= 0.0) continue;  // cannot happen: neither costs nor bounds anything
+      // An event that cannot happen (or can no longer: a certain one came first) costs nothing.
+      if (d.probability <= 0.0 || stay <= 0.0) continue;
       expected += stay * d.probability * (prefix[d.action] + child);
       worst = std::max(worst, prefix[d.action] + child_worst);
       stay *= 1.0 - d.probability;

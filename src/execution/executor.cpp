@@ -66,10 +66,11 @@ class Executor {
     return false;
   }
   bool integrate(const Observation& obs, std::size_t idx);
-  std::string hand_problem() const;
+  // `mid_action`: action idx has started, so a decision at idx is behind.
+  std::string hand_problem(std::size_t idx, bool mid_action) const;
   bool holds(const Decision& d) const;
-  std::size_t horizon(std::size_t idx) const;
-  std::string check(std::size_t idx, const Eigen::VectorXd& q_now, std::size_t next_waypoint);
+  std::size_t horizon(std::size_t idx, bool mid_action) const;
+  std::string check(std::size_t idx, const Eigen::VectorXd& q_now, std::size_t next_waypoint, bool mid_action);
   bool replan(const std::string& reason, std::size_t idx);
   bool fail(const std::string& why) {
     rep_.succeeded = false;
@@ -121,14 +122,16 @@ bool Executor::integrate(const Observation& obs, std::size_t idx) {
 }
 
 // The hand differs from what the plan expects, and no branch is waiting for it.
-std::string Executor::hand_problem() const {
+std::string Executor::hand_problem(std::size_t idx, bool mid_action) const {
   if (belief_.held == expected_held_) return "";
   if (belief_.held.empty()) return expected_held_ + " fell from the gripper";
   if (is_contingency_object(belief_.held) && expected_held_.empty()) {
-    // Contemplated: fine if a decision ahead in this branch expects it.
+    // Contemplated: fine if a decision still ahead in this branch has a branch for it.
     for (const auto& d : plan_.branches[static_cast<std::size_t>(branch_)].decisions) {
       const auto& c = scene_.scene.contingencies[static_cast<std::size_t>(d.contingency)];
-      if (c.type == io::Contingency::Type::kGripperNotEmpty && c.object.name == belief_.held && d.child >= 0) return "";
+      const bool ahead = mid_action ? d.action > idx : d.action >= idx;
+      if (ahead && c.type == io::Contingency::Type::kGripperNotEmpty && c.object.name == belief_.held && d.child >= 0)
+        return "";
     }
   }
   return "the gripper holds " + belief_.held + (expected_held_.empty() ? "" : " instead of " + expected_held_);
@@ -143,17 +146,21 @@ bool Executor::holds(const Decision& d) const {
 
 // The plan is checked up to the first decision whose event has been seen: the
 // branch taken there replaces the rest.
-std::size_t Executor::horizon(std::size_t idx) const {
-  for (const auto& d : plan_.branches[static_cast<std::size_t>(branch_)].decisions)
-    if (d.action >= idx && holds(d)) return d.action;
-  return acts().size();
+// Only a decision that has a branch counts: without one the event is checked like any other.
+std::size_t Executor::horizon(std::size_t idx, bool mid_action) const {
+  std::size_t end = acts().size();
+  for (const auto& d : plan_.branches[static_cast<std::size_t>(branch_)].decisions) {
+    const bool ahead = mid_action ? d.action > idx : d.action >= idx;
+    if (ahead && d.child >= 0 && holds(d)) end = std::min(end, d.action);
+  }
+  return end;
 }
 
 // Look-ahead: can the rest of the plan run in the world model? The arm's
 // approach to a pick and its retreat from a place may touch that object, as
 // the planner allowed.
-std::string Executor::check(std::size_t idx, const Eigen::VectorXd& q_now, std::size_t next_waypoint) {
-  const std::size_t end = horizon(idx);
+std::string Executor::check(std::size_t idx, const Eigen::VectorXd& q_now, std::size_t next_waypoint, bool mid_action) {
+  const std::size_t end = horizon(idx, mid_action);
   const io::LoadedScene ls = rebase(scene_, belief_);
   motion::RobotMotion rm(ls.model, ls.groups, ls.world);
   robot::KinematicsData data = ls.model->make_data();
@@ -220,7 +227,12 @@ bool Executor::replan(const std::string& reason, std::size_t idx) {
   }
   if (opt_.solver.stop.stop_requested()) return fail("stopped on request");
   const auto t0 = Clock::now();
-  ConditionalPlan p = plan_conditional(scene_, belief_, opt_.solver, opt_.max_depth);
+  ConditionalPlan p;
+  try {
+    p = plan_conditional(scene_, belief_, opt_.solver, opt_.max_depth);
+  } catch (const std::exception& e) {
+    return fail("replanning after \"" + reason + "\" failed: " + e.what());
+  }
   ReplanRecord r;
   r.time = time_;
   r.reason = reason;
@@ -260,7 +272,13 @@ std::string Executor::goal_problem() const {
 }
 
 ExecutionReport Executor::run() {
-  plan_ = plan_conditional(scene_, belief_, opt_.solver, opt_.max_depth);
+  try {
+    plan_ = plan_conditional(scene_, belief_, opt_.solver, opt_.max_depth);
+  } catch (const std::exception& e) {
+    fail(std::string("no plan: ") + e.what());
+    rep_.belief = belief_;
+    return rep_;
+  }
   rep_.first_plan = plan_;
   if (!plan_.solved()) {
     rep_.message = "no plan: " + (plan_.branches.empty() ? std::string("nothing planned") : plan_.branches[0].plan.message);
@@ -273,7 +291,8 @@ ExecutionReport Executor::run() {
   world_.on_plan(acts());
   std::size_t idx = 0;
   bool ok = true;
-  for (int guard = 0; ok && guard < 100000; ++guard) {
+  int guard = 0;
+  for (; ok && guard < 100000; ++guard) {
     if (opt_.solver.stop.stop_requested()) {
       ok = fail("stopped on request");
       break;
@@ -296,7 +315,7 @@ ExecutionReport Executor::run() {
     bool switched = false;
     for (const auto& d : plan_.branches[static_cast<std::size_t>(branch_)].decisions) {
       if (d.action != idx || !holds(d)) continue;
-      if (d.child < 0) break;  // no branch: the monitor below replans
+      if (d.child < 0) continue;  // no branch: the monitor below replans
       event(idx, "branch", d.condition);
       rep_.branches_taken.push_back(d.condition);
       branch_ = d.child;
@@ -307,8 +326,8 @@ ExecutionReport Executor::run() {
       break;
     }
     if (switched) continue;
-    std::string why = hand_problem();
-    if (why.empty()) why = check(idx, belief_.q, 1);
+    std::string why = hand_problem(idx, false);
+    if (why.empty()) why = check(idx, belief_.q, 1, false);
     if (!why.empty()) {
       ok = replan(why, idx);
       idx = 0;
@@ -329,17 +348,17 @@ ExecutionReport Executor::run() {
         for (const auto& p : steps) {
           const double dt = seg / static_cast<double>(steps.size());
           const StepStatus st = world_.move_to(p, dt);
-          time_ += dt;
-          ex.duration += dt;
-          if (st != StepStatus::kOk) {
+          if (st != StepStatus::kOk) {  // the robot did not move: no time, no effort
             stop = "the robot was stopped: " + to_string(st);
             break;
           }
+          time_ += dt;
+          ex.duration += dt;
           ex.base_trace.push_back(p.head<3>());
           q = p;
           if (integrate(world_.observe(), idx)) {
-            stop = hand_problem();
-            if (stop.empty()) stop = check(idx, q, k + ((p - a.path[k]).norm() < 1e-12 ? 1 : 0));
+            stop = hand_problem(idx, true);
+            if (stop.empty()) stop = check(idx, q, k + ((p - a.path[k]).norm() < 1e-12 ? 1 : 0), true);
             if (!stop.empty()) break;
           }
         }
@@ -373,6 +392,7 @@ ExecutionReport Executor::run() {
     }
     ++idx;
   }
+  if (ok && !rep_.succeeded && guard >= 100000) fail("step limit reached (100000 actions)");
   rep_.belief = belief_;
   return rep_;
 }
@@ -380,6 +400,10 @@ ExecutionReport Executor::run() {
 }  // namespace
 
 ExecutionReport execute(const io::LoadedScene& scene, World& world, const ExecutionOptions& options) {
+  // Base poses are read as the first three coordinates, as the engine does.
+  if (scene.groups.base_joint < 0 || scene.model->joints()[scene.groups.base_joint].q_index != 0) {
+    throw std::invalid_argument("execution needs a robot whose planar base joint comes first in the configuration");
+  }
   Executor e(scene, world, options);
   return e.run();
 }

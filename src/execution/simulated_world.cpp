@@ -58,7 +58,6 @@ void SimulatedWorld::begin_action(const tamp::SolvedAction& action) {
 }
 
 StepStatus SimulatedWorld::move_to(const Eigen::VectorXd& q, double dt) {
-  time_ += dt;
   const auto lp = link_poses(q);
   if (world_.robot_in_collision(lp, geometry::CheckMode::kAll)) {
     // The hand closing on an object (or leaving one) touches it: contacts with
@@ -74,6 +73,7 @@ StepStatus SimulatedWorld::move_to(const Eigen::VectorXd& q, double dt) {
       return StepStatus::kCollision;
     }
   }
+  time_ += dt;  // only a step taken takes time
   state_.q = q;
   if (!state_.held.empty()) {
     if (auto* o = state_.find(state_.held)) o->pose = lp[base_.groups.tool_link] * in_tool_;
@@ -91,9 +91,13 @@ StepStatus SimulatedWorld::grasp(const std::string& object, double duration) {
   const auto lp = link_poses(state_.q);
   const geometry::Isometry tool = lp[base_.groups.tool_link];
   if (!within_grasp(tool, o->shape, o->pose, options_.grasp_margin)) return StepStatus::kGraspFailed;
-  if (grasp_failures_left_ > 0 && (grasp_fail_object_.empty() || grasp_fail_object_ == object)) {
-    --grasp_failures_left_;
-    return StepStatus::kGraspFailed;
+  // Failures scripted for this object first, then those for any object.
+  for (const std::string& key : {object, std::string()}) {
+    auto it = grasp_failures_.find(key);
+    if (it != grasp_failures_.end() && it->second > 0) {
+      --it->second;
+      return StepStatus::kGraspFailed;
+    }
   }
   world_.attach(object, base_.groups.tool_link, lp, touch_);
   in_tool_ = tool.inverse() * o->pose;
@@ -273,8 +277,7 @@ void SimulatedWorld::fire_due(bool arm_motion_starts) {
         break;
       }
       case T::kGraspFail:
-        grasp_failures_left_ += f.count;
-        grasp_fail_object_ = f.target;
+        grasp_failures_[f.target] += f.count;
         log.what = "the next " + std::to_string(f.count) + " grasps" + (f.target.empty() ? "" : " of " + f.target) + " fail";
         log.injected = true;
         break;

@@ -636,6 +636,8 @@ FaultScript read_faults(const Reader& r, const YAML::Node& root, const std::stri
       }
       case T::kGripperNotEmpty:
         f.object = read_object(r, m.need("object"), m.at("object"), false, true);
+        if (!f.object->graspable)
+          r.fail(m.need("object"), m.at("object"), "an object put in the hand must be graspable (and movable)");
         break;
       case T::kNewStatic:
       case T::kNewMovable: {

@@ -894,8 +894,14 @@ Solution Engine::run_goal(Clock::time_point t0) {
     throw std::invalid_argument(sc_.scene.file + ": task.goal: the goal cannot be read: " + e.what());
   }
   if (plan.empty()) {
-    sol_.status = Status::kUnsolvable;
-    sol_.message = "the task planner found no plan for the goal " + goal;
+    std::string why;
+    if (out_of_budget(why)) {
+      sol_.status = Status::kLimitReached;
+      sol_.message = "no plan for the goal " + goal + ": " + why;
+    } else {
+      sol_.status = Status::kUnsolvable;
+      sol_.message = "the task planner found no plan for the goal " + goal;
+    }
     return sol_;
   }
   const int root = add_node("start", 0.0, -1, "");

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "ctamp/execution/executor.hpp"
@@ -189,7 +190,18 @@ TEST(Execution, WithoutTheOccluderTheNominalPlanRuns) {
   EXPECT_EQ(r.report.replans, 0);
   EXPECT_TRUE(r.report.branches_taken.empty());
   EXPECT_NEAR(r.report.executed_effort, r.report.planned_effort, 1e-6);
-  EXPECT_LT(r.report.planned_effort, r.report.worst_effort);  // the branch costs more
+  // The occlusion branch was planned and costs more; the expected effort weighs both.
+  const ConditionalPlan& cp = r.report.first_plan;
+  EXPECT_EQ(cp.uncovered(), 0);
+  ASSERT_TRUE(std::isfinite(r.report.worst_effort));
+  EXPECT_LT(r.report.planned_effort, r.report.worst_effort);
+  ASSERT_EQ(cp.branches[0].decisions.size(), 1u);
+  const Decision& d = cp.branches[0].decisions[0];
+  double prefix = 0;
+  for (std::size_t i = 0; i < d.action; ++i) prefix += cp.branches[0].plan.actions[i].effort;
+  const double branch = prefix + cp.branches[static_cast<std::size_t>(d.child)].plan.total_effort;
+  EXPECT_NEAR(r.report.expected_effort, d.probability * branch + (1 - d.probability) * r.report.planned_effort, 1e-9);
+  EXPECT_NEAR(r.report.worst_effort, std::max(branch, r.report.planned_effort), 1e-9);
   EXPECT_EQ(r.truth.held, "can");
 }
 
@@ -199,6 +211,17 @@ TEST(Execution, CancelledBeforeItStarts) {
   const Outcome r = run(kLong, "", opt);
   EXPECT_FALSE(r.report.succeeded);
   EXPECT_EQ(r.report.replans, 0);
+  EXPECT_NE(r.report.message.find("stopped on request"), std::string::npos) << r.report.message;
+  EXPECT_TRUE(r.report.executed.empty());
+}
+
+TEST(Execution, GraspFailuresCountPerObject) {
+  // Failures scripted for an object that is never grasped do not touch the board's grasp.
+  const Outcome r = run(kLong,
+                        "faults:\n  - {type: grasp_fail, object: ghost, count: 3}\n"
+                        "  - {type: grasp_fail, object: board, count: 1}\n");
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_EQ(r.report.replans, 1) << describe(r);
 }
 
 TEST(ConditionalPlan, BranchesAtThePickWithExpectedAndWorstEffort) {

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <random>
 #include <string>
 #include <vector>
@@ -77,8 +78,7 @@ class SimulatedWorld : public World {
   std::vector<std::vector<Eigen::Vector2d>> plan_paths_;  // base path of each action of the plan being run
   int cursor_ = -1;                                       // the action being run
   geometry::Isometry in_tool_ = geometry::Isometry::Identity();  // held object in the tool frame
-  int grasp_failures_left_ = 0;
-  std::string grasp_fail_object_;
+  std::map<std::string, int> grasp_failures_;  // scripted failures left, by object ("" = any)
 };
 
 /// Every object accounted for: the belief has every object the truth has that
