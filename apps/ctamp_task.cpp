@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   double weight = 5.0, time_limit = 0.0;
   std::uint64_t max_expansions = 0;
   double max_memory_mb = 4096;
-  bool validate = false, quiet = false, no_landmarks = false;
+  bool validate = false, quiet = false, no_landmarks = false, no_goal_agenda = false;
   app.add_option("DOMAIN", domain_path, "PDDL domain file")->required();
   app.add_option("PROBLEM", problem_path, "PDDL problem file")->required();
   app.add_option("--search", search_name, "ff | gbfs | wastar | anytime | astar")->capture_default_str();
@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
   app.add_flag("--validate", validate, "check the plan with the lifted validator before printing it");
   app.add_flag("--quiet", quiet, "print only the plan and the cost");
   app.add_flag("--no-landmarks", no_landmarks, "greedy best-first search without the landmark-count queues");
+  app.add_flag("--no-goal-agenda", no_goal_agenda, "enforced hill-climbing on the whole goal at once (no FF goal agenda)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -74,6 +75,7 @@ int main(int argc, char** argv) {
   }
   opt.weight = weight;
   opt.landmarks = !no_landmarks;
+  opt.goal_agenda = !no_goal_agenda;
   opt.termination.set_time_limit(time_limit);
   opt.termination.set_max_expansions(max_expansions);
   opt.max_memory_bytes = static_cast<std::size_t>(max_memory_mb * 1024 * 1024);
@@ -136,6 +138,9 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(r.stats.evaluations),
                 static_cast<unsigned long long>(r.stats.generated), r.stats.ehc_failed ? " (EHC failed)" : "");
     std::printf("; search time = %.3f s, total time = %.3f s\n", r.stats.seconds, total);
+    for (const task::PlanImprovement& p : r.stats.improvements) {
+      std::printf("; anytime: cost %s at %.3f s\n", fmt_number(p.cost).c_str(), p.seconds);
+    }
     std::printf("; search memory = %.1f MiB, peak RSS = %.1f MiB\n", r.stats.search_memory_bytes / 1048576.0,
                 r.stats.peak_rss_bytes / 1048576.0);
   }

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <queue>
 #include <stdexcept>
 
@@ -218,6 +219,16 @@ class Landmarks {
       }
     }
     words_ = std::max(1, (static_cast<int>(fact_.size()) + 63) / 64);
+    // LAMA's landmark cost with "cost + 1": the cheapest achiever's cost plus one.
+    cost_.assign(fact_.size(), kInfinity);
+    for (std::size_t i = 0; i < fact_.size(); ++i) {
+      const int L = fact_[i];
+      for (int k = rt_.ach_begin[L]; k < rt_.ach_begin[L + 1]; ++k) {
+        const Operator& op = t.op(rt_.ops[static_cast<std::size_t>(rt_.ach[k])].op);
+        cost_[i] = std::min(cost_[i], op.artificial ? 0.0 : op.cost + 1.0);
+      }
+      if (cost_[i] == kInfinity) cost_[i] = 1.0;  // true initially, nothing adds it again
+    }
   }
 
   int size() const { return static_cast<int>(fact_.size()); }
@@ -241,17 +252,19 @@ class Landmarks {
     }
   }
   // Landmarks not yet reached, plus reached ones needed again: false goals and
-  // false predecessors of landmarks not yet reached.
-  double value(const std::uint64_t* s, const std::uint64_t* reached) const {
-    int h = 0;
+  // false predecessors of landmarks not yet reached. Each counts 1, or with
+  // `costs` its cheapest achiever's cost + 1 (LAMA's landmark-sum with cost + 1).
+  double value(const std::uint64_t* s, const std::uint64_t* reached, bool costs = false) const {
+    double h = 0;
     for (int i = 0; i < size(); ++i) {
+      bool count = false;
       if (!get(reached, i)) {
-        ++h;
+        count = true;
       } else if (!test(s, fact_[i])) {
-        bool needed = goal_[i];
-        for (int j : succ_[i]) needed = needed || !get(reached, j);
-        h += needed;
+        count = goal_[i];
+        for (int j : succ_[i]) count = count || !get(reached, j);
       }
+      if (count) h += costs ? cost_[static_cast<std::size_t>(i)] : 1.0;
     }
     return h;
   }
@@ -264,9 +277,169 @@ class Landmarks {
   detail::RelaxedTask rt_;
   std::vector<int> lm_of_, fact_;
   std::vector<char> goal_;
+  std::vector<double> cost_;
   std::vector<std::vector<int>> pred_, succ_;
   int words_ = 1;
 };
+
+// ------------------------------------------------------------ goal agenda
+
+// FF's goal agenda (Koehler & Hoffmann, "On reasonable and forced goal
+// orderings and their use in an agenda-driven planning algorithm", JAIR 2000):
+// goal B is ordered before goal A when, once A holds, B can no longer be
+// achieved without destroying A, approximated on the ground operators:
+//  - the false set F(A): facts deleted by every achiever of A (false whenever
+//    A has just been made true);
+//  - the operators unusable after A: those deleting A and those needing a fact
+//    of F(A);
+//  - B is ordered before A if no achiever of B is usable with every
+//    precondition achievable by a usable operator.
+// The transitive closure is grouped into entries by degree (goals ordered
+// before minus goals ordered after), unordered goals last; EHC then solves the
+// growing goal sets entry by entry, each from where the previous one ended.
+// Each conditional effect is one effect (its condition joins the operator's
+// precondition; the operator's unconditional deletes apply to it too).
+std::vector<std::vector<FactId>> compute_goal_agenda(const GroundTask& t, const std::uint64_t* init,
+                                                     const std::vector<FactId>& goals) {
+  const int n = static_cast<int>(goals.size());
+  if (n <= 1 || n > 4000) return {goals};
+  const int nf = t.num_facts();
+  struct Eff {
+    OpId op;
+    int cond;  // -1: the unconditional effect
+  };
+  std::vector<Eff> effs;
+  auto pre_of_eff = [&](const Eff& e, auto&& f) {
+    for (FactId p : t.op(e.op).pre_pos) f(p);
+    if (e.cond >= 0) {
+      for (FactId p : t.op(e.op).cond[static_cast<std::size_t>(e.cond)].pre_pos) f(p);
+    }
+  };
+  auto del_of_eff = [&](const Eff& e, auto&& f) {
+    for (FactId d : t.op(e.op).del) f(d);
+    if (e.cond >= 0) {
+      for (FactId d : t.op(e.op).cond[static_cast<std::size_t>(e.cond)].del) f(d);
+    }
+  };
+  auto add_of_eff = [&](const Eff& e) -> const std::vector<FactId>& {
+    return e.cond < 0 ? t.op(e.op).add : t.op(e.op).cond[static_cast<std::size_t>(e.cond)].add;
+  };
+  for (OpId o = 0; o < t.num_operators(); ++o) {
+    effs.push_back({o, -1});
+    for (int c = 0; c < static_cast<int>(t.op(o).cond.size()); ++c) effs.push_back({o, c});
+  }
+  // fact -> effects adding it, deleting it, needing it (CSR).
+  const int ne = static_cast<int>(effs.size());
+  std::vector<int> ach_b(static_cast<std::size_t>(nf) + 1, 0), del_b(ach_b), pre_b(ach_b);
+  for (const Eff& e : effs) {
+    for (FactId a : add_of_eff(e)) ++ach_b[a + 1];
+    del_of_eff(e, [&](FactId d) { ++del_b[d + 1]; });
+    pre_of_eff(e, [&](FactId p) { ++pre_b[p + 1]; });
+  }
+  for (int f = 0; f < nf; ++f) {
+    ach_b[f + 1] += ach_b[f];
+    del_b[f + 1] += del_b[f];
+    pre_b[f + 1] += pre_b[f];
+  }
+  std::vector<int> ach(static_cast<std::size_t>(ach_b[nf])), dels(static_cast<std::size_t>(del_b[nf])),
+      pres(static_cast<std::size_t>(pre_b[nf]));
+  {
+    std::vector<int> fa(ach_b.begin(), ach_b.end() - 1), fd(del_b.begin(), del_b.end() - 1),
+        fp(pre_b.begin(), pre_b.end() - 1);
+    for (int k = 0; k < ne; ++k) {
+      for (FactId a : add_of_eff(effs[k])) ach[fa[a]++] = k;
+      del_of_eff(effs[k], [&](FactId d) { dels[fd[d]++] = k; });
+      pre_of_eff(effs[k], [&](FactId p) { pres[fp[p]++] = k; });
+    }
+  }
+  auto in_init = [&](FactId f) { return (init[f >> 6] >> (f & 63)) & 1u; };
+  std::vector<char> unusable(static_cast<std::size_t>(ne), 0);
+  std::vector<int> touched, del_count(static_cast<std::size_t>(nf), 0), counted, last(static_cast<std::size_t>(nf), 0);
+  int stamp = 0;
+  // A fact is achievable after A if a usable effect adds it, or if it holds
+  // initially and nothing deletes it (a fluent only the start state sets).
+  auto fact_ok = [&](FactId p) {
+    if (ach_b[p] == ach_b[p + 1] && del_b[p] == del_b[p + 1]) return static_cast<bool>(in_init(p));
+    for (int i = ach_b[p]; i < ach_b[p + 1]; ++i) {
+      if (!unusable[static_cast<std::size_t>(ach[i])]) return true;
+    }
+    return false;
+  };
+  auto possibly_achievable = [&](FactId b) {
+    for (int i = ach_b[b]; i < ach_b[b + 1]; ++i) {
+      const int k = ach[i];
+      if (unusable[static_cast<std::size_t>(k)]) continue;
+      bool ok = true;
+      pre_of_eff(effs[k], [&](FactId p) { ok = ok && fact_ok(p); });
+      if (ok) return true;
+    }
+    return false;
+  };
+  const int words = (n + 63) / 64;
+  // before[j] bit i: goal j is ordered before goal i.
+  std::vector<std::uint64_t> before(static_cast<std::size_t>(n) * words, 0);
+  auto bit = [&](int j, int i) -> bool { return (before[static_cast<std::size_t>(j) * words + (i >> 6)] >> (i & 63)) & 1u; };
+  for (int i = 0; i < n; ++i) {
+    const FactId a = goals[i];
+    // The false set of A.
+    const int adders = ach_b[a + 1] - ach_b[a];
+    counted.clear();
+    for (int k = ach_b[a]; k < ach_b[a + 1]; ++k) {
+      ++stamp;
+      del_of_eff(effs[ach[k]], [&](FactId d) {
+        if (last[d] == stamp) return;  // deleted twice by one effect: count it once
+        last[d] = stamp;
+        if (del_count[d]++ == 0) counted.push_back(d);
+      });
+    }
+    touched.clear();
+    auto mark = [&](int k) {
+      if (!unusable[static_cast<std::size_t>(k)]) unusable[static_cast<std::size_t>(k)] = 1, touched.push_back(k);
+    };
+    for (int k = del_b[a]; k < del_b[a + 1]; ++k) mark(dels[k]);
+    for (FactId d : counted) {
+      if (adders > 0 && del_count[d] == adders) {
+        for (int k = pre_b[d]; k < pre_b[d + 1]; ++k) mark(pres[k]);
+      }
+      del_count[d] = 0;
+    }
+    for (int j = 0; j < n; ++j) {
+      if (j != i && !possibly_achievable(goals[j])) {
+        before[static_cast<std::size_t>(j) * words + (i >> 6)] |= std::uint64_t{1} << (i & 63);
+      }
+    }
+    for (int k : touched) unusable[static_cast<std::size_t>(k)] = 0;
+  }
+  // Transitive closure (Warshall on bit rows).
+  for (int k = 0; k < n; ++k) {
+    for (int i = 0; i < n; ++i) {
+      if (i != k && bit(i, k)) {
+        for (int w = 0; w < words; ++w) before[static_cast<std::size_t>(i) * words + w] |= before[static_cast<std::size_t>(k) * words + w];
+      }
+    }
+  }
+  std::vector<int> degree(static_cast<std::size_t>(n), 0), hits(static_cast<std::size_t>(n), 0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i != j && bit(i, j)) --degree[i], ++degree[j], ++hits[i], ++hits[j];
+    }
+  }
+  std::vector<int> slot(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) slot[i] = i;
+  std::stable_sort(slot.begin(), slot.end(), [&](int a, int b) {
+    if ((hits[a] == 0) != (hits[b] == 0)) return hits[a] != 0;
+    return hits[a] != 0 && degree[a] < degree[b];
+  });
+  std::vector<std::vector<FactId>> agenda;
+  for (int k = 0; k < n; ++k) {
+    const int i = slot[k];
+    const bool same = k > 0 && (hits[slot[k - 1]] == 0) == (hits[i] == 0) &&
+                      (hits[i] == 0 || degree[slot[k - 1]] == degree[i]);
+    if (!same) agenda.emplace_back();
+    agenda.back().push_back(goals[i]);
+  }
+  return agenda;
+}
 
 // ------------------------------------------------------------ the engine
 
@@ -306,15 +479,22 @@ class Searcher {
     child_.words().resize(static_cast<std::size_t>(words_), 0);
   }
   bool out_of_memory() const { return opt_.max_memory_bytes && memory() > opt_.max_memory_bytes; }
-  std::size_t memory() const { return reg_->bytes() + nodes_.capacity() * sizeof(Node); }
-  double evaluate(Heuristic& h, const std::uint64_t* s) {
+  std::size_t memory() const { return reg_->bytes() + nodes_.capacity() * sizeof(Node) + extra_bytes_; }
+  double evaluate(Heuristic& h, const std::uint64_t* s) { return evaluate(h, s, goal_); }
+  double evaluate(Heuristic& h, const std::uint64_t* s, const Goal& g) {
     ++stats_.evaluations;
     scratch_.words().assign(s, s + words_);
-    return h.evaluate(scratch_, goal_);
+    return h.evaluate(scratch_, g);
   }
+  // A fresh search space; the previous one's storage is returned first (the
+  // anytime rounds and the goal agenda's steps would otherwise keep the
+  // largest space of any round allocated for the rest of the search).
   void reset_space() {
+    reg_.reset();
+    std::vector<Node>().swap(nodes_);
+    std::vector<std::uint64_t>().swap(lm_bits_);
+    extra_bytes_ = 0;
     reg_ = std::make_unique<StateRegistry>(task_.num_facts());
-    nodes_.clear();
   }
   int intern(const State& s, bool& is_new) {
     const int id = reg_->insert(s.words().data(), is_new);
@@ -345,12 +525,16 @@ class Searcher {
     return false;
   }
 
-  enum class Outcome { kFound, kExhausted, kLimit };
+  // kBudget: the round's own expansion budget (round_budget_end_) ran out.
+  enum class Outcome { kFound, kExhausted, kLimit, kBudget };
   // Best-first search with f = wg * g + wh * h; nodes with g >= bound are pruned.
   // lm: also alternate with landmark-count queues (lazy search only), as lama-first.
   Outcome best_first(Heuristic& h, double wg, double wh, bool preferred, bool lazy, double bound,
                      std::vector<OpId>& plan, bool& pruned, Landmarks* lm = nullptr);
-  Outcome ehc(Heuristic& h, std::vector<OpId>& plan);
+  // EHC from `start` to `goal`; `end` receives the state reached.
+  Outcome ehc(Heuristic& h, const State& start, const Goal& goal, std::vector<OpId>& plan, State& end);
+  // FF's first phase: EHC over the goal agenda's growing goal sets.
+  Outcome ehc_agenda(Heuristic& h, std::vector<OpId>& plan);
 
   const GroundTask& task_;
   Goal goal_;
@@ -362,9 +546,13 @@ class Searcher {
   std::unique_ptr<StateRegistry> reg_;
   std::vector<Node> nodes_;
   std::vector<std::uint64_t> lm_bits_;  // per node: the landmarks reached on its path
+  bool lm_costs_ = false;               // landmark count weighted by cost + 1 (the anytime rounds)
   SearchStats stats_;
   const char* why_ = "";
   std::size_t peak_search_bytes_ = 0;
+  std::size_t extra_bytes_ = 0;  // open lists and landmark bits of the running search
+  // best_first stops with kBudget once stats_.expansions reaches this (the anytime rounds).
+  std::uint64_t round_budget_end_ = std::numeric_limits<std::uint64_t>::max();
 };
 
 Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool preferred, bool lazy,
@@ -373,20 +561,28 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
   if (!lazy) lm = nullptr;  // the landmark queues are a lazy-search feature (as in LAMA)
   lm_bits_.clear();
   const int lw = lm ? lm->words() : 0;
+  // 24 bytes: lazy search pushes every successor into up to four queues, so
+  // the open lists can outweigh the states. An entry whose node was expanded
+  // since (closed) is skipped; one whose node was reached again more cheaply
+  // and reopened expands it with its current g, which is just as good.
   struct Entry {
     double f, h;
-    std::uint64_t tie;
+    std::uint32_t tie;  // FIFO among equals; wraps only after 2^32 pushes (~100 GB of entries)
     int id;
-    double g;
   };
-  auto cmp = [](const Entry& a, const Entry& b) {
-    if (a.f != b.f) return a.f > b.f;
-    if (a.h != b.h) return a.h > b.h;
-    return a.tie > b.tie;
+  struct Cmp {
+    bool operator()(const Entry& a, const Entry& b) const {
+      if (a.f != b.f) return a.f > b.f;
+      if (a.h != b.h) return a.h > b.h;
+      return a.tie > b.tie;
+    }
   };
-  using Queue = std::priority_queue<Entry, std::vector<Entry>, decltype(cmp)>;
+  struct Queue : std::priority_queue<Entry, std::vector<Entry>, Cmp> {
+    std::size_t bytes() const { return c.capacity() * sizeof(Entry); }
+  };
   // 0: h, 1: h over preferred successors, 2: landmark count, 3: landmark count over preferred successors.
-  Queue open[4] = {Queue(cmp), Queue(cmp), Queue(cmp), Queue(cmp)};
+  Queue open[4];
+  auto open_bytes = [&]() { return open[0].bytes() + open[1].bytes() + open[2].bytes() + open[3].bytes(); };
   int priority[4] = {0, 0, 0, 0};
   // Alternation order on equal priorities: preferred queues first (FD's alternation).
   std::vector<int> order = {0};
@@ -395,7 +591,7 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
     order.push_back(2);
     if (preferred) order.insert(order.begin() + 1, 3);
   }
-  std::uint64_t tie = 0;
+  std::uint32_t tie = 0;
   // Optimal settings test the goal on expansion; the others as early as possible.
   const bool goal_on_expand = lazy || (wg > 0 && wh <= 1.0);
   bool is_new = false;
@@ -417,9 +613,9 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
   if (lm) {
     ensure_bits();
     lm->initial(reg_->get(root), bits_of(root));
-    best_lm = lm->value(reg_->get(root), bits_of(root));
+    best_lm = lm->value(reg_->get(root), bits_of(root), lm_costs_);
   }
-  open[0].push({wh * nodes_[root].h, nodes_[root].h, tie++, root, 0.0});
+  open[0].push({wh * nodes_[root].h, nodes_[root].h, tie++, root});
   double best_h = nodes_[root].h;
   std::vector<OpId> ops, helpful;
   std::vector<char> is_helpful(static_cast<std::size_t>(task_.num_operators()), 0);
@@ -432,6 +628,7 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
   };
   while (any_open()) {
     if (limit(why_)) return Outcome::kLimit;
+    if (stats_.expansions >= round_budget_end_) return Outcome::kBudget;
     int q = -1;
     for (int c : order) {
       if (!open[c].empty() && (q < 0 || priority[c] < priority[q])) q = c;
@@ -439,7 +636,7 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
     const Entry e = open[q].top();
     open[q].pop();
     ++priority[q];
-    if (nodes_[e.id].closed || e.g > nodes_[e.id].g) continue;  // stale entry
+    if (nodes_[e.id].closed) continue;  // stale entry
     const int parent = e.id;
     helpful.clear();
     double parent_lm = 0.0;
@@ -462,7 +659,7 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
           progress = true;
         }
         if (lm) {
-          parent_lm = lm->value(reg_->get(parent), bits_of(parent));
+          parent_lm = lm->value(reg_->get(parent), bits_of(parent), lm_costs_);
           if (parent_lm < best_lm) {
             best_lm = parent_lm;
             progress = true;
@@ -532,18 +729,19 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
       }
       const double f = wg * g + wh * ch;
       const bool pref = preferred && is_helpful[o];
-      open[0].push({f, ch, tie++, id, g});
-      if (pref) open[1].push({f, ch, tie++, id, g});
+      open[0].push({f, ch, tie++, id});
+      if (pref) open[1].push({f, ch, tie++, id});
       if (lm) {
         const double fl = wg * g + wh * parent_lm;
-        open[2].push({fl, parent_lm, tie++, id, g});
+        open[2].push({fl, parent_lm, tie++, id});
         // Preferred for the landmark queues: reaching a new landmark (LAMA's
         // landmark preferred operators), else the helpful actions.
-        if (reaches_landmark || pref) open[3].push({fl, parent_lm, tie++, id, g});
+        if (reaches_landmark || pref) open[3].push({fl, parent_lm, tie++, id});
       }
     }
     for (OpId o : helpful) is_helpful[o] = 0;
-    peak_search_bytes_ = std::max(peak_search_bytes_, memory() + lm_bits_.capacity() * 8);
+    extra_bytes_ = open_bytes() + lm_bits_.capacity() * 8;
+    peak_search_bytes_ = std::max(peak_search_bytes_, memory());
   }
   return Outcome::kExhausted;
 }
@@ -552,11 +750,12 @@ constexpr std::size_t kMaxPlateauExpansions = 5000;
 
 // Enforced hill-climbing: breadth-first search over helpful successors until a
 // state with a strictly better heuristic value appears, then commit to it.
-Searcher::Outcome Searcher::ehc(Heuristic& h, std::vector<OpId>& plan) {
+Searcher::Outcome Searcher::ehc(Heuristic& h, const State& start, const Goal& goal, std::vector<OpId>& plan,
+                                State& end) {
   reset_space();
   bool is_new = false;
-  int cur = intern(init_, is_new);
-  double cur_h = evaluate(h, reg_->get(cur));
+  int cur = intern(start, is_new);
+  double cur_h = evaluate(h, reg_->get(cur), goal);
   if (cur_h == kInfinity) return Outcome::kExhausted;
   plan.clear();
   struct BfsNode {
@@ -569,7 +768,7 @@ Searcher::Outcome Searcher::ehc(Heuristic& h, std::vector<OpId>& plan) {
   std::uint32_t epoch = 0;
   std::vector<OpId> helpful_flat;
   std::vector<std::pair<int, int>> helpful_range;
-  while (!task_.satisfies(reg_->get(cur), goal_)) {
+  while (!task_.satisfies(reg_->get(cur), goal)) {
     ++epoch;
     bfs.clear();
     helpful_flat.clear();
@@ -577,7 +776,7 @@ Searcher::Outcome Searcher::ehc(Heuristic& h, std::vector<OpId>& plan) {
     bfs.push_back({cur, -1, -1});
     if (seen.size() < static_cast<std::size_t>(reg_->size())) seen.resize(static_cast<std::size_t>(reg_->size()) * 2 + 16, 0);
     seen[cur] = epoch;
-    evaluate(h, reg_->get(cur));
+    evaluate(h, reg_->get(cur), goal);
     helpful_range.emplace_back(0, static_cast<int>(h.helpful().size()));
     helpful_flat.insert(helpful_flat.end(), h.helpful().begin(), h.helpful().end());
     int found = -1;
@@ -597,7 +796,7 @@ Searcher::Outcome Searcher::ehc(Heuristic& h, std::vector<OpId>& plan) {
         if (seen.size() <= static_cast<std::size_t>(id)) seen.resize(static_cast<std::size_t>(id) * 2 + 16, 0);
         if (seen[id] == epoch) continue;
         seen[id] = epoch;
-        const double ch = evaluate(h, reg_->get(id));
+        const double ch = evaluate(h, reg_->get(id), goal);
         if (ch == kInfinity) continue;
         bfs.push_back({id, static_cast<int>(head), o});
         const int b = static_cast<int>(helpful_flat.size());
@@ -620,6 +819,26 @@ Searcher::Outcome Searcher::ehc(Heuristic& h, std::vector<OpId>& plan) {
     plan.insert(plan.end(), seg.rbegin(), seg.rend());
     cur = bfs[found].id;
     cur_h = found_h;
+  }
+  end.words().assign(reg_->get(cur), reg_->get(cur) + words_);
+  return Outcome::kFound;
+}
+
+Searcher::Outcome Searcher::ehc_agenda(Heuristic& h, std::vector<OpId>& plan) {
+  const std::vector<std::vector<FactId>> agenda =
+      opt_.goal_agenda ? compute_goal_agenda(task_, init_.words().data(), goal_.pos) : std::vector<std::vector<FactId>>{goal_.pos};
+  stats_.agenda_entries = static_cast<int>(agenda.size());
+  plan.clear();
+  State cur = init_;
+  Goal partial;
+  std::vector<OpId> seg;
+  for (std::size_t k = 0; k < agenda.size(); ++k) {
+    partial.pos.insert(partial.pos.end(), agenda[k].begin(), agenda[k].end());
+    // The last entry is the whole goal (its negative part too).
+    const Goal& g = k + 1 == agenda.size() ? goal_ : partial;
+    const Outcome out = ehc(h, cur, g, seg, cur);
+    if (out != Outcome::kFound) return out;
+    plan.insert(plan.end(), seg.begin(), seg.end());
   }
   return Outcome::kFound;
 }
@@ -684,7 +903,7 @@ SearchResult Searcher::run() {
   };
   switch (opt_.algorithm) {
     case SearchAlgorithm::kFF: {
-      out = ehc(*h, plan);
+      out = ehc_agenda(*h, plan);
       if (out == Outcome::kExhausted) {
         stats_.ehc_failed = true;
         out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, plan, pruned, lm());
@@ -705,13 +924,19 @@ SearchResult Searcher::run() {
       out = best_first(*h, 1.0, 1.0, false, false, kInfinity, plan, pruned);
       break;
     case SearchAlgorithm::kAnytime: {
-      // LAMA's schedule: a first plan from FF's mode with unit costs (as
-      // lama-first), then lazy weighted A* rounds with preferred operators,
-      // w = 5, 3, 2, 1 and then 1 again for as long as plans keep improving.
-      // The rounds measure g in the search's costs and guide with cost-aware
-      // h (cost + 1, so that zero-cost actions are not free to the heuristic);
-      // states with g >= the incumbent's cost are pruned, so every plan found
-      // is strictly cheaper, and an exhausted round proves the incumbent optimal.
+      // LAMA's schedule (seq-sat-lama-2011), each iteration a fresh search:
+      //  1. a first plan from FF's mode with unit costs (as lama-first);
+      //  2. lazy greedy best-first search guided by cost-aware h (cost + 1, so
+      //     that zero-cost actions are not free to the heuristic) and the
+      //     cost-weighted landmark count, with preferred operators; after it,
+      //     when EHC found the first plan, the same with unit costs (the
+      //     lama-first search, whose plans are often cheaper than EHC's);
+      //  3. lazy weighted A* with the same guidance, w = 5, 3, 2, 1 and then 1
+      //     again for as long as plans keep improving;
+      // 2 and 3 alternate under expansion budgets (below) until 2 is over.
+      // g counts the search's costs; states with g >= the incumbent's cost are
+      // pruned, so every plan found is strictly cheaper, and an exhausted
+      // weighted-A* round (which reopens) proves the incumbent optimal.
       auto h_unit = make_heuristic(task_, hk, false, opt_.helpful_actions);
       std::unique_ptr<Heuristic> h_plus_one;
       if (use_costs_) h_plus_one = make_heuristic_cost_offset(task_, hk, 1.0, opt_.helpful_actions);
@@ -719,37 +944,91 @@ SearchResult Searcher::run() {
       std::vector<OpId> best;
       bool have_best = false;
       double best_g = kInfinity;
-      const double weights[] = {5.0, 3.0, 2.0, 1.0};
-      constexpr int kNumWeights = 4;
+      const double weights[] = {0.0, 5.0, 3.0, 2.0, 1.0};  // 0: greedy (f = h)
+      constexpr int kNumWeights = 5;
       Outcome last = Outcome::kExhausted;
+      auto improved = [&](std::vector<OpId>& p) {
+        double g = 0.0;
+        for (OpId o : p) g += op_cost(o);
+        if (have_best && !(g < best_g)) return false;
+        have_best = true;
+        best_g = g;
+        best.swap(p);
+        ++stats_.plans_found;
+        stats_.improvements.push_back(
+            {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), plan_cost(task_, best)});
+        return true;
+      };
       {
         const bool saved = use_costs_;
         use_costs_ = false;
-        last = ehc(*h_unit, best);
+        std::vector<OpId> p;
+        last = ehc_agenda(*h_unit, p);
         if (last == Outcome::kExhausted) {
           stats_.ehc_failed = true;
-          last = best_first(*h_unit, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, best, pruned, lm());
+          last = best_first(*h_unit, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, p, pruned, lm());
         }
         use_costs_ = saved;
+        if (last == Outcome::kFound) improved(p);
       }
-      if (last == Outcome::kFound) {
-        have_best = true;
-        ++stats_.plans_found;
-        best_g = 0.0;
-        for (OpId o : best) best_g += op_cost(o);
-        for (int i = 0; !(best_g <= 0.0);) {
-          std::vector<OpId> p;
-          bool pr = false;
-          last = best_first(h_round, 1.0, weights[i], opt_.helpful_actions, true, best_g, p, pr);
-          if (last != Outcome::kFound) break;  // limit, or exhausted: no cheaper plan exists
-          double g = 0.0;
-          for (OpId o : p) g += op_cost(o);
-          if (!(g < best_g)) break;  // cannot happen under the bound; guards against looping
-          best_g = g;
-          best.swap(p);
-          ++stats_.plans_found;
-          if (i + 1 < kNumWeights) ++i;
+      if (have_best) {
+        // Two sequences of rounds share the time: the greedy round, which
+        // matters when the first plan is far from cheap (it finds a cheaper
+        // plan quickly where weighted A* drowns in g), and the weighted A*
+        // rounds, which matter when the first plan is already decent (greedy
+        // search then wanders under the tight bound). They alternate with
+        // expansion budgets doubling each cycle, a round cut off by its budget
+        // restarting under the current bound in the next cycle. Neither can
+        // starve the other: each gets half of the expansions, and the restarts
+        // cost a sequence at most as much again as its last, successful try.
+        // Greedy rounds: 0 with cost + 1, 1 with unit costs (only after an EHC
+        // plan: otherwise it is the search that found the first plan).
+        const int last_greedy_round = stats_.ehc_failed || !use_costs_ ? 0 : 1;
+        int greedy_round = 0;
+        bool greedy_done = false;
+        int wi = 1;  // index into weights of the next weighted A* round
+        std::uint64_t budget = 2000;
+        while (!(best_g <= 0.0) && last != Outcome::kLimit) {
+          bool proven = false;
+          for (int turn = 0; turn < 2 && !proven && last != Outcome::kLimit && !(best_g <= 0.0); ++turn) {
+            if (turn == 0 && greedy_done) continue;
+            // A round that finishes leaves the rest of its turn's budget to the next round of its sequence.
+            const std::uint64_t turn_end = stats_.expansions + budget;
+            while (!(best_g <= 0.0)) {
+              // Once the greedy round is over, the weighted A* rounds have the time to themselves.
+              round_budget_end_ = greedy_done ? std::numeric_limits<std::uint64_t>::max() : turn_end;
+              std::vector<OpId> p;
+              bool pr = false;
+              const bool unit_greedy = turn == 0 && greedy_round == 1;
+              lm_costs_ = use_costs_ && !unit_greedy;
+              Heuristic& hr = unit_greedy ? *h_unit : h_round;
+              last = turn == 0 ? best_first(hr, 0.0, 1.0, opt_.helpful_actions, true, best_g, p, pr, lm())
+                               : best_first(hr, 1.0, weights[wi], opt_.helpful_actions, true, best_g, p, pr, lm());
+              if (last == Outcome::kLimit || last == Outcome::kBudget) break;
+              if (last == Outcome::kFound && !improved(p)) {
+                proven = true;  // cannot happen under the bound; guards against looping
+                break;
+              }
+              if (turn == 0) {
+                // Each greedy round runs once (as LAMA's); they do not reopen,
+                // so their exhaustion proves nothing.
+                greedy_done = ++greedy_round > last_greedy_round;
+                if (greedy_done || stats_.expansions >= turn_end) break;
+                continue;
+              }
+              if (last == Outcome::kExhausted) {
+                proven = true;  // exhausted with reopening: no cheaper plan exists
+                break;
+              }
+              if (wi + 1 < kNumWeights) ++wi;
+              if (stats_.expansions >= turn_end) break;
+            }
+          }
+          if (proven) break;
+          budget *= 2;
         }
+        round_budget_end_ = std::numeric_limits<std::uint64_t>::max();
+        lm_costs_ = false;
       }
       if (have_best) {
         plan = best;
@@ -772,6 +1051,7 @@ SearchResult Searcher::run() {
                             : "search space exhausted: no plan exists";
       break;
     case Outcome::kLimit:
+    case Outcome::kBudget:  // only the anytime rounds have budgets, and they end with a plan
       res.status = SearchStatus::kLimitReached;
       res.message += why_;
       break;
@@ -791,6 +1071,16 @@ SearchResult search(const GroundTask& task, const State& init, const Goal& goal,
 
 SearchResult search(const GroundTask& task, const SearchOptions& options) {
   return search(task, task.initial_state(), task.goal(), options);
+}
+
+std::vector<std::vector<FactId>> goal_agenda(const GroundTask& task, const State& init, const Goal& goal) {
+  if (static_cast<int>(init.words().size()) * 64 < task.num_facts()) {
+    throw std::invalid_argument("initial state has fewer bits than the task has facts");
+  }
+  for (FactId f : goal.pos) {
+    if (f < 0 || f >= task.num_facts()) throw std::invalid_argument("goal fact id out of range");
+  }
+  return compute_goal_agenda(task, init.words().data(), goal.pos);
 }
 
 SearchAlgorithm parse_search_algorithm(const std::string& s) {

@@ -5,10 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <functional>
 #include <queue>
+#include <set>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -334,6 +336,23 @@ TEST_P(SearchMatrix, GreedyWithAndWithoutLandmarks) {
     const SearchResult r = search(*t, o);
     ASSERT_EQ(r.status, SearchStatus::kSolved);
     expect_valid_plan(*t, r);
+  }
+}
+
+TEST_P(SearchMatrix, FFWithAndWithoutGoalAgenda) {
+  const Bench& b = GetParam();
+  const TaskPtr t = ground_bench(b.dir, b.problem);
+  for (bool agenda : {true, false}) {
+    SCOPED_TRACE(agenda ? "goal agenda" : "no goal agenda");
+    SearchOptions o = options(SearchAlgorithm::kFF, HeuristicKind::kFF);
+    o.goal_agenda = agenda;
+    const SearchResult r = search(*t, o);
+    expect_valid_plan(*t, r);
+    EXPECT_GE(r.cost, b.optimum - 1e-9);
+    if (!agenda) {
+      EXPECT_EQ(r.stats.agenda_entries, 1);
+    }
+    EXPECT_GE(r.stats.agenda_entries, 1);
   }
 }
 
@@ -909,6 +928,96 @@ TEST(SearchFormat, PlanRoundTripsThroughThePlanReader) {
 
 }  // namespace
 
+// ------------------------------------------------------------ goal agenda
+
+namespace {
+
+std::vector<std::set<std::string>> agenda_names(const GroundTask& t, const std::vector<std::vector<FactId>>& agenda) {
+  std::vector<std::set<std::string>> out;
+  for (const auto& e : agenda) out.push_back(ctamp_task_test::names(t, e));
+  return out;
+}
+
+// Every positive goal fact in exactly one entry, no other fact.
+void expect_partition(const GroundTask& t, const Goal& g, const std::vector<std::vector<FactId>>& agenda) {
+  std::vector<FactId> all;
+  for (const auto& e : agenda) {
+    EXPECT_FALSE(e.empty());
+    all.insert(all.end(), e.begin(), e.end());
+  }
+  std::vector<FactId> goals = g.pos;
+  std::sort(all.begin(), all.end());
+  std::sort(goals.begin(), goals.end());
+  EXPECT_EQ(all, goals) << "in " << t.problem().name;
+}
+
+const char* kTowerProblem = R"((define (problem tower) (:domain blocks)
+  (:objects a b c d)
+  (:init (clear a) (clear b) (clear c) (clear d) (ontable a) (ontable b) (ontable c) (ontable d) (handempty))
+  (:goal (and (on a b) (on b c) (on c d)))))";
+
+}  // namespace
+
+TEST(GoalAgenda, TowerIsBuiltFromTheBottomUp) {
+  // (on b c) cannot be achieved once (on a b) holds without unstacking a (c is
+  // clear only when nothing is on it and b must be held): it comes first.
+  const TaskPtr t = ground_text(kBlocks, kTowerProblem);
+  const auto agenda = goal_agenda(*t, t->initial_state(), t->goal());
+  expect_partition(*t, t->goal(), agenda);
+  const std::vector<std::set<std::string>> want = {{"(on c d)"}, {"(on b c)"}, {"(on a b)"}};
+  EXPECT_EQ(agenda_names(*t, agenda), want);
+}
+
+TEST(GoalAgenda, SussmanOrdersTheLowerGoalFirst) {
+  const TaskPtr t = ground_text(kBlocks, kSussman);
+  const auto agenda = goal_agenda(*t, t->initial_state(), t->goal());
+  const std::vector<std::set<std::string>> want = {{"(on b c)"}, {"(on a b)"}};
+  EXPECT_EQ(agenda_names(*t, agenda), want);
+  // FF mode follows it and still finds a valid plan.
+  const SearchResult r = search(*t, options(SearchAlgorithm::kFF, HeuristicKind::kFF));
+  expect_valid_plan(*t, r);
+  EXPECT_EQ(r.stats.agenda_entries, 2);
+}
+
+TEST(GoalAgenda, IndependentGoalsFormOneEntry) {
+  // Gripper: every (at ball room) can be achieved whatever the others are.
+  const TaskPtr t = ground_bench("gripper", "prob01.pddl");
+  const auto agenda = goal_agenda(*t, t->initial_state(), t->goal());
+  expect_partition(*t, t->goal(), agenda);
+  EXPECT_EQ(agenda.size(), 1u);
+}
+
+TEST(GoalAgenda, PartitionsTheGoalOnBenchmarksAndConditionalEffects) {
+  const std::pair<const char*, const char*> instances[] = {
+      {"blocks", "probBLOCKS-40-0.pddl"}, {"logistics", "problogistics-12-0.pddl"},
+      {"elevators-sat08", "p08.pddl"},    {"miconic-simpleadl", "s10-0.pddl"},
+      {"depot", "pfile5.pddl"},           {"woodworking-sat08", "p08.pddl"}};
+  for (const auto& [dir, prob] : instances) {
+    SCOPED_TRACE(dir);
+    const TaskPtr t = ground_bench(dir, prob);
+    expect_partition(*t, t->goal(), goal_agenda(*t, t->initial_state(), t->goal()));
+  }
+  const TaskPtr twin = ground_text(kTwin, kTwinProblem);
+  expect_partition(*twin, twin->goal(), goal_agenda(*twin, twin->initial_state(), twin->goal()));
+  // From another start state and to another goal (a view).
+  const TaskPtr blocks = ground_bench("blocks", "probBLOCKS-10-0.pddl");
+  Goal g;
+  g.pos = {blocks->goal().pos.begin(), blocks->goal().pos.begin() + 3};
+  expect_partition(*blocks, g, goal_agenda(*blocks, blocks->initial_state(), g));
+}
+
+TEST(GoalAgenda, LetsHillClimbingSolveBlocks40) {
+  // Without the agenda EHC gets lost on the 40-block tower and the greedy
+  // fallback needs far more than this budget; with it EHC alone succeeds.
+  const TaskPtr t = ground_bench("blocks", "probBLOCKS-40-0.pddl");
+  SearchOptions o = options(SearchAlgorithm::kFF, HeuristicKind::kFF);
+  o.termination.set_max_expansions(50000);
+  const SearchResult r = search(*t, o);
+  expect_valid_plan(*t, r);
+  EXPECT_FALSE(r.stats.ehc_failed);
+  EXPECT_GT(r.stats.agenda_entries, 1);
+}
+
 // ------------------------------------------------------------ cost-aware anytime rounds
 
 TEST(SearchAnytime, ProvesTheOptimumOnASmallCostInstance) {
@@ -923,6 +1032,62 @@ TEST(SearchAnytime, ProvesTheOptimumOnASmallCostInstance) {
   EXPECT_NEAR(r.cost, 110.0, 1e-9);
   EXPECT_GE(r.stats.plans_found, 1u);
   EXPECT_FALSE(contains(r.message, "stopped"));
+}
+
+TEST(SearchAnytime, ReportsEachImprovingPlan) {
+  // woodworking p01: the first (unit-cost) plan costs 115, more than the
+  // optimum 110, so the cost-aware rounds improve on it and then prove the
+  // optimum.
+  const TaskPtr t = ground_bench("woodworking-sat08", "p01.pddl");
+  SearchOptions o = options(SearchAlgorithm::kAnytime, HeuristicKind::kFF);
+  o.termination.set_max_expansions(200000);
+  const SearchResult r = search(*t, o);
+  expect_valid_plan(*t, r);
+  ASSERT_GE(r.stats.improvements.size(), 2u);
+  EXPECT_EQ(r.stats.improvements.size(), r.stats.plans_found);
+  for (std::size_t i = 1; i < r.stats.improvements.size(); ++i) {
+    EXPECT_LT(r.stats.improvements[i].cost, r.stats.improvements[i - 1].cost);
+    EXPECT_GE(r.stats.improvements[i].seconds, r.stats.improvements[i - 1].seconds);
+  }
+  EXPECT_NEAR(r.stats.improvements.back().cost, r.cost, 1e-9);
+  EXPECT_NEAR(r.cost, 110.0, 1e-9);
+  EXPECT_FALSE(contains(r.message, "stopped"));
+  // Other modes report no improvements.
+  const SearchResult ff = search(*t, options(SearchAlgorithm::kFF, HeuristicKind::kFF));
+  EXPECT_TRUE(ff.stats.improvements.empty());
+}
+
+TEST(SearchAnytime, CostAwareRoundsBeatTheUnitCostFirstPlan) {
+  // transport p22: FF's mode with unit costs finds a plan of cost 1056; the
+  // rounds after it (greedy and weighted A* on h_FF with cost + 1 and the
+  // cost-weighted landmark count, greedy with unit costs, sharing expansion
+  // budgets, all pruned by the incumbent's cost) reach lama-first's 700 within
+  // a small budget. An expansion budget keeps it deterministic.
+  const TaskPtr t = ground_bench("transport-sat08", "p22.pddl");
+  const SearchResult first = search(*t, options(SearchAlgorithm::kFF, HeuristicKind::kFF));
+  expect_valid_plan(*t, first);
+  SearchOptions o = options(SearchAlgorithm::kAnytime, HeuristicKind::kFF);
+  o.termination.set_max_expansions(3000);
+  const SearchResult r = search(*t, o);
+  expect_valid_plan(*t, r);
+  ASSERT_GE(r.stats.improvements.size(), 2u);
+  EXPECT_NEAR(r.stats.improvements.front().cost, first.cost, 1e-9) << "the first plan is FF mode's";
+  EXPECT_LT(r.cost, first.cost);
+  EXPECT_LE(r.cost, 700.0 + 1e-9);
+}
+
+TEST(SearchAnytime, MemoryLimitKeepsTheIncumbent) {
+  // The rounds after the first plan run out of a small memory budget (the open
+  // lists count too); the plan found so far is returned.
+  const TaskPtr t = ground_bench("elevators-sat08", "p01.pddl");
+  SearchOptions o = options(SearchAlgorithm::kAnytime, HeuristicKind::kFF);
+  o.max_memory_bytes = std::size_t{2} << 20;
+  const SearchResult r = search(*t, o);
+  expect_valid_plan(*t, r);
+  EXPECT_TRUE(contains(r.message, "memory")) << r.message;
+  EXPECT_GE(r.stats.plans_found, 1u);
+  // Checked before each expansion: one expansion's growth (a vector doubling) may overshoot.
+  EXPECT_LE(r.stats.search_memory_bytes, 2 * o.max_memory_bytes);
 }
 
 TEST(HeuristicCostOffset, DominatesUnitAndPlainCosts) {

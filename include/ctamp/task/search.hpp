@@ -19,7 +19,8 @@ enum class SearchAlgorithm {
   kFF,       ///< EHC with helpful actions, then weighted A* (w = 5) if EHC fails (FF's default)
   kGBFS,     ///< greedy best-first search, preferred-operator queue alternation
   kWAStar,   ///< weighted A*: f = g + w * h
-  kAnytime,  ///< GBFS, then weighted A* with falling weights until the time limit; best plan kept
+  kAnytime,  ///< FF's mode with unit costs, then cost-aware lazy greedy and weighted A* rounds
+             ///< (w = 5, 3, 2, 1) under the incumbent's cost until the time limit; best plan kept
   kAStar,    ///< A*; optimal when the heuristic is admissible (LM-cut, h_max)
 };
 
@@ -43,10 +44,19 @@ struct SearchOptions {
   /// Greedy best-first search (kGBFS, the FF fallback, the anytime mode's first
   /// plan) also alternates with landmark-count queues, as lama-first does.
   bool landmarks = true;
-  /// Bytes of search memory (state storage and node data); 0 = unlimited.
+  /// FF's goal agenda in enforced hill-climbing (kFF, the anytime mode's first
+  /// plan): goals ordered by reasonable orderings, solved as growing goal sets.
+  bool goal_agenda = true;
+  /// Bytes of search memory (state storage, node data and open lists); 0 = unlimited.
   std::size_t max_memory_bytes = std::size_t{4} << 30;
   /// Time, expansion and cancellation bound.
   Termination termination;
+};
+
+/// A plan found by the anytime mode: when (seconds since the search began) and its metric cost.
+struct PlanImprovement {
+  double seconds = 0.0;
+  double cost = 0.0;
 };
 
 /// Per-call statistics.
@@ -55,11 +65,13 @@ struct SearchStats {
   std::uint64_t evaluations = 0;
   std::uint64_t generated = 0;
   std::uint64_t plans_found = 0;  ///< anytime mode: improving plans found
+  std::vector<PlanImprovement> improvements;  ///< anytime mode: each improving plan, costs strictly falling
   double seconds = 0.0;
-  std::size_t search_memory_bytes = 0;  ///< peak bytes of the state registry and node data
+  std::size_t search_memory_bytes = 0;  ///< peak bytes of the state registry, node data and open lists
   std::size_t peak_rss_bytes = 0;       ///< process peak resident set size
   bool ehc_failed = false;              ///< FF mode fell back to best-first search
   double initial_h = 0.0;
+  int agenda_entries = 0;               ///< entries of the goal agenda EHC worked through (0: no EHC)
 };
 
 /// The result of a search call.
@@ -77,6 +89,12 @@ SearchResult search(const GroundTask& task, const State& init, const Goal& goal,
 
 /// Searches from the task's own initial state to its own goal.
 SearchResult search(const GroundTask& task, const SearchOptions& options);
+
+/// FF's goal agenda for `goal` (its positive facts) from `init`: entries to be
+/// achieved in order, each goal ordered after those it reasonably follows
+/// (Koehler & Hoffmann 2000); goals with no ordering form the last entry.
+/// Every positive goal fact appears in exactly one entry.
+std::vector<std::vector<FactId>> goal_agenda(const GroundTask& task, const State& init, const Goal& goal);
 
 /// Parses "ff", "gbfs", "wastar", "anytime", "astar"; throws std::invalid_argument otherwise.
 SearchAlgorithm parse_search_algorithm(const std::string& s);
