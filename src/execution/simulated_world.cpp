@@ -266,14 +266,33 @@ void SimulatedWorld::fire_due(bool arm_motion_starts) {
           log.what = f.target + ": no such object on the floor to displace";
           break;
         }
-        geometry::Isometry t = o->pose;
-        t.translation().x() += f.dx;
-        t.translation().y() += f.dy;
-        t.linear() = Eigen::AngleAxisd(f.dyaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * t.linear();
-        o->pose = t;
-        world_.set_pose(o->name, t);
-        log.what = o->name + " is really at " + at_xy(t);
-        log.injected = true;
+        // The object must really be able to stand there: an offset that would put it
+        // into something is halved (up to three times), else the fault does not happen.
+        const geometry::Isometry before = o->pose;
+        std::string support;
+        for (const auto& sf : base_.scene.surfaces) {
+          const Eigen::Vector3d c = before.translation();
+          if (c.x() >= sf.x_min && c.x() <= sf.x_max && c.y() >= sf.y_min && c.y() <= sf.y_max) support = sf.object;
+        }
+        for (double scale = 1.0; scale > 0.1 && !log.injected; scale *= 0.5) {
+          geometry::Isometry t = before;
+          t.translation().x() += scale * f.dx;
+          t.translation().y() += scale * f.dy;
+          t.linear() = Eigen::AngleAxisd(scale * f.dyaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * t.linear();
+          world_.set_pose(o->name, t);
+          auto touching = world_.objects_touching(o->name);
+          touching.erase(std::remove(touching.begin(), touching.end(), support), touching.end());
+          const auto robot = world_.touching_movables(link_poses(state_.q));
+          if (touching.empty() && std::find(robot.begin(), robot.end(), o->name) == robot.end()) {
+            o->pose = t;
+            log.what = o->name + " is really at " + at_xy(t);
+            log.injected = true;
+          }
+        }
+        if (!log.injected) {
+          world_.set_pose(o->name, before);
+          log.what = o->name + ": no free pose at that offset";
+        }
         break;
       }
       case T::kGraspFail:

@@ -123,7 +123,7 @@ TEST(Execution, GivesUpClearlyAfterMaxAttempts) {
 }
 
 TEST(Execution, ObjectNotWhereBelievedIsReplannedOnce) {
-  const Outcome r = run(kLong, "faults:\n  - {type: pose_noise, object: board, offset: [0.0, 0.25, 0.3]}\n");
+  const Outcome r = run(kLong, "faults:\n  - {type: pose_noise, object: board, offset: [0.3, 0.0, 0.0]}\n");
   ASSERT_TRUE(r.report.succeeded) << describe(r);
   EXPECT_EQ(r.report.replans, 1) << describe(r);
   EXPECT_TRUE(has_event(r.report, "seen", "board is not where it was believed")) << describe(r);
@@ -133,7 +133,7 @@ TEST(Execution, ObjectNotWhereBelievedIsReplannedOnce) {
 TEST(Execution, LimitedSensorSeesTheDisplacementOnlyWhenNear) {
   SimulationOptions so;
   so.sensor_range = 2.0;  // the board is 3 m from the start
-  const Outcome r = run(kLong, "faults:\n  - {type: pose_noise, object: board, offset: [0.0, 0.25, 0.3]}\n", {}, so);
+  const Outcome r = run(kLong, "faults:\n  - {type: pose_noise, object: board, offset: [0.3, 0.0, 0.0]}\n", {}, so);
   ASSERT_TRUE(r.report.succeeded) << describe(r);
   EXPECT_EQ(r.report.replans, 1) << describe(r);
   const auto seen = std::find_if(r.report.events.begin(), r.report.events.end(), [](const ExecutionEvent& e) {
