@@ -89,6 +89,7 @@ Result run_child(const std::string& scene, const std::string& faults, std::uint6
       const auto rep = execution::execute(ls, sim, eo);
       r.ran = true;
       r.succeeded = rep.succeeded;
+      if (!rep.succeeded) std::fprintf(stderr, "  %s\n", rep.message.substr(0, 300).c_str());
       r.replans = rep.replans;
       r.effort = rep.executed_effort;
       for (const auto& x : rep.replan_log) r.latency_max = std::max(r.latency_max, x.seconds), r.latency_sum += x.seconds;
@@ -115,6 +116,7 @@ Result run_child(const std::string& scene, const std::string& faults, std::uint6
   Result r;
   std::istringstream in(out);
   in >> r.ran >> r.succeeded >> r.accounted >> r.injected >> r.replans >> r.effort >> r.latency_max >> r.latency_sum;
+  if (WIFSIGNALED(status)) std::fprintf(stderr, "  the run crashed: signal %d\n", WTERMSIG(status));
   return r;
 }
 
