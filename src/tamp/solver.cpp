@@ -741,7 +741,12 @@ Solution Engine::run_fetch(const std::string& target, Clock::time_point t0) {
   }
   auto bases = robot::sample_base_poses(*sc_.model, sc_.groups, statics, target, start_.poses.at(target), grasps,
                                         start_.q, rng_, 4, 800, 0.45, 1.1, &deadline_);
-  if (bases.empty()) return finish(Status::kUnsolvable, "no base pose reaches a grasp of " + target);
+  if (bases.empty()) {
+    // The sampler stops with the budget: then nothing was proven.
+    std::string why;
+    if (out_of_budget(why)) return finish(Status::kLimitReached, "no base pose reaches a grasp of " + target + " yet: " + why);
+    return finish(Status::kUnsolvable, "no base pose reaches a grasp of " + target);
+  }
   std::sort(bases.begin(), bases.end(), [&](const robot::BaseSample& a, const robot::BaseSample& b) {
     return base_bound(start_.q, a.q) < base_bound(start_.q, b.q);
   });
@@ -1092,7 +1097,8 @@ Solution Engine::run() {
     if (out) prefix = tuck(start_);
   }
   if (prefix.cost == kInf) {
-    sol_.status = Status::kUnsolvable;
+    std::string why;
+    sol_.status = out_of_budget(why) ? Status::kLimitReached : Status::kUnsolvable;
     sol_.message = "the robot cannot get ready from its start configuration. Tried: ";
     for (std::size_t i = 0; i < failures_.size(); ++i) sol_.message += (i ? "; " : "") + failures_[i];
     return sol_;
