@@ -38,7 +38,7 @@ if(NOT CTAMP_SYMBOLIC_ONLY)
     target_link_libraries(ctamp_ompl INTERFACE ${CTAMP_OMPL_LIBRARY})
   endif()
   ctamp_add_module(motion SOURCES motion/trajectory.cpp motion/effort.cpp motion/ompl_planner.cpp
-    motion/robot_motion.cpp
+    motion/robot_motion.cpp motion/base_grid.cpp
     PUBLIC_DEPS ctamp::robot PRIVATE_DEPS $<BUILD_INTERFACE:ctamp_ompl>)
   target_link_libraries(ctamp_ctamp INTERFACE ctamp::motion)
 endif()

@@ -265,6 +265,7 @@ void CollisionWorld::set_pose(const std::string& name, const Isometry& pose) {
 }
 
 Isometry CollisionWorld::pose(const std::string& name) const { return impl_->get(name).pose; }
+const Shape& CollisionWorld::shape(const std::string& name) const { return impl_->get(name).shape; }
 bool CollisionWorld::is_movable(const std::string& name) const { return impl_->get(name).movable; }
 
 std::vector<std::string> CollisionWorld::object_names() const {

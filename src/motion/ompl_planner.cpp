@@ -258,6 +258,7 @@ std::string to_string(MotionStatus s) {
     case MotionStatus::kInvalidStart: return "invalid start";
     case MotionStatus::kInvalidGoal: return "invalid goal";
     case MotionStatus::kFailed: return "failed";
+    case MotionStatus::kNoPath: return "no path exists";
   }
   return "?";
 }

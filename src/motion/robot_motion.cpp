@@ -1,9 +1,66 @@
 #include "ctamp/motion/robot_motion.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
+#include "ctamp/motion/base_grid.hpp"
+
 namespace ctamp::motion {
+
+namespace {
+
+// How much floor the robot covers at a configuration, about its base centre.
+struct BaseExtent {
+  double inscribed = 0.0;      // the largest disc inside the base link's footprint (m)
+  double circumscribed = 0.0;  // the smallest disc around everything, carried objects too (m)
+  double base_z_min = 0.0, base_z_max = 0.0;  // height range of the base link (m)
+  double z_min = 0.0, z_max = 0.0;            // of the whole robot (m)
+};
+
+BaseExtent base_extent(const robot::RobotModel& model, const robot::PlanningGroups& groups,
+                       const geometry::CollisionWorld& world, const Eigen::VectorXd& q) {
+  BaseExtent e;
+  robot::KinematicsData data = model.make_data();
+  robot::forward_kinematics(model, q, data);
+  const int base_link = model.joints()[groups.base_joint].child_link;
+  const Eigen::Vector2d c = data.link_poses[base_link].translation().head<2>();
+  std::vector<Eigen::Vector2d> base_pts;
+  e.base_z_min = e.z_min = std::numeric_limits<double>::infinity();
+  e.base_z_max = e.z_max = -std::numeric_limits<double>::infinity();
+  auto add = [&](const Footprint& f, bool base) {
+    for (const auto& v : f.hull) {
+      e.circumscribed = std::max(e.circumscribed, (v - c).norm());
+      if (base) base_pts.push_back(v);
+    }
+    e.z_min = std::min(e.z_min, f.z_min);
+    e.z_max = std::max(e.z_max, f.z_max);
+    if (base) {
+      e.base_z_min = std::min(e.base_z_min, f.z_min);
+      e.base_z_max = std::max(e.base_z_max, f.z_max);
+    }
+  };
+  for (const auto& b : world.robot_bodies()) {
+    add(footprint_of(b.shape, data.link_poses[b.link] * b.origin), b.link == base_link);
+  }
+  for (const auto& name : world.attached()) add(footprint_of(world.shape(name), world.pose(name)), false);
+  const std::vector<Eigen::Vector2d> hull = convex_hull(base_pts);
+  if (hull.size() >= 3 && distance_to_polygon(hull, c) == 0.0) {
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < hull.size(); ++i) {
+      const Eigen::Vector2d a = hull[i], b = hull[(i + 1) % hull.size()], ab = b - a;
+      const double t = std::clamp((c - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      d = std::min(d, (c - (a + t * ab)).norm());
+    }
+    e.inscribed = d;
+  }
+  if (!std::isfinite(e.z_min)) e.z_min = e.z_max = 0.0;
+  if (!std::isfinite(e.base_z_min)) e.base_z_min = e.base_z_max = 0.0;
+  return e;
+}
+
+}  // namespace
 
 RobotMotion::RobotMotion(std::shared_ptr<const robot::RobotModel> model, robot::PlanningGroups groups,
                          geometry::CollisionWorld world, MotionLimits limits)
@@ -108,6 +165,67 @@ double RobotMotion::base_lower_bound(const Eigen::VectorXd& q_from, const Eigen:
   return base_motion_lower_bound(a.head<3>(), b.head<3>(), timing(Group::kBase));
 }
 
+void RobotMotion::base_grid_plan(const Eigen::VectorXd& q_start, const MotionQuery& q, geometry::CheckMode mode,
+                                 const ValidityFn& fn, MotionResult& mr) const {
+  const BaseExtent e = base_extent(*model_, groups_, world_, q_start);
+  const double res = grid_resolution_;
+  const Eigen::Vector2d from = q.start.head<2>(), to = q.goal.head<2>();
+  // The proof first: it is cheap, and a sampling planner would spend its whole budget.
+  const double proof_radius = e.inscribed - 0.5 * std::sqrt(2.0) * res;
+  if (proof_radius > 0.0) {
+    BaseGrid::Options o;
+    o.resolution = res;
+    o.radius = proof_radius;
+    o.z_min = e.base_z_min;
+    o.z_max = e.base_z_max;
+    o.upright_primitives_only = true;
+    const BaseGrid proof(world_, mode, x_min_, x_max_, y_min_, y_max_, o);
+    if (proof.free(from) && proof.free(to) && !proof.connected(from, to)) {
+      mr.status = MotionStatus::kNoPath;
+      return;
+    }
+  }
+  // Guides from the safest radius down: the first taut path the exact checker accepts wins.
+  const double yaw_span = std::remainder(q.goal[2] - q.start[2], 2.0 * M_PI);
+  for (const double radius : {e.circumscribed, 0.5 * (e.circumscribed + e.inscribed), e.inscribed}) {
+    if (!(radius > 0.0) || q.termination.should_stop()) break;
+    BaseGrid::Options o;
+    o.resolution = res;
+    o.radius = radius;
+    o.z_min = e.z_min;
+    o.z_max = e.z_max;
+    const BaseGrid guide(world_, mode, x_min_, x_max_, y_min_, y_max_, o);
+    const std::vector<Eigen::Vector2d> corners = guide.shortest_path(from, to, radius + res);
+    if (corners.size() < 2) continue;
+    std::vector<double> cum{0.0};
+    for (std::size_t i = 0; i + 1 < corners.size(); ++i) cum.push_back(cum.back() + (corners[i + 1] - corners[i]).norm());
+    // The heading turns evenly along the way (the base is holonomic).
+    std::vector<Eigen::VectorXd> path;
+    for (std::size_t i = 0; i < corners.size(); ++i) {
+      Eigen::VectorXd w = q.start;
+      w.head<2>() = corners[i];
+      w[2] = q.start[2] + yaw_span * (cum.back() > 0 ? cum[i] / cum.back() : 1.0);
+      path.push_back(w);
+    }
+    path.back() = q.goal;
+    bool ok = true;
+    for (std::size_t i = 0; i + 1 < path.size() && ok; ++i) {
+      Eigen::VectorXd d = path[i + 1] - path[i];
+      d[2] = std::remainder(d[2], 2.0 * M_PI);
+      const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / q.resolution)));
+      for (int k = 1; k <= n && ok; ++k) {
+        ok = fn(path[i] + d * (static_cast<double>(k) / n));
+        ++mr.validity_checks;
+      }
+    }
+    if (ok) {
+      mr.status = MotionStatus::kExact;
+      mr.path = std::move(path);
+      return;
+    }
+  }
+}
+
 RobotMotionResult RobotMotion::plan(Group group, const Eigen::VectorXd& q_start, const Eigen::VectorXd& goal,
                                     geometry::CheckMode mode, const MotionQuery& options, const EffortModel& effort,
                                     const MotionContext& context, double contact_step) const {
@@ -152,10 +270,20 @@ RobotMotionResult RobotMotion::plan(Group group, const Eigen::VectorXd& q_start,
       mr.path = {q.start, q.goal};
     }
   }
+  if (!mr.exact() && group == Group::kBase && grid_resolution_ > 0.0 && fn(q.start) && fn(q.goal)) {
+    base_grid_plan(q_start, q, mode, fn, mr);
+    if (mr.status == MotionStatus::kNoPath) {
+      RobotMotionResult none;
+      none.status = mr.status;
+      none.validity_checks = mr.validity_checks;
+      none.effort = std::numeric_limits<double>::infinity();
+      return none;
+    }
+  }
   if (!mr.exact()) {
-    const std::uint64_t straight_checks = mr.validity_checks;
+    const std::uint64_t earlier_checks = mr.validity_checks;
     mr = plan_motion(sp, fn, q);
-    mr.validity_checks += straight_checks;
+    mr.validity_checks += earlier_checks;
   }
   RobotMotionResult r;
   r.status = mr.status;

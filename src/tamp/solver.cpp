@@ -179,8 +179,8 @@ class Engine {
   std::vector<std::pair<std::string, std::vector<std::string>>> task_plan(const std::string& problem);
   Branch refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,
                      const std::string& target_name);
-  Branch relocate(const State& s, const std::string& object, const std::vector<Eigen::VectorXd>& lazy_path,
-                  int parent, const Eigen::VectorXd& target);
+  std::vector<Branch> relocate(const State& s, const std::string& object, const std::vector<Eigen::VectorXd>& lazy_path,
+                               int parent, const Eigen::VectorXd& target);
   Solution run_fetch(const std::string& target, Clock::time_point t0);
   std::string relocation_problem(const std::string& object,
                                  const std::vector<std::pair<std::string, Eigen::VectorXd>>& bases,
@@ -260,9 +260,10 @@ std::string Engine::relocation_problem(const std::string& object,
 
 // TP(v, s) for one blocking object: pick it from a sampled base pose, carry it
 // to a sampled placement away from the lazy path, place it, tuck the arm.
-Branch Engine::relocate(const State& s, const std::string& object, const std::vector<Eigen::VectorXd>& lazy_path,
-                        int parent, const Eigen::VectorXd& target) {
-  Branch best;
+std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
+                                     const std::vector<Eigen::VectorXd>& lazy_path, int parent,
+                                     const Eigen::VectorXd& target) {
+  std::vector<Branch> best;
   const io::SceneObject* so = sc_.scene.find_object(object);
   if (!so || !so->graspable) {
     failures_.push_back(object + ": not graspable");
@@ -281,7 +282,7 @@ Branch Engine::relocate(const State& s, const std::string& object, const std::ve
   }
   auto m = motion_for(s);
   const Isometry pose = s.poses.at(object);
-  auto picks = robot::sample_base_poses(*sc_.model, sc_.groups, m->world(), object, pose, grasps, s.q, rng_, 12, 1200, 0.45, 1.1, &deadline_);
+  auto picks = robot::sample_base_poses(*sc_.model, sc_.groups, m->world(), object, pose, grasps, s.q, rng_, 6, 1200, 0.45, 1.1, &deadline_);
   if (picks.empty()) {
     failures_.push_back(object + ": no collision-free base pose reaches a grasp");
     return best;
@@ -289,20 +290,26 @@ Branch Engine::relocate(const State& s, const std::string& object, const std::ve
   std::sort(picks.begin(), picks.end(), [&](const robot::BaseSample& a, const robot::BaseSample& b) {
     return base_bound(s.q, a.q) < base_bound(s.q, b.q);
   });
-  // Samples on the far side of a wall are as good geometrically but unreachable:
-  // keep those the robot can drive to now (full query), nearest first.
+  // Samples on the far side of a wall are as good geometrically but cost a
+  // detour to get to: keep the one the robot drives to at the least effort
+  // (full queries, nearest first, until the straight-line bound of the next
+  // cannot beat the best so far).
   robot::BaseSample pick;
   bool reachable = false;
+  double pick_effort = kInf;
+  int tried = 0;
   for (const auto& cand : picks) {
+    if (tried >= 4 || base_bound(s.q, cand.q) >= pick_effort) break;
     // The sampler ignores the target itself; the base must not stand on it.
     Eigen::VectorXd tucked_here = s.q;
     tucked_here.head<3>() = cand.q.head<3>();
     if (!m->valid(tucked_here, CheckMode::kAll) || !m->valid(cand.q, CheckMode::kStaticOnly)) continue;
+    ++tried;
     auto r = query(*m, motion::Group::kBase, s.q, cand.q.head<3>(), CheckMode::kAll);
-    if (r.exact()) {
+    if (r.exact() && r.effort < pick_effort) {
       pick = cand;
+      pick_effort = r.effort;
       reachable = true;
-      break;
     }
   }
   if (!reachable) {
@@ -339,24 +346,33 @@ Branch Engine::relocate(const State& s, const std::string& object, const std::ve
     auto m2 = motion_for(s2);
     if (!m2->world().objects_touching(object).empty()) continue;
     auto places = robot::sample_base_poses(*sc_.model, sc_.groups, m2->world(), object, place, {grasps[pick.grasp]},
-                                           s.q, rng_, 1, 150, 0.45, 1.1, &deadline_);
+                                           s.q, rng_, 1, 40, 0.45, 1.1, &deadline_);
     if (places.empty()) continue;
     {
       Eigen::VectorXd tucked_there = s.q;
       tucked_there.head<3>() = places.front().q.head<3>();
       if (!m2->valid(tucked_there, CheckMode::kAll)) continue;
     }
-    // The placement must also stay clear of the straight way on from where it is
-    // dropped (past the first 0.8 m, where the robot stands beside it anyway).
+    // The placement must also stay clear of the way on from where it is dropped
+    // (the lazy path from there; past the first 0.8 m, where the robot stands
+    // beside it anyway), or the next level finds it in the way again.
     {
-      const Eigen::Vector2d from = places.front().q.head<2>(), to = target.head<2>();
-      const double len = (to - from).norm();
-      if (len > 0.8) {
-        Eigen::VectorXd p0 = places.front().q, p1 = target;
-        p0.head<2>() = from + (to - from) * (0.8 / len);
-        const double clear = 0.35 + so->shape.half_extents().head<2>().norm();
-        if (distance_to_path({p0, p1}, place.translation().head<2>()) < clear) continue;
+      Eigen::VectorXd tucked_there = s.q;
+      tucked_there.head<3>() = places.front().q.head<3>();
+      auto on = query(*m2, motion::Group::kBase, tucked_there, target, CheckMode::kStaticOnly, 0.0, 0.5);
+      std::vector<Eigen::VectorXd> way = on.exact() ? on.path : std::vector<Eigen::VectorXd>{tucked_there, target};
+      const double clear = 0.35 + so->shape.half_extents().head<2>().norm();
+      const Eigen::Vector2d from = places.front().q.head<2>(), c = place.translation().head<2>();
+      bool in_way = false;
+      for (std::size_t w = 0; w + 1 < way.size() && !in_way; ++w) {
+        const Eigen::Vector2d a = way[w].head<2>(), d = way[w + 1].head<2>() - a;
+        const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / 0.05)));
+        for (int k = 0; k <= n && !in_way; ++k) {
+          const Eigen::Vector2d p = a + d * (static_cast<double>(k) / n);
+          in_way = (p - from).norm() > 0.8 && (p - c).norm() < clear;
+        }
       }
+      if (in_way) continue;
     }
     ++found;
     candidates.push_back({place, places.front(),
@@ -367,10 +383,14 @@ Branch Engine::relocate(const State& s, const std::string& object, const std::ve
   // detour through each (drive to the pick, carry, drive on to the target).
   std::sort(candidates.begin(), candidates.end(),
             [](const Candidate& x, const Candidate& y) { return x.bound < y.bound; });
-  if (candidates.size() > static_cast<std::size_t>(opt_.placements_per_object)) {
-    candidates.resize(static_cast<std::size_t>(opt_.placements_per_object));
-  }
+  // At least placements_per_object of them, and on while a candidate's bound
+  // could still beat the best refined so far: a placement that looks close may
+  // be dear to carry the object to (a narrow passage with a wide load).
+  double best_refined = kInf;
+  int refined = 0;
   for (const Candidate& cand : candidates) {
+    if (refined >= opt_.placements_per_object && cand.bound >= best_refined) break;
+    ++refined;
     const robot::BaseSample& drop = cand.drop;
     // The symbolic part: TP(v, s) on the generated problem.
     const std::string problem =
@@ -392,7 +412,8 @@ Branch Engine::relocate(const State& s, const std::string& object, const std::ve
     b.end.poses[object] = rm->world().pose(object);
     b.moved.push_back(object);
     b.node = add_node("moved " + object, b.cost, parent, "relocate(" + object + ")");
-    if (b.cost < best.cost) best = std::move(b);
+    best_refined = std::min(best_refined, b.cost + base_bound(b.end.q, target));
+    best.push_back(std::move(b));
   }
   if (found == 0) failures_.push_back(object + ": no free, reachable placement away from the path");
   return best;
@@ -540,26 +561,36 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
   // baseline only when the detour failed.
   if (opt_.mode == Mode::kBlockedOnly && full.exact()) return best;
   if (depth >= opt_.max_relocations) return best;
-  const std::string object = lazy.blocking.front().object;
-  Branch moved = relocate(s, object, lazy.path, parent, target);
-  if (moved.cost == kInf) return best;
-  if (cost_so_far + moved.cost + base_bound(moved.end.q, target) >= incumbent_) {
-    ++sol_.stats.branches_pruned;
-    return best;
+  // The first object along the path that can be relocated; each of its
+  // placements is a branch, most promising first (its cost plus the straight
+  // line on to the target).
+  std::vector<Branch> moves;
+  for (const auto& contact : lazy.blocking) {
+    moves = relocate(s, contact.object, lazy.path, parent, target);
+    if (!moves.empty()) break;
   }
-  Branch rest = refine_move(moved.end, target, depth + 1, cost_so_far + moved.cost, moved.node, target_name);
-  if (rest.cost == kInf) return best;
-  const double total = moved.cost + rest.cost;
-  if (total < best.cost) {
-    Branch b;
-    b.cost = total;
-    b.actions = moved.actions;
-    b.actions.insert(b.actions.end(), rest.actions.begin(), rest.actions.end());
-    b.end = rest.end;
-    b.moved = moved.moved;
-    b.moved.insert(b.moved.end(), rest.moved.begin(), rest.moved.end());
-    b.node = rest.node;
-    best = std::move(b);
+  std::sort(moves.begin(), moves.end(), [&](const Branch& a, const Branch& b) {
+    return a.cost + base_bound(a.end.q, target) < b.cost + base_bound(b.end.q, target);
+  });
+  for (Branch& moved : moves) {
+    if (cost_so_far + moved.cost + base_bound(moved.end.q, target) >= incumbent_) {
+      ++sol_.stats.branches_pruned;
+      continue;
+    }
+    Branch rest = refine_move(moved.end, target, depth + 1, cost_so_far + moved.cost, moved.node, target_name);
+    if (rest.cost == kInf) continue;
+    const double total = moved.cost + rest.cost;
+    if (total < best.cost) {
+      Branch b;
+      b.cost = total;
+      b.actions = moved.actions;
+      b.actions.insert(b.actions.end(), rest.actions.begin(), rest.actions.end());
+      b.end = rest.end;
+      b.moved = moved.moved;
+      b.moved.insert(b.moved.end(), rest.moved.begin(), rest.moved.end());
+      b.node = rest.node;
+      best = std::move(b);
+    }
   }
   return best;
 }

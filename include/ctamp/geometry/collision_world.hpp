@@ -62,6 +62,8 @@ class CollisionWorld {
   bool has_object(const std::string& name) const;
   void set_pose(const std::string& name, const Isometry& pose);
   Isometry pose(const std::string& name) const;
+  /// The object's shape (in its own frame).
+  const Shape& shape(const std::string& name) const;
   bool is_movable(const std::string& name) const;
   /// Names of all objects, static first, in insertion order.
   std::vector<std::string> object_names() const;

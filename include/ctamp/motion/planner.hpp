@@ -33,7 +33,9 @@ struct MotionSpace {
 using ValidityFn = std::function<bool(const Eigen::VectorXd&)>;
 
 /// The outcome of a query, as OMPL's PlannerStatus but only exact paths are solutions.
-enum class MotionStatus { kExact, kApproximate, kTimeout, kInvalidStart, kInvalidGoal, kFailed };
+/// kNoPath: proven that no path exists (the floor grid of a base query shows
+/// start and goal disconnected); kFailed: the planner gave up without a proof.
+enum class MotionStatus { kExact, kApproximate, kTimeout, kInvalidStart, kInvalidGoal, kFailed, kNoPath };
 std::string to_string(MotionStatus s);
 
 struct MotionQuery {

@@ -70,7 +70,9 @@ class RobotMotion {
 
   /// Plans `group` from `q_start` to `goal` (group coordinates), the rest of the
   /// robot fixed at q_start. The straight line is tried first (when free it is
-  /// the shortest path), then the OMPL planner. kStaticOnly is the lazy query: its result lists the
+  /// the shortest path); base queries then consult the floor grid (a proof that
+  /// no path exists: kNoPath; or the shortest grid path, if the exact check
+  /// accepts it); then the OMPL planner. kStaticOnly is the lazy query: its result lists the
   /// movable objects the path crosses, in order (path sampled every `contact_step` m or rad).
   RobotMotionResult plan(Group group, const Eigen::VectorXd& q_start, const Eigen::VectorXd& goal,
                          geometry::CheckMode mode, const MotionQuery& options, const EffortModel& effort,
@@ -80,14 +82,21 @@ class RobotMotion {
   TimingModel timing(Group g) const;
   /// Straight-line lower bound of a base motion (s).
   double base_lower_bound(const Eigen::VectorXd& q_from, const Eigen::VectorXd& q_to) const;
+  /// Cell side (m) of the floor grid of base queries; 0 turns the grid off (OMPL alone).
+  void set_grid_resolution(double metres) { grid_resolution_ = metres; }
 
  private:
+  // Base queries between the straight line and OMPL: a proof that no path exists,
+  // or the shortest grid path, validated (base_grid.hpp).
+  void base_grid_plan(const Eigen::VectorXd& q_start, const MotionQuery& q, geometry::CheckMode mode,
+                      const ValidityFn& fn, MotionResult& mr) const;
   std::shared_ptr<const robot::RobotModel> model_;
   robot::PlanningGroups groups_;
   geometry::CollisionWorld world_;
   MotionLimits limits_;
   std::vector<int> base_q_, arm_q_;
   double x_min_ = -5, x_max_ = 5, y_min_ = -5, y_max_ = 5;
+  double grid_resolution_ = 0.05;
 };
 
 }  // namespace ctamp::motion

@@ -1,0 +1,280 @@
+#include "ctamp/motion/base_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <stdexcept>
+
+namespace ctamp::motion {
+
+namespace {
+
+double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> p) {
+  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  if (p.size() < 3) return p;
+  std::vector<Eigen::Vector2d> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+double distance_to_polygon(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& p) {
+  if (hull.empty()) return std::numeric_limits<double>::infinity();
+  if (hull.size() == 1) return (p - hull[0]).norm();
+  bool inside = hull.size() >= 3;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d& a = hull[i];
+    const Eigen::Vector2d& b = hull[(i + 1) % hull.size()];
+    if (hull.size() >= 3 && cross(a, b, p) < 0) inside = false;
+    const Eigen::Vector2d ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, (p - (a + t * ab)).norm());
+  }
+  return inside ? 0.0 : best;
+}
+
+Footprint footprint_of(const geometry::Shape& shape, const geometry::Isometry& pose) {
+  std::vector<Eigen::Vector3d> local;
+  using T = geometry::Shape::Type;
+  constexpr int kSides = 24;
+  switch (shape.type) {
+    case T::kBox: {
+      const Eigen::Vector3d h = 0.5 * shape.box_size;
+      for (int i = 0; i < 8; ++i) local.emplace_back(i & 1 ? h.x() : -h.x(), i & 2 ? h.y() : -h.y(), i & 4 ? h.z() : -h.z());
+      break;
+    }
+    case T::kCylinder:
+      for (int i = 0; i < kSides; ++i) {
+        const double a = 2.0 * M_PI * i / kSides;
+        for (double z : {-0.5 * shape.length, 0.5 * shape.length}) {
+          local.emplace_back(shape.radius * std::cos(a), shape.radius * std::sin(a), z);
+        }
+      }
+      break;
+    case T::kSphere: {
+      // The equator gives the footprint; the poles the height range.
+      for (int i = 0; i < kSides; ++i) {
+        const double a = 2.0 * M_PI * i / kSides;
+        local.emplace_back(shape.radius * std::cos(a), shape.radius * std::sin(a), 0.0);
+      }
+      Footprint f;
+      std::vector<Eigen::Vector2d> pts;
+      for (const auto& v : local) pts.push_back((pose * v).head<2>());
+      f.hull = convex_hull(pts);
+      f.z_min = pose.translation().z() - shape.radius;
+      f.z_max = pose.translation().z() + shape.radius;
+      return f;
+    }
+    case T::kMesh:
+      if (shape.mesh) local = shape.mesh->vertices;
+      break;
+  }
+  Footprint f;
+  f.z_min = std::numeric_limits<double>::infinity();
+  f.z_max = -std::numeric_limits<double>::infinity();
+  std::vector<Eigen::Vector2d> pts;
+  pts.reserve(local.size());
+  for (const auto& v : local) {
+    const Eigen::Vector3d w = pose * v;
+    pts.push_back(w.head<2>());
+    f.z_min = std::min(f.z_min, w.z());
+    f.z_max = std::max(f.z_max, w.z());
+  }
+  f.hull = convex_hull(std::move(pts));
+  return f;
+}
+
+BaseGrid::BaseGrid(const geometry::CollisionWorld& world, geometry::CheckMode mode, double x_min, double x_max,
+                   double y_min, double y_max, const Options& o)
+    : x0_(x_min), y0_(y_min), res_(o.resolution) {
+  if (!(o.resolution > 0) || !(x_max > x_min) || !(y_max > y_min)) {
+    throw std::invalid_argument("BaseGrid: need a positive resolution and a non-empty rectangle");
+  }
+  nx_ = std::max(1, static_cast<int>(std::ceil((x_max - x_min) / res_)));
+  ny_ = std::max(1, static_cast<int>(std::ceil((y_max - y_min) / res_)));
+  // A guard on memory: 10 million cells (a 158 m square at 5 cm).
+  if (static_cast<double>(nx_) * ny_ > 1e7) throw std::invalid_argument("BaseGrid: too many cells for the workspace");
+  blocked_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_), 0);
+  const std::vector<std::string> attached = world.attached();
+  for (const auto& name : world.object_names()) {
+    if (mode == geometry::CheckMode::kStaticOnly && world.is_movable(name)) continue;
+    if (std::find(attached.begin(), attached.end(), name) != attached.end()) continue;
+    const geometry::Shape& shape = world.shape(name);
+    const geometry::Isometry pose = world.pose(name);
+    if (o.upright_primitives_only) {
+      const bool prism = shape.type == geometry::Shape::Type::kBox || shape.type == geometry::Shape::Type::kCylinder;
+      if (!prism || std::abs(pose.linear()(2, 2)) < 1.0 - 1e-9) continue;
+    }
+    const Footprint f = footprint_of(shape, pose);
+    if (f.hull.empty() || f.z_max < o.z_min || f.z_min > o.z_max) continue;
+    double bx0 = f.hull[0].x(), bx1 = bx0, by0 = f.hull[0].y(), by1 = by0;
+    for (const auto& v : f.hull) {
+      bx0 = std::min(bx0, v.x());
+      bx1 = std::max(bx1, v.x());
+      by0 = std::min(by0, v.y());
+      by1 = std::max(by1, v.y());
+    }
+    const int i0 = std::max(0, static_cast<int>(std::floor((bx0 - o.radius - x0_) / res_)));
+    const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((bx1 + o.radius - x0_) / res_)));
+    const int j0 = std::max(0, static_cast<int>(std::floor((by0 - o.radius - y0_) / res_)));
+    const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor((by1 + o.radius - y0_) / res_)));
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
+        if (blocked_[k]) continue;
+        const Eigen::Vector2d c(x0_ + (i + 0.5) * res_, y0_ + (j + 0.5) * res_);
+        if (distance_to_polygon(f.hull, c) <= o.radius) blocked_[k] = 1;
+      }
+    }
+  }
+}
+
+int BaseGrid::index(const Eigen::Vector2d& p) const {
+  const int i = static_cast<int>(std::floor((p.x() - x0_) / res_));
+  const int j = static_cast<int>(std::floor((p.y() - y0_) / res_));
+  if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return -1;
+  return j * nx_ + i;
+}
+
+Eigen::Vector2d BaseGrid::centre(int k) const {
+  return {x0_ + (k % nx_ + 0.5) * res_, y0_ + (k / nx_ + 0.5) * res_};
+}
+
+bool BaseGrid::free(const Eigen::Vector2d& p) const {
+  const int k = index(p);
+  return k >= 0 && !blocked_[static_cast<std::size_t>(k)];
+}
+
+bool BaseGrid::line_free(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * res_))));
+  for (int s = 0; s <= n; ++s) {
+    if (!free(a + (b - a) * (static_cast<double>(s) / n))) return false;
+  }
+  return true;
+}
+
+bool BaseGrid::connected(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const {
+  const int s = index(from), g = index(to);
+  if (s < 0 || g < 0 || blocked_[static_cast<std::size_t>(s)] || blocked_[static_cast<std::size_t>(g)]) return false;
+  std::vector<std::uint8_t> seen(blocked_.size(), 0);
+  std::vector<int> stack{s};
+  seen[static_cast<std::size_t>(s)] = 1;
+  while (!stack.empty()) {
+    const int k = stack.back();
+    stack.pop_back();
+    if (k == g) return true;
+    const int i = k % nx_, j = k / nx_;
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        const int ii = i + di, jj = j + dj;
+        if ((di == 0 && dj == 0) || ii < 0 || jj < 0 || ii >= nx_ || jj >= ny_) continue;
+        const std::size_t n = static_cast<std::size_t>(jj) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ii);
+        if (blocked_[n] || seen[n]) continue;
+        seen[n] = 1;
+        stack.push_back(static_cast<int>(n));
+      }
+    }
+  }
+  return false;
+}
+
+bool BaseGrid::blocked(int k, const Eigen::Vector2d& from, const Eigen::Vector2d& to, double escape) const {
+  if (!blocked_[static_cast<std::size_t>(k)]) return false;
+  if (escape <= 0.0) return true;
+  const Eigen::Vector2d c = centre(k);
+  return (c - from).norm() >= escape && (c - to).norm() >= escape;
+}
+
+std::vector<Eigen::Vector2d> BaseGrid::shortest_path(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                                                     double escape) const {
+  const int s = index(from), g = index(to);
+  if (s < 0 || g < 0 || blocked(s, from, to, escape) || blocked(g, from, to, escape)) return {};
+  const std::size_t n = blocked_.size();
+  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+  std::vector<int> parent(n, -1);
+  const int gi = g % nx_, gj = g / nx_;
+  auto h = [&](int k) {  // octile distance: admissible on the 8-connected grid
+    const double dx = std::abs(k % nx_ - gi), dy = std::abs(k / nx_ - gj);
+    return res_ * (std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy));
+  };
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  dist[static_cast<std::size_t>(s)] = 0.0;
+  open.emplace(h(s), s);
+  bool found = false;
+  while (!open.empty()) {
+    const auto [f, k] = open.top();
+    open.pop();
+    if (k == g) {
+      found = true;
+      break;
+    }
+    const double dk = dist[static_cast<std::size_t>(k)];
+    if (f > dk + h(k) + 1e-12) continue;  // stale entry
+    const int i = k % nx_, j = k / nx_;
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        const int ii = i + di, jj = j + dj;
+        if ((di == 0 && dj == 0) || ii < 0 || jj < 0 || ii >= nx_ || jj >= ny_) continue;
+        const int m = jj * nx_ + ii;
+        if (blocked(m, from, to, escape)) continue;
+        // No corner cutting: a diagonal step needs both side cells free.
+        if (di != 0 && dj != 0 && (blocked(j * nx_ + ii, from, to, escape) || blocked(jj * nx_ + i, from, to, escape))) {
+          continue;
+        }
+        const double nd = dk + res_ * (di != 0 && dj != 0 ? std::sqrt(2.0) : 1.0);
+        if (nd < dist[static_cast<std::size_t>(m)]) {
+          dist[static_cast<std::size_t>(m)] = nd;
+          parent[static_cast<std::size_t>(m)] = k;
+          open.emplace(nd + h(m), m);
+        }
+      }
+    }
+  }
+  if (!found) return {};
+  std::vector<Eigen::Vector2d> cells;
+  for (int k = g; k != s; k = parent[static_cast<std::size_t>(k)]) cells.push_back(centre(k));
+  cells.push_back(from);
+  std::reverse(cells.begin(), cells.end());
+  cells.back() = to;
+  // Pull taut: from each corner, the farthest cell still in line of sight.
+  auto sight = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * res_))));
+    for (int i = 0; i <= n; ++i) {
+      const int k = index(a + (b - a) * (static_cast<double>(i) / n));
+      if (k < 0 || blocked(k, from, to, escape)) return false;
+    }
+    return true;
+  };
+  std::vector<Eigen::Vector2d> out{from};
+  std::size_t a = 0;
+  while (a + 1 < cells.size()) {
+    std::size_t b = a + 1;
+    while (b + 1 < cells.size() && sight(cells[a], cells[b + 1])) ++b;
+    out.push_back(cells[b]);
+    a = b;
+  }
+  return out;
+}
+
+}  // namespace ctamp::motion
