@@ -167,6 +167,8 @@ int main(int argc, char** argv) {
   double sensor_range = 0.0;
   int max_replans = 5;
   app.add_flag("--execute", execute, "plan, then execute in the simulated world with monitoring and replanning");
+  bool trace = false;
+  app.add_flag("--trace", trace, "print the engine's decisions (queries, branches, prunes) on stderr");
   app.add_option("--faults", faults_path, "faults file (YAML) injected by the simulated world (with --execute)");
   app.add_option("--sensor-range", sensor_range, "sensor range (m) of the simulated robot; 0: unlimited")->capture_default_str();
   app.add_option("--max-replans", max_replans, "replans allowed during execution")->capture_default_str();
@@ -203,6 +205,7 @@ int main(int argc, char** argv) {
   opt.mode = mode == "effort" ? tamp::Mode::kEffort : tamp::Mode::kBlockedOnly;
   opt.effort = effort;
   opt.seed = seed;
+  if (trace) opt.trace = [](const std::string& line) { std::fprintf(stderr, "trace: %s\n", line.c_str()); };
   opt.time_limit = time_limit;
   opt.max_attempts = max_attempts;
   g_stop = &opt.stop;

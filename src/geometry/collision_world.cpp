@@ -374,6 +374,8 @@ bool CollisionWorld::robot_self_collision(const std::vector<Isometry>& link_pose
       const int a = parts[i].link, b = parts[j].link;
       if (a == b || impl_->disabled.count({std::min(a, b), std::max(a, b)})) continue;
       if (touches(parts[i], b) || touches(parts[j], a)) continue;
+      // Most pairs are far apart: their boxes (computed when posed) say so cheaply.
+      if (!parts[i].obj->getAABB().overlap(parts[j].obj->getAABB())) continue;
       ++impl_->stats.pair_tests;
       fcl::CollisionRequestd req;
       fcl::CollisionResultd res;

@@ -245,6 +245,20 @@ std::vector<Isometry> grasps_for(const geometry::Shape& object, const GraspOptio
   return grasps;
 }
 
+double arm_reach(const RobotModel& model, const PlanningGroups& groups) {
+  check_groups(model, groups, "arm_reach");
+  double reach = 0.0;
+  int link = groups.tool_link;
+  const int first_parent = model.joints()[groups.arm_joints.front()].parent_link;
+  while (link != first_parent && model.links()[link].parent_joint >= 0) {
+    const Joint& j = model.joints()[model.links()[link].parent_joint];
+    reach += j.origin.translation().norm();
+    if (j.type == Joint::Type::kPrismatic) reach += std::max(std::abs(j.lower[0]), std::abs(j.upper[0]));
+    link = j.parent_link;
+  }
+  return reach + 0.05;  // slack for rounding in the bound
+}
+
 std::vector<BaseSample> sample_base_poses(const RobotModel& model, const PlanningGroups& groups,
                                           const geometry::CollisionWorld& world, const std::string& object_name,
                                           const Isometry& object_pose, const std::vector<Isometry>& grasps,
@@ -282,21 +296,11 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
   const Isometry joint_frame = data.link_poses[base.parent_link] * base.origin;
   const Eigen::Vector3d obj = joint_frame.inverse() * object_pose.translation();
 
-  // A cheap reach bound prunes bases from which IK is hopeless: the sum of the
-  // chain's joint offsets plus prismatic travel, from the first arm joint to the tool.
-  double reach = 0.0;
-  {
-    int link = groups.tool_link;
-    const int first_parent = model.joints()[groups.arm_joints.front()].parent_link;
-    while (link != first_parent && model.links()[link].parent_joint >= 0) {
-      const Joint& j = model.joints()[model.links()[link].parent_joint];
-      reach += j.origin.translation().norm();
-      if (j.type == Joint::Type::kPrismatic) reach += std::max(std::abs(j.lower[0]), std::abs(j.upper[0]));
-      link = j.parent_link;
-    }
-    reach += 0.05;  // slack for rounding in the bound
-  }
+  // A cheap reach bound prunes bases from which IK is hopeless.
+  const double reach = arm_reach(model, groups);
   const int arm_root_link = model.joints()[groups.arm_joints.front()].parent_link;
+  // The shoulder's height does not depend on where the base stands.
+  const double shoulder_z = (joint_frame.inverse() * data.link_poses[arm_root_link].translation()).z();
 
   IkOptions ik;
   ik.restarts = 4;  // many bases are tried: a failed base is cheaper to replace than to retry
@@ -308,8 +312,39 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
     // Uniform over the annulus' area, not its radius.
     const double r = std::sqrt(min_radius * min_radius + unit(rng) * (max_radius * max_radius - min_radius * min_radius));
     const double theta = 2.0 * kPi * unit(rng);
-    const double x = obj.x() + r * std::cos(theta);
-    const double y = obj.y() + r * std::sin(theta);
+    double x = obj.x() + r * std::cos(theta);
+    double y = obj.y() + r * std::sin(theta);
+    // Three samples in four stand behind a side grasp, along its approach, near
+    // the arm's reach: a grasp that reaches into a niche or between objects is
+    // met from a narrow window, which uniform samples over the annulus rarely hit.
+    int directed = -1;
+    if (attempt % 4 != 0) {
+      const int g = std::uniform_int_distribution<int>(0, ng - 1)(rng);
+      const Isometry tool = joint_frame.inverse() * (object_pose * grasps[g]);
+      const Eigen::Vector3d approach = tool.linear().col(2);
+      const double dz = tool.translation().z() - shoulder_z;
+      if (approach.head<2>().norm() > 0.5 && std::abs(dz) < reach) {
+        directed = g;
+        const Eigen::Vector2d dir = approach.head<2>().normalized(), side(-dir.y(), dir.x());
+        const double horizontal = std::sqrt(reach * reach - dz * dz);
+        const double lateral = 0.25 * (2.0 * unit(rng) - 1.0);
+        // From a random distance, backed off until the robot is clear: near a
+        // table this stands at its edge, as close to the object as it can.
+        double back = horizontal * (0.3 + 0.6 * unit(rng));
+        for (; back < horizontal; back += 0.03) {
+          const Eigen::Vector2d b = tool.translation().head<2>() - dir * back + side * lateral;
+          Eigen::VectorXd probe = seed;
+          probe[bq] = b.x();
+          probe[bq + 1] = b.y();
+          probe[bq + 2] = std::atan2(obj.y() - b.y(), obj.x() - b.x());
+          forward_kinematics(model, probe, data);
+          if (!w.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) break;
+        }
+        const Eigen::Vector2d b = tool.translation().head<2>() - dir * back + side * lateral;
+        x = b.x();
+        y = b.y();
+      }
+    }
     const double yaw = wrap_angle(std::atan2(obj.y() - y, obj.x() - x) + yaw_noise(rng));
     Eigen::VectorXd q = seed;
     q[bq] = x;
@@ -317,7 +352,7 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
     q[bq + 2] = yaw;
     forward_kinematics(model, q, data);
     const Eigen::Vector3d shoulder = data.link_poses[arm_root_link].translation();
-    const int start = std::uniform_int_distribution<int>(0, ng - 1)(rng);
+    const int start = directed >= 0 ? directed : std::uniform_int_distribution<int>(0, ng - 1)(rng);
     for (int k = 0; k < ng; ++k) {
       const int gi = (start + k) % ng;
       const Isometry target = object_pose * grasps[gi];

@@ -119,6 +119,22 @@ std::vector<std::pair<int, int>> RobotModel::adjacent_links() const {
   std::vector<std::pair<int, int>> pairs;
   pairs.reserve(joints_.size());
   for (const Joint& j : joints_) pairs.emplace_back(j.parent_link, j.child_link);
+  // Links welded together by fixed joints never move relative to each other:
+  // checking them would only ever repeat the answer of the first check.
+  std::vector<int> group(links_.size());
+  for (std::size_t l = 0; l < links_.size(); ++l) group[l] = static_cast<int>(l);
+  auto find = [&](int l) {
+    while (group[static_cast<std::size_t>(l)] != l) l = group[static_cast<std::size_t>(l)] = group[static_cast<std::size_t>(group[static_cast<std::size_t>(l)])];
+    return l;
+  };
+  for (const Joint& j : joints_) {
+    if (j.type == Joint::Type::kFixed) group[static_cast<std::size_t>(find(j.child_link))] = find(j.parent_link);
+  }
+  for (int a = 0; a < static_cast<int>(links_.size()); ++a) {
+    for (int b = a + 1; b < static_cast<int>(links_.size()); ++b) {
+      if (find(a) == find(b)) pairs.emplace_back(a, b);
+    }
+  }
   return pairs;
 }
 

@@ -120,6 +120,13 @@ class Engine {
   Solution run_goal(Clock::time_point t0);
   Branch put_down(const State& s);
   Branch tuck(const State& s);
+  template <typename... Args>
+  void trace(const char* format, Args... args) const {
+    if (!opt_.trace) return;
+    char line[512];
+    std::snprintf(line, sizeof line, format, args...);
+    opt_.trace(line);
+  }
   bool out_of_budget(std::string& why) const {
     if (opt_.stop.stop_requested()) return why = "stopped on request", true;
     if (deadline_.should_stop()) return why = "time limit reached", true;
@@ -153,6 +160,9 @@ class Engine {
     const auto t0 = Clock::now();
     auto r = m.plan(g, from, goal, mode, q, *effort_, {carried});
     sol_.stats.motion_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    trace("query %s %s: %s, effort %.2f, %.2f s", g == motion::Group::kBase ? "base" : g == motion::Group::kArm ? "arm" : "body",
+          mode == CheckMode::kAll ? "full" : "lazy", motion::to_string(r.status).c_str(), r.effort,
+          std::chrono::duration<double>(Clock::now() - t0).count());
     sol_.stats.collision_checks += r.validity_checks;
     return r;
   }
@@ -327,7 +337,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   };
   std::vector<Candidate> candidates;
   int found = 0;
-  for (int attempt = 0; attempt < 200 && found < 4 * opt_.placements_per_object; ++attempt) {
+  for (int attempt = 0; attempt < 300 && found < 6 * opt_.placements_per_object; ++attempt) {
     std::string why;
     if (out_of_budget(why)) break;
     Isometry place = Isometry::Identity();
@@ -353,6 +363,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
       tucked_there.head<3>() = places.front().q.head<3>();
       if (!m2->valid(tucked_there, CheckMode::kAll)) continue;
     }
+    double way_on_effort = 0.0;
     // The placement must also stay clear of the way on from where it is dropped
     // (the lazy path from there; past the first 0.8 m, where the robot stands
     // beside it anyway), or the next level finds it in the way again.
@@ -360,6 +371,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
       Eigen::VectorXd tucked_there = s.q;
       tucked_there.head<3>() = places.front().q.head<3>();
       auto on = query(*m2, motion::Group::kBase, tucked_there, target, CheckMode::kStaticOnly, 0.0, 0.5);
+      way_on_effort = on.exact() ? on.effort : 0.0;
       std::vector<Eigen::VectorXd> way = on.exact() ? on.path : std::vector<Eigen::VectorXd>{tucked_there, target};
       const double clear = 0.35 + so->shape.half_extents().head<2>().norm();
       const Eigen::Vector2d from = places.front().q.head<2>(), c = place.translation().head<2>();
@@ -375,9 +387,11 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
       if (in_way) continue;
     }
     ++found;
+    // The way on from the drop is known (the lazy path above): its effort is
+    // a far better guess than the straight line when a wall stands between.
     candidates.push_back({place, places.front(),
                           base_bound(s.q, pick.q) + base_bound(pick.q, places.front().q) +
-                              base_bound(places.front().q, target)});
+                              std::max(base_bound(places.front().q, target), way_on_effort)});
   }
   // Refine the most promising placements first: the lazy bound of the whole
   // detour through each (drive to the pick, carry, drive on to the target).
@@ -412,6 +426,8 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     b.end.poses[object] = rm->world().pose(object);
     b.moved.push_back(object);
     b.node = add_node("moved " + object, b.cost, parent, "relocate(" + object + ")");
+    trace("relocation of %s to (%.2f, %.2f): cost %.2f, robot ends at (%.2f, %.2f)", object.c_str(),
+          cand.place.translation().x(), cand.place.translation().y(), b.cost, q[0], q[1]);
     best_refined = std::min(best_refined, b.cost + base_bound(b.end.q, target));
     best.push_back(std::move(b));
   }
@@ -529,6 +545,7 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
   }
   // Prune: even the optimistic path cannot beat the incumbent.
   if (cost_so_far + lazy.effort >= incumbent_) {
+    trace("depth %d: prune edge (%.2f + lazy %.2f >= c* %.2f)", depth, cost_so_far, lazy.effort, incumbent_);
     ++sol_.stats.branches_pruned;
     return best;
   }
@@ -574,10 +591,13 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
   });
   for (Branch& moved : moves) {
     if (cost_so_far + moved.cost + base_bound(moved.end.q, target) >= incumbent_) {
+      trace("depth %d: prune relocation (%.2f + %.2f + bound %.2f >= c* %.2f)", depth, cost_so_far, moved.cost,
+            base_bound(moved.end.q, target), incumbent_);
       ++sol_.stats.branches_pruned;
       continue;
     }
     Branch rest = refine_move(moved.end, target, depth + 1, cost_so_far + moved.cost, moved.node, target_name);
+    trace("depth %d: relocation %.2f then the rest %.2f (c* %.2f)", depth, moved.cost, rest.cost, incumbent_);
     if (rest.cost == kInf) continue;
     const double total = moved.cost + rest.cost;
     if (total < best.cost) {
@@ -687,6 +707,13 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
   }
   std::uniform_real_distribution<double> ux(surface->x_min, surface->x_max), uy(surface->y_min, surface->y_max);
   const double radius = so->shape.half_extents().head<2>().norm();
+  const double reach = robot::arm_reach(*sc_.model, sc_.groups);
+  Eigen::Vector3d shoulder;
+  {
+    robot::KinematicsData data = sc_.model->make_data();
+    robot::forward_kinematics(*sc_.model, s.q, data);
+    shoulder = data.link_poses[sc_.model->joints()[sc_.groups.arm_joints.front()].parent_link].translation();
+  }
   // Placements whose refinement fails (the arm finds no way there in time)
   // are replaced by others, up to three times as many as wanted.
   int found = 0, refined = 0;
@@ -715,7 +742,12 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
       for (const auto& o : m2->world().objects_touching(blocker)) bad = bad || o != surface->object;
       if (bad) continue;
     }
-    auto ik = robot::solve_ik(*sc_.model, sc_.groups, place * grasps[grasp], pick_q, rng_);
+    // Out of reach from here, or hard to reach: cheaper to draw another place
+    // than to restart IK many times (places are plenty, the reach is not).
+    if (((place * grasps[grasp]).translation() - shoulder).norm() > reach) continue;
+    robot::IkOptions few;
+    few.restarts = 4;
+    auto ik = robot::solve_ik(*sc_.model, sc_.groups, place * grasps[grasp], pick_q, rng_, few);
     if (!ik) continue;
     motion::RobotMotion w2(sc_.model, sc_.groups, m2->world(), limits_);
     w2.world().remove_object(blocker);

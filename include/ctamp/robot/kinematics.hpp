@@ -47,6 +47,11 @@ struct GraspOptions {
 /// Throws geometry::GeometryError for spheres and meshes (not supported yet).
 std::vector<Isometry> grasps_for(const geometry::Shape& object, const GraspOptions& options = {});
 
+/// An upper bound (m) on the distance from the arm's root link (the parent of
+/// its first joint) to the tool: the chain's joint offsets plus prismatic
+/// travel. Targets farther from the root than this are out of reach.
+double arm_reach(const RobotModel& model, const PlanningGroups& groups);
+
 /// Samples base poses (x, y, yaw) around `object_pose` from which some grasp of
 /// `grasps` (object frame) is reachable by IK and the whole robot is collision
 /// free in `world` (all objects except `object_name` itself). Returns up to

@@ -106,7 +106,8 @@ class RobotModel {
 
   /// Collision bodies of every link, for geometry::CollisionWorld::set_robot.
   std::vector<geometry::RobotBody> collision_bodies() const;
-  /// Pairs of links joined by a joint (never checked for self collision).
+  /// Pairs of links never checked for self collision: those joined by a joint,
+  /// and any two welded together by fixed joints (their relative pose never changes).
   std::vector<std::pair<int, int>> adjacent_links() const;
 
   /// Sizes `data` for this model.

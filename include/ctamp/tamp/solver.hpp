@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,9 @@ struct SolverOptions {
   /// The arm's rest ("tucked") configuration, full robot vector; empty: the
   /// scene's start. A plan that starts with the arm elsewhere first tucks it.
   Eigen::VectorXd tucked;
+  /// Receives one line per decision of the search (queries, branches, prunes),
+  /// for debugging a scene; empty: nothing is formatted.
+  std::function<void(const std::string&)> trace;
 };
 
 /// One executed action of the solution.
