@@ -189,7 +189,19 @@ TEST(RobotModel, ShippedRobotStructure) {
   const auto bodies = m->collision_bodies();
   EXPECT_EQ(bodies.size(), 16u);  // base, 4 wheels, torso, arm base, 6 arm links, palm, 2 fingers
   const auto adj = m->adjacent_links();
-  EXPECT_EQ(adj.size(), static_cast<std::size_t>(m->num_joints()));
+  auto has = [&](const std::string& a, const std::string& b) {
+    const int i = m->link_index(a), j = m->link_index(b);
+    return std::find(adj.begin(), adj.end(), std::make_pair(std::min(i, j), std::max(i, j))) != adj.end() ||
+           std::find(adj.begin(), adj.end(), std::make_pair(std::max(i, j), std::min(i, j))) != adj.end();
+  };
+  // Every joint's parent and child, and links welded by fixed joints (the wheels
+  // and the torso never move against each other), but not two arm links apart.
+  EXPECT_GE(adj.size(), static_cast<std::size_t>(m->num_joints()));
+  EXPECT_TRUE(has("arm_link_1", "arm_link_2"));
+  EXPECT_TRUE(has("wheel_front_left", "torso_link"));
+  EXPECT_TRUE(has("wheel_front_left", "wheel_rear_right"));
+  EXPECT_FALSE(has("arm_link_1", "arm_link_3"));
+  EXPECT_FALSE(has("base_link", "arm_link_2"));
   const KinematicsData d = m->make_data();
   EXPECT_EQ(d.link_poses.size(), static_cast<std::size_t>(m->num_links()));
   EXPECT_EQ(d.joint_values.size(), static_cast<std::size_t>(m->num_joints()));
