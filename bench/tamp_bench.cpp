@@ -4,13 +4,14 @@
 //             whose openings on the direct line y = 0 are each blocked by a board,
 //             and a second opening through every gate at a height chosen so that
 //             the detour is about 1, 1.5, 2 or 3 times the direct route;
-//   rooms:    a room with a few static walls and 1, 5, 10, 20 boards at random poses.
+//   rooms:    a room with a few static walls and 1, 5, 10, 20 boards at random poses;
+//   table:    a can on a table with 1, 5, 10, 20 cups around it, goal (holding can).
 // Per family and size over N seeds: success rates, median and worst planning
 // time, median effort of both modes and the median per-seed ratio. On the
 // corridor instances also an (approximate) exhaustive optimum, see the header
 // printed on stdout. Progress goes to stderr, the table to stdout, rows to --csv,
 // a plot to --svg. Scenes where the engine looks wrong are written to --dump.
-//   tamp_bench [--seeds 20] [--time-limit 60] [--families corridor,rooms] [--csv F] [--svg F] [--dump DIR]
+//   tamp_bench [--seeds 20] [--time-limit 60] [--families corridor,rooms,table] [--csv F] [--svg F] [--dump DIR]
 #include <CLI/CLI.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -67,10 +68,12 @@ struct Box {
   double sx, sy, sz, x, y, z, yaw;
   bool movable;
   double mass;
+  bool cylinder = false;  // then sx is the radius and sz the length
 };
 
 struct Instance {
-  std::string family;  // "corridor" or "rooms"
+  std::string family;  // "corridor", "rooms" or "table"
+  std::string target;  // table: the object to fetch
   int size = 0;        // k boards in the corridor / n boards in the room
   double ratio_target = 0, ratio_geom = 0;  // corridor only
   std::uint64_t seed = 0;
@@ -83,8 +86,10 @@ struct Instance {
     std::ostringstream s;
     if (family == "corridor") {
       s << "corridor k=" << size << " r=" << ratio_target;
-    } else {
+    } else if (family == "rooms") {
       s << "rooms n=" << size;
+    } else {
+      s << "table n=" << size;
     }
     return s.str();
   }
@@ -103,15 +108,26 @@ std::string to_yaml(const Instance& in, const std::vector<Box>& boxes) {
     << "workspace: {x: [" << in.x_min << ", " << in.x_max << "], y: [" << in.y_min << ", " << in.y_max << "]}\n"
     << "objects:\n";
   for (const auto& b : boxes) {
-    y << "  - {name: " << b.name << ", shape: box, size: [" << b.sx << ", " << b.sy << ", " << b.sz << "], pose: [" << b.x
-      << ", " << b.y << ", " << b.z << ", " << b.yaw << "], movable: " << (b.movable ? "true" : "false");
+    y << "  - {name: " << b.name;
+    if (b.cylinder) {
+      y << ", shape: cylinder, radius: " << b.sx << ", length: " << b.sz;
+    } else {
+      y << ", shape: box, size: [" << b.sx << ", " << b.sy << ", " << b.sz << "]";
+    }
+    y << ", pose: [" << b.x << ", " << b.y << ", " << b.z << ", " << b.yaw << "], movable: " << (b.movable ? "true" : "false");
     if (b.movable) y << ", graspable: true, mass: " << b.mass;
     y << "}\n";
   }
-  y << "locations:\n  - {name: start, base: [" << in.sx << ", " << in.sy << ", 0]}\n  - {name: goal, base: [" << in.gx
-    << ", " << in.gy << ", 0]}\n"
-    << "task: {domain: ../pddl/mobile_manipulator/domain.pddl, goal: \"(robot-at goal)\"}\n"
-    << "durations: {grasp: 2.0, release: 1.5}\n";
+  if (in.family == "table") {
+    y << "surfaces:\n  - {name: table_top, object: table}\n"
+      << "locations:\n  - {name: start, base: [" << in.sx << ", " << in.sy << ", 0]}\n"
+      << "task: {domain: ../pddl/mobile_manipulator/domain.pddl, goal: \"(holding " << in.target << ")\"}\n";
+  } else {
+    y << "locations:\n  - {name: start, base: [" << in.sx << ", " << in.sy << ", 0]}\n  - {name: goal, base: [" << in.gx
+      << ", " << in.gy << ", 0]}\n"
+      << "task: {domain: ../pddl/mobile_manipulator/domain.pddl, goal: \"(robot-at goal)\"}\n";
+  }
+  y << "durations: {grasp: 2.0, release: 1.5}\n";
   return y.str();
 }
 
@@ -236,6 +252,45 @@ Instance make_room(int n, std::uint64_t seed) {
   return in;
 }
 
+// A table (0.8 x 1.2 m, 0.7 m high) with a can and n cups around it, nearest
+// first; cans and cups are grasped from the side only, so the cups between the
+// robot and the can must go first. The robot starts 2.5 m from the table.
+Instance make_table(int n, std::uint64_t seed) {
+  Instance in;
+  in.family = "table";
+  in.size = n;
+  in.seed = seed;
+  in.target = "can";
+  in.sx = -1.2;
+  in.sy = 0.0;
+  in.x_min = -2.5;
+  in.x_max = 3.0;
+  in.y_min = -2.0;
+  in.y_max = 2.0;
+  std::mt19937_64 rng(seed * 15485863 + static_cast<std::uint64_t>(n) * 17);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double tx0 = 1.1, tx1 = 1.9, ty0 = -0.6, ty1 = 0.6, top = 0.7;
+  in.boxes.push_back({"table", tx1 - tx0, ty1 - ty0, top, 0.5 * (tx0 + tx1), 0.0, 0.5 * top, 0.0, false, 0.0});
+  std::vector<Box> round;
+  Box can{"can", 0.033, 0.0, 0.12, tx0 + 0.2 + 0.25 * u01(rng), -0.3 + 0.6 * u01(rng), top + 0.061, 0.0, true, 0.35, true};
+  round.push_back(can);
+  for (int i = 0, tries = 0; i < n && tries < 20000; ++tries) {
+    // Around the can, spreading out as the count grows.
+    const double spread = 0.12 + 0.05 * std::sqrt(static_cast<double>(n));
+    const double r = 0.09 + spread * std::sqrt(u01(rng)), a = 2 * M_PI * u01(rng);
+    Box c{"cup" + std::to_string(i), 0.035 + 0.01 * u01(rng), 0.0, 0.1, can.x + r * std::cos(a), can.y + r * std::sin(a),
+          top + 0.051, 0.0, true, 0.2, true};
+    if (c.x - c.sx < tx0 + 0.03 || c.x + c.sx > tx1 - 0.03 || c.y - c.sx < ty0 + 0.03 || c.y + c.sx > ty1 - 0.03) continue;
+    bool clash = false;
+    for (const auto& o : round) clash = clash || std::hypot(o.x - c.x, o.y - c.y) < o.sx + c.sx + 0.015;
+    if (clash) continue;
+    round.push_back(c);
+    ++i;
+  }
+  for (const auto& c : round) in.boxes.push_back(c);
+  return in;
+}
+
 // ---------------------------------------------------------------- running
 
 struct Run {
@@ -318,6 +373,12 @@ std::vector<std::string> check_solution(const io::LoadedScene& ls, const Instanc
   for (const auto& a : s.actions) sum += a.effort;
   if (std::abs(sum - s.total_effort) > 1e-6 * std::max(1.0, s.total_effort)) {
     out.push_back("total_effort " + num(s.total_effort) + " differs from the sum of the actions' efforts " + num(sum));
+  }
+  if (in.family == "table") {
+    if (s.actions.empty() || s.actions.back().name != "pick" || s.actions.back().object != in.target) {
+      out.push_back("the solution does not end by picking " + in.target);
+    }
+    return out;
   }
   if (o.effort == "time") {
     const double bound = straight_bound(ls, in) +
@@ -430,7 +491,7 @@ Run solve_isolated(const io::LoadedScene& ls, const Instance& in, tamp::Mode mod
     if (r.exception) r.anomalies.push_back(r.message);
     try {
       for (auto& b : check_solution(ls, in, sol, o, mode)) r.anomalies.push_back(b);
-      if (mode == tamp::Mode::kBlockedOnly && r.solved() && r.n_moved > 0 && !in.detour_exists && detour_found(ls, in, 10.0)) {
+      if (mode == tamp::Mode::kBlockedOnly && r.solved() && r.n_moved > 0 && !in.detour_exists && in.family != "table" && detour_found(ls, in, 10.0)) {
         r.anomalies.push_back("the baseline moved [" + r.moved +
                               "] although an independent 10 s RRTConnect query finds a detour");
       }
@@ -579,7 +640,7 @@ void write_svg(const std::string& file, const std::vector<Group>& groups) {
       l1 << "k=" << groups[i].size;
       l2 << "r=" << groups[i].ratio_target;
     } else {
-      l1 << "rooms";
+      l1 << groups[i].family;
       l2 << "n=" << groups[i].size;
     }
     s << "<text x=\"" << x << "\" y=\"" << ly << "\" text-anchor=\"middle\">" << l1.str() << "</text><text x=\"" << x
@@ -597,7 +658,7 @@ int main(int argc, char** argv) {
   Options o;
   std::string families = "corridor,rooms", csv_file, svg_file, dump_dir, scenes_dir;
   bool exhaustive = true;
-  std::vector<int> corridor_k{1, 2, 3}, room_n{1, 5, 10, 20};
+  std::vector<int> corridor_k{1, 2, 3}, room_n{1, 5, 10, 20}, table_n{1, 5, 10, 20};
   std::vector<double> ratios{1.0, 1.5, 2.0, 3.0};
   app.add_option("--seeds", seeds, "seeds per family and size")->capture_default_str();
   app.add_option("--first-seed", first_seed, "first seed")->capture_default_str();
@@ -605,10 +666,11 @@ int main(int argc, char** argv) {
   app.add_option("--max-attempts", o.max_attempts, "motion queries per solve")->capture_default_str();
   app.add_option("--query-time", o.query_time, "time per motion query (s)")->capture_default_str();
   app.add_option("--effort", o.effort, "effort model: time or energy")->capture_default_str();
-  app.add_option("--families", families, "comma-separated: corridor, rooms")->capture_default_str();
+  app.add_option("--families", families, "comma-separated: corridor, rooms, table")->capture_default_str();
   app.add_option("--corridor-k", corridor_k, "boards in the corridor")->delimiter(',')->capture_default_str();
   app.add_option("--ratios", ratios, "target detour/direct length ratios")->delimiter(',')->capture_default_str();
   app.add_option("--room-n", room_n, "boards in the random rooms")->delimiter(',')->capture_default_str();
+  app.add_option("--table-n", table_n, "cups around the can on the table")->delimiter(',')->capture_default_str();
   app.add_flag("!--no-exhaustive", exhaustive, "skip the exhaustive runs on the corridor instances");
   app.add_option("--csv", csv_file, "per-solve rows as CSV");
   app.add_option("--svg", svg_file, "plot of effort ratios and planning times");
@@ -617,6 +679,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   const bool do_corridor = families.find("corridor") != std::string::npos;
   const bool do_rooms = families.find("rooms") != std::string::npos;
+  const bool do_table = families.find("table") != std::string::npos;
   const std::string base_dir = CTAMP_EXAMPLES_DIR;
 
   std::vector<Instance> instances;
@@ -628,6 +691,9 @@ int main(int argc, char** argv) {
     }
     if (do_rooms) {
       for (int n : room_n) instances.push_back(make_room(n, s));
+    }
+    if (do_table) {
+      for (int n : table_n) instances.push_back(make_table(n, s));
     }
   }
   // Group order: the generation order of the first seed.
