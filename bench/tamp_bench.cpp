@@ -656,7 +656,7 @@ int main(int argc, char** argv) {
   int seeds = 20;
   std::uint64_t first_seed = 1;
   Options o;
-  std::string families = "corridor,rooms", csv_file, svg_file, dump_dir, scenes_dir;
+  std::string families = "corridor,rooms,table", csv_file, svg_file, dump_dir, scenes_dir;
   bool exhaustive = true;
   std::vector<int> corridor_k{1, 2, 3}, room_n{1, 5, 10, 20}, table_n{1, 5, 10, 20};
   std::vector<double> ratios{1.0, 1.5, 2.0, 3.0};

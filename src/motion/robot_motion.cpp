@@ -185,43 +185,86 @@ void RobotMotion::base_grid_plan(const Eigen::VectorXd& q_start, const MotionQue
       return;
     }
   }
-  // Guides from the safest radius down: the first taut path the exact checker accepts wins.
+  // Guides at three radii, from the circumscribed one (any heading fits) down to
+  // the inscribed one (only some do): the shortest taut path the exact checker
+  // accepts wins. A wide load may fit a gap only sideways, and the way round
+  // that the safe radius finds can be many times longer.
   const double yaw_span = std::remainder(q.goal[2] - q.start[2], 2.0 * M_PI);
+  std::vector<std::pair<double, std::vector<Eigen::Vector2d>>> guides;
   for (const double radius : {e.circumscribed, 0.5 * (e.circumscribed + e.inscribed), e.inscribed}) {
-    if (!(radius > 0.0) || q.termination.should_stop()) break;
+    if (!(radius > 0.0)) continue;
     BaseGrid::Options o;
     o.resolution = res;
     o.radius = radius;
     o.z_min = e.z_min;
     o.z_max = e.z_max;
     const BaseGrid guide(world_, mode, x_min_, x_max_, y_min_, y_max_, o);
-    const std::vector<Eigen::Vector2d> corners = guide.shortest_path(from, to, radius + res);
+    std::vector<Eigen::Vector2d> corners = guide.shortest_path(from, to, radius + res);
     if (corners.size() < 2) continue;
+    double length = 0.0;
+    for (std::size_t i = 0; i + 1 < corners.size(); ++i) length += (corners[i + 1] - corners[i]).norm();
+    // Hugging obstacles closer than a safer radius's path pays only when it
+    // finds a much shorter way (another passage), not a few centimetres.
+    if (!guides.empty() && length >= 0.9 * guides.back().first) continue;
+    guides.emplace_back(length, std::move(corners));
+  }
+  std::reverse(guides.begin(), guides.end());  // shortest first
+  for (const auto& guide : guides) {
+    if (q.termination.should_stop()) return;
+    const std::vector<Eigen::Vector2d>& corners = guide.second;
     std::vector<double> cum{0.0};
     for (std::size_t i = 0; i + 1 < corners.size(); ++i) cum.push_back(cum.back() + (corners[i + 1] - corners[i]).norm());
-    // The heading turns evenly along the way (the base is holonomic).
-    std::vector<Eigen::VectorXd> path;
-    for (std::size_t i = 0; i < corners.size(); ++i) {
-      Eigen::VectorXd w = q.start;
-      w.head<2>() = corners[i];
-      w[2] = q.start[2] + yaw_span * (cum.back() > 0 ? cum[i] / cum.back() : 1.0);
-      path.push_back(w);
-    }
-    path.back() = q.goal;
-    bool ok = true;
-    for (std::size_t i = 0; i + 1 < path.size() && ok; ++i) {
-      Eigen::VectorXd d = path[i + 1] - path[i];
-      d[2] = std::remainder(d[2], 2.0 * M_PI);
-      const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / q.resolution)));
-      for (int k = 1; k <= n && ok; ++k) {
-        ok = fn(path[i] + d * (static_cast<double>(k) / n));
-        ++mr.validity_checks;
+    auto validate = [&](const std::vector<Eigen::VectorXd>& path) {
+      for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+        Eigen::VectorXd d = path[i + 1] - path[i];
+        d[2] = std::remainder(d[2], 2.0 * M_PI);
+        const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / q.resolution)));
+        for (int k = 1; k <= n; ++k) {
+          ++mr.validity_checks;
+          if (!fn(path[i] + d * (static_cast<double>(k) / n))) return false;
+        }
       }
-    }
-    if (ok) {
-      mr.status = MotionStatus::kExact;
-      mr.path = std::move(path);
-      return;
+      return true;
+    };
+    // Heading profiles: first the heading turning evenly along the way (the base
+    // is holonomic); then, for a wide robot or load in a narrow passage, a fixed
+    // heading per leg relative to its direction (ahead, sideways either way,
+    // backwards), turning on the spot at the corners.
+    for (int profile = 0; profile < 5; ++profile) {
+      std::vector<Eigen::VectorXd> path;
+      Eigen::VectorXd w = q.start;
+      path.push_back(w);
+      if (profile == 0) {
+        for (std::size_t i = 1; i < corners.size(); ++i) {
+          w.head<2>() = corners[i];
+          w[2] = q.start[2] + yaw_span * (cum.back() > 0 ? cum[i] / cum.back() : 1.0);
+          path.push_back(w);
+        }
+      } else {
+        const double offset = profile == 1 ? 0.0 : profile == 2 ? M_PI / 2 : profile == 3 ? -M_PI / 2 : M_PI;
+        for (std::size_t i = 0; i + 1 < corners.size(); ++i) {
+          const Eigen::Vector2d d = corners[i + 1] - corners[i];
+          if (d.norm() < 1e-9) continue;
+          // Turn the short way to the leg's heading, on the spot, then drive.
+          w[2] = w[2] + std::remainder(std::atan2(d.y(), d.x()) + offset - w[2], 2.0 * M_PI);
+          path.push_back(w);
+          w.head<2>() = corners[i + 1];
+          path.push_back(w);
+        }
+      }
+      // The goal ends the path (profile 0: its heading equals the last one up to whole turns;
+      // the others turn on the spot to it).
+      if (profile == 0) {
+        path.back() = q.goal;
+      } else {
+        path.push_back(q.goal);
+      }
+      if (validate(path)) {
+        mr.status = MotionStatus::kExact;
+        mr.path = std::move(path);
+        return;
+      }
+      if (q.termination.should_stop()) return;
     }
   }
 }
