@@ -341,8 +341,14 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
           if (!w.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) break;
         }
         const Eigen::Vector2d b = tool.translation().head<2>() - dir * back + side * lateral;
-        x = b.x();
-        y = b.y();
+        // The caller's annulus still holds (its bounds prune on it).
+        const double r_b = (b - obj.head<2>()).norm();
+        if (r_b >= min_radius && r_b <= max_radius) {
+          x = b.x();
+          y = b.y();
+        } else {
+          directed = -1;
+        }
       }
     }
     const double yaw = wrap_angle(std::atan2(obj.y() - y, obj.x() - x) + yaw_noise(rng));

@@ -30,6 +30,8 @@ using geometry::Isometry;
 using Clock = std::chrono::steady_clock;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// The farthest a base pose stands from an object it picks or places (m).
+constexpr double kPickRadius = 1.1;
 
 struct State {
   Eigen::VectorXd q;
@@ -175,6 +177,12 @@ class Engine {
                                                                             limits_.base_angular_acceleration));
   }
 
+  // An admissible bound of the effort of a base motion, for pruning: the
+  // straight-line time under the time effort; no bound (0) under energy.
+  double effort_bound(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    return opt_.effort == "time" ? base_bound(a, b) : 0.0;
+  }
+
   int add_node(const std::string& label, double cost, int parent, const std::string& edge) {
     KTreeNode n;
     n.id = static_cast<int>(sol_.ktree.size());
@@ -292,7 +300,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   }
   auto m = motion_for(s);
   const Isometry pose = s.poses.at(object);
-  auto picks = robot::sample_base_poses(*sc_.model, sc_.groups, m->world(), object, pose, grasps, s.q, rng_, 6, 1200, 0.45, 1.1, &deadline_);
+  auto picks = robot::sample_base_poses(*sc_.model, sc_.groups, m->world(), object, pose, grasps, s.q, rng_, 6, 1200, 0.45, kPickRadius, &deadline_);
   if (picks.empty()) {
     failures_.push_back(object + ": no collision-free base pose reaches a grasp");
     return best;
@@ -356,7 +364,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     auto m2 = motion_for(s2);
     if (!m2->world().objects_touching(object).empty()) continue;
     auto places = robot::sample_base_poses(*sc_.model, sc_.groups, m2->world(), object, place, {grasps[pick.grasp]},
-                                           s.q, rng_, 1, 40, 0.45, 1.1, &deadline_);
+                                           s.q, rng_, 1, 40, 0.45, kPickRadius, &deadline_);
     if (places.empty()) continue;
     {
       Eigen::VectorXd tucked_there = s.q;
@@ -583,6 +591,20 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
   // line on to the target).
   std::vector<Branch> moves;
   for (const auto& contact : lazy.blocking) {
+    // Before sampling anything: relocating it costs at least a grasp and a
+    // release, and a drive that passes within reach of it (1.1 m) on the way.
+    const Eigen::Vector2d a = s.q.head<2>(), o = s.poses.at(contact.object).translation().head<2>(), t = target.head<2>();
+    double bound = effort_->action(motion::DiscreteAction::kGrasp) + effort_->action(motion::DiscreteAction::kRelease);
+    if (opt_.effort == "time") {
+      const double via = (o - a).norm() + (t - o).norm() - 2.0 * kPickRadius;
+      bound += std::max(base_bound(s.q, target), via / limits_.base_linear_velocity);
+    }
+    if (cost_so_far + bound >= incumbent_) {
+      trace("depth %d: prune relocating %s before sampling (%.2f + bound %.2f >= c* %.2f)", depth, contact.object.c_str(),
+            cost_so_far, bound, incumbent_);
+      ++sol_.stats.branches_pruned;
+      continue;
+    }
     moves = relocate(s, contact.object, lazy.path, parent, target);
     if (!moves.empty()) break;
   }
@@ -590,9 +612,9 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
     return a.cost + base_bound(a.end.q, target) < b.cost + base_bound(b.end.q, target);
   });
   for (Branch& moved : moves) {
-    if (cost_so_far + moved.cost + base_bound(moved.end.q, target) >= incumbent_) {
+    if (cost_so_far + moved.cost + effort_bound(moved.end.q, target) >= incumbent_) {
       trace("depth %d: prune relocation (%.2f + %.2f + bound %.2f >= c* %.2f)", depth, cost_so_far, moved.cost,
-            base_bound(moved.end.q, target), incumbent_);
+            effort_bound(moved.end.q, target), incumbent_);
       ++sol_.stats.branches_pruned;
       continue;
     }
@@ -803,7 +825,7 @@ Solution Engine::run_fetch(const std::string& target, Clock::time_point t0) {
     if (name != target) statics.remove_object(name);
   }
   auto bases = robot::sample_base_poses(*sc_.model, sc_.groups, statics, target, start_.poses.at(target), grasps,
-                                        start_.q, rng_, 4, 800, 0.45, 1.1, &deadline_);
+                                        start_.q, rng_, 4, 800, 0.45, kPickRadius, &deadline_);
   if (bases.empty()) {
     // The sampler stops with the budget: then nothing was proven.
     std::string why;
@@ -818,7 +840,7 @@ Solution Engine::run_fetch(const std::string& target, Clock::time_point t0) {
   for (const auto& cand : bases) {
     std::string why;
     if (out_of_budget(why)) break;
-    if (best.cost < kInf && base_bound(start_.q, cand.q) >= best.cost) {
+    if (best.cost < kInf && effort_bound(start_.q, cand.q) >= best.cost) {
       ++sol_.stats.branches_pruned;
       continue;
     }
