@@ -168,7 +168,10 @@ double RobotMotion::base_lower_bound(const Eigen::VectorXd& q_from, const Eigen:
 void RobotMotion::base_grid_plan(const Eigen::VectorXd& q_start, const MotionQuery& q, geometry::CheckMode mode,
                                  const ValidityFn& fn, MotionResult& mr) const {
   const BaseExtent e = base_extent(*model_, groups_, world_, q_start);
-  const double res = grid_resolution_;
+  // At most about a million cells: a large workspace gets a coarser grid (the
+  // proof then only gets weaker, the guide only less tight).
+  const double area = (x_max_ - x_min_) * (y_max_ - y_min_);
+  const double res = std::max(grid_resolution_, std::sqrt(area / 1e6));
   const Eigen::Vector2d from = q.start.head<2>(), to = q.goal.head<2>();
   // The proof first: it is cheap, and a sampling planner would spend its whole budget.
   const double proof_radius = e.inscribed - 0.5 * std::sqrt(2.0) * res;

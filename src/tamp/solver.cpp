@@ -198,7 +198,7 @@ class Engine {
   Branch refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,
                      const std::string& target_name);
   std::vector<Branch> relocate(const State& s, const std::string& object, const std::vector<Eigen::VectorXd>& lazy_path,
-                               int parent, const Eigen::VectorXd& target);
+                               int parent, const Eigen::VectorXd& target, double cost_so_far);
   Solution run_fetch(const std::string& target, Clock::time_point t0);
   std::string relocation_problem(const std::string& object,
                                  const std::vector<std::pair<std::string, Eigen::VectorXd>>& bases,
@@ -280,7 +280,7 @@ std::string Engine::relocation_problem(const std::string& object,
 // to a sampled placement away from the lazy path, place it, tuck the arm.
 std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
                                      const std::vector<Eigen::VectorXd>& lazy_path, int parent,
-                                     const Eigen::VectorXd& target) {
+                                     const Eigen::VectorXd& target, double cost_so_far) {
   std::vector<Branch> best;
   const io::SceneObject* so = sc_.scene.find_object(object);
   if (!so || !so->graspable) {
@@ -334,6 +334,15 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     failures_.push_back(object + ": no reachable base pose to grasp it from");
     return best;
   }
+  // What every placement adds at least: the grasp and the release. With the
+  // drive to the pick and the straight line on from it, already beaten?
+  const double hand = effort_->action(motion::DiscreteAction::kGrasp) + effort_->action(motion::DiscreteAction::kRelease);
+  if (cost_so_far + pick_effort + hand + effort_bound(pick.q, target) >= incumbent_) {
+    trace("prune relocating %s at its pick (%.2f + %.2f + %.2f + bound %.2f >= c* %.2f)", object.c_str(), cost_so_far,
+          pick_effort, hand, effort_bound(pick.q, target), incumbent_);
+    ++sol_.stats.branches_pruned;
+    return best;
+  }
   // Placements: free floor away from the swept lazy path, reachable with the same grasp.
   const double keep_out = 0.5 + so->shape.half_extents().head<2>().norm();
   // Near the object first: far placements cost more carrying than they can save.
@@ -341,7 +350,8 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   struct Candidate {
     Isometry place;
     robot::BaseSample drop;
-    double bound;
+    double bound;       // to rank: straight lines, and the lazy way on from the drop
+    double admissible;  // to prune: straight lines only
   };
   std::vector<Candidate> candidates;
   int found = 0;
@@ -371,6 +381,11 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
       tucked_there.head<3>() = places.front().q.head<3>();
       if (!m2->valid(tucked_there, CheckMode::kAll)) continue;
     }
+    if (opt_.effort == "time" && cost_so_far + base_bound(s.q, pick.q) + base_bound(pick.q, places.front().q) +
+                                         base_bound(places.front().q, target) + hand >=
+                                     incumbent_) {
+      continue;  // cannot beat c*: not worth the lazy query below
+    }
     double way_on_effort = 0.0;
     // The placement must also stay clear of the way on from where it is dropped
     // (the lazy path from there; past the first 0.8 m, where the robot stands
@@ -397,9 +412,10 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     ++found;
     // The way on from the drop is known (the lazy path above): its effort is
     // a far better guess than the straight line when a wall stands between.
+    const double straight = base_bound(s.q, pick.q) + base_bound(pick.q, places.front().q);
     candidates.push_back({place, places.front(),
-                          base_bound(s.q, pick.q) + base_bound(pick.q, places.front().q) +
-                              std::max(base_bound(places.front().q, target), way_on_effort)});
+                          straight + std::max(base_bound(places.front().q, target), way_on_effort),
+                          straight + base_bound(places.front().q, target)});
   }
   // Refine the most promising placements first: the lazy bound of the whole
   // detour through each (drive to the pick, carry, drive on to the target).
@@ -412,6 +428,10 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   int refined = 0;
   for (const Candidate& cand : candidates) {
     if (refined >= opt_.placements_per_object && cand.bound >= best_refined) break;
+    if (opt_.effort == "time" && cost_so_far + cand.admissible + hand >= incumbent_) {
+      ++sol_.stats.branches_pruned;
+      continue;
+    }
     ++refined;
     const robot::BaseSample& drop = cand.drop;
     // The symbolic part: TP(v, s) on the generated problem.
@@ -605,7 +625,7 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
       ++sol_.stats.branches_pruned;
       continue;
     }
-    moves = relocate(s, contact.object, lazy.path, parent, target);
+    moves = relocate(s, contact.object, lazy.path, parent, target, cost_so_far);
     if (!moves.empty()) break;
   }
   std::sort(moves.begin(), moves.end(), [&](const Branch& a, const Branch& b) {
