@@ -205,9 +205,10 @@ std::string Executor::check(std::size_t idx, const Eigen::VectorXd& q_now, std::
     } else if (act.name == "pick") {
       if (!held.empty()) return "the gripper holds " + held + " at the pick of " + act.object;
       const io::SceneObject* o = belief_.find(act.object);
-      if (!o) return act.object + " is not in the world model";
-      if (!within_grasp(fk(q)[static_cast<std::size_t>(ls.groups.tool_link)], o->shape, o->pose))
-        return act.object + " is not where its pick expects it";
+      if (!o || !rm.world().has_object(act.object)) return act.object + " is not in the world model";
+      // Where the look-ahead has it: a place earlier in the plan moved it there.
+      if (!within_grasp(fk(q)[static_cast<std::size_t>(ls.groups.tool_link)], o->shape, rm.world().pose(act.object)))
+        return "action " + std::to_string(i) + " (pick): " + act.object + " is not where its pick expects it";
       rm.world().attach(act.object, ls.groups.tool_link, fk(q), touch_);
       held = act.object;
     } else if (act.name == "place") {

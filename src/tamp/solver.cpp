@@ -323,7 +323,9 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     tucked_here.head<3>() = cand.q.head<3>();
     if (!m->valid(tucked_here, CheckMode::kAll) || !m->valid(cand.q, CheckMode::kStaticOnly)) continue;
     ++tried;
-    auto r = query(*m, motion::Group::kBase, s.q, cand.q.head<3>(), CheckMode::kAll);
+    // A short look each: the grid answers a reachable pick at once, and a pick
+    // boxed in by other objects is not worth the planner's whole budget.
+    auto r = query(*m, motion::Group::kBase, s.q, cand.q.head<3>(), CheckMode::kAll, 0.0, 1.0);
     if (r.exact() && r.effort < pick_effort) {
       pick = cand;
       pick_effort = r.effort;
