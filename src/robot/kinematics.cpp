@@ -297,29 +297,9 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
   const Eigen::Vector3d obj = joint_frame.inverse() * object_pose.translation();
 
   // A cheap reach bound prunes bases from which IK is hopeless.
-  // The chain bound is loose (it adds every offset as if all were aligned);
-  // the farthest tool position over random arm configurations is a truer reach.
-  // Targets beyond it (plus a margin) are not worth an IK solve. A fixed seed
-  // keeps the caller's random stream untouched and the result reproducible.
+  // Targets beyond the sampled reach (plus a margin) are not worth an IK solve.
   double reach = arm_reach(model, groups);
-  {
-    std::mt19937_64 probe_rng(0x5eed);
-    const std::vector<int> qi = arm_q_indices(model, groups);
-    const int first_parent = model.joints()[groups.arm_joints.front()].parent_link;
-    Eigen::VectorXd qp = seed;
-    double farthest = 0.0;
-    for (int k = 0; k < 2000; ++k) {
-      for (std::size_t c = 0; c < qi.size(); ++c) {
-        const Joint& j = model.joints()[groups.arm_joints[c]];
-        const double lo = std::isfinite(j.lower[0]) ? j.lower[0] : -kPi, hi = std::isfinite(j.upper[0]) ? j.upper[0] : kPi;
-        qp[qi[c]] = std::uniform_real_distribution<double>(lo, hi)(probe_rng);
-      }
-      forward_kinematics(model, qp, data);
-      farthest = std::max(farthest, (data.link_poses[groups.tool_link].translation() -
-                                     data.link_poses[first_parent].translation()).norm());
-    }
-    reach = std::min(reach, 1.05 * farthest + 0.02);
-  }
+  if (groups.sampled_reach > 0.0) reach = std::min(reach, 1.05 * groups.sampled_reach + 0.02);
   const int arm_root_link = model.joints()[groups.arm_joints.front()].parent_link;
   // The shoulder's height does not depend on where the base stands.
   const double shoulder_z = (joint_frame.inverse() * data.link_poses[arm_root_link].translation()).z();

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <limits>
 #include <sstream>
 
@@ -256,6 +257,25 @@ PlanningGroups make_groups(const RobotModel& model, const std::string& arm_root_
     // Fingers open towards the upper limit (the usual URDF convention: 0 = closed).
     g.gripper_open.push_back(j.upper[0]);
     g.gripper_closed.push_back(j.lower[0]);
+  }
+  // The arm's reach, sampled once here rather than at every base-pose sampling:
+  // the farthest tool position from the arm's root over random configurations
+  // (a fixed seed: the same model always gets the same figure).
+  if (!g.arm_joints.empty()) {
+    std::mt19937_64 rng(0x5eed);
+    KinematicsData data = model.make_data();
+    Eigen::VectorXd q = model.neutral();
+    const int root = joints[static_cast<std::size_t>(g.arm_joints.front())].parent_link;
+    for (int k = 0; k < 2000; ++k) {
+      for (int ji : g.arm_joints) {
+        const Joint& j = joints[static_cast<std::size_t>(ji)];
+        const double lo = std::isfinite(j.lower[0]) ? j.lower[0] : -M_PI, hi = std::isfinite(j.upper[0]) ? j.upper[0] : M_PI;
+        q[j.q_index] = std::uniform_real_distribution<double>(lo, hi)(rng);
+      }
+      forward_kinematics(model, q, data);
+      g.sampled_reach = std::max(g.sampled_reach, (data.link_poses[static_cast<std::size_t>(g.tool_link)].translation() -
+                                                   data.link_poses[static_cast<std::size_t>(root)].translation()).norm());
+    }
   }
   return g;
 }

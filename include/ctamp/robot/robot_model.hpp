@@ -135,6 +135,10 @@ struct PlanningGroups {
   int tool_link = -1;              ///< the arm's tool frame (link)
   std::vector<int> gripper_joints; ///< finger joints (mimics follow)
   std::vector<double> gripper_open, gripper_closed;  ///< finger positions
+  /// The farthest the tool got from the arm's root link over 2000 random arm
+  /// configurations (m), set by make_groups; 0 = unknown. A truer reach than
+  /// the chain bound, which adds every offset as if all were aligned.
+  double sampled_reach = 0.0;
 };
 
 /// Builds the groups: the base is the planar joint (real or virtual); the arm is the
