@@ -16,12 +16,12 @@ cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCTAMP_WERROR=ON -DC
 cmake --build build/asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j"$jobs" -L unit
-# Whole planning runs under the sanitizers: only the integration test whose outcome does not
-# depend on the wall clock. The others fail when motion queries and placement sampling run out
-# of their time budgets, several times sooner under ASan (docs/robustness.md).
+# Whole planning runs under the sanitizers: the NAMO tests (about 35 s each there). The table
+# and execution tests still run out of their wall-clock budgets under ASan, several times
+# slower, on a loaded 2-core machine (docs/robustness.md).
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j"$jobs" -L integration \
-  -R '^Namo\.UnsupportedGoalsAndBudgetsAreReported$' --no-tests=error
+  -R '^Namo\.' --no-tests=error
 # The command-line tools over benchmarks, examples and malformed input with LeakSanitizer
 # (scripts/leakcheck.sh): expected exit statuses, no leak, no sanitizer report.
 ctest --test-dir build/asan --output-on-failure -j"$jobs" -L leakcheck --no-tests=error
