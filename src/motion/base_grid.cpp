@@ -134,10 +134,12 @@ BaseGrid::BaseGrid(const geometry::CollisionWorld& world, geometry::CheckMode mo
       by0 = std::min(by0, v.y());
       by1 = std::max(by1, v.y());
     }
-    const int i0 = std::max(0, static_cast<int>(std::floor((bx0 - o.radius - x0_) / res_)));
-    const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((bx1 + o.radius - x0_) / res_)));
-    const int j0 = std::max(0, static_cast<int>(std::floor((by0 - o.radius - y0_) / res_)));
-    const int j1 = std::min(ny_ - 1, static_cast<int>(std::floor((by1 + o.radius - y0_) / res_)));
+    // Clamped as doubles first: an object far outside must not overflow the casts.
+    auto cell = [](double v, int n) { return static_cast<int>(std::clamp(std::floor(v), -1.0, static_cast<double>(n))); };
+    const int i0 = std::max(0, cell((bx0 - o.radius - x0_) / res_, nx_));
+    const int i1 = std::min(nx_ - 1, cell((bx1 + o.radius - x0_) / res_, nx_));
+    const int j0 = std::max(0, cell((by0 - o.radius - y0_) / res_, ny_));
+    const int j1 = std::min(ny_ - 1, cell((by1 + o.radius - y0_) / res_, ny_));
     for (int j = j0; j <= j1; ++j) {
       for (int i = i0; i <= i1; ++i) {
         const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
@@ -150,8 +152,10 @@ BaseGrid::BaseGrid(const geometry::CollisionWorld& world, geometry::CheckMode mo
 }
 
 int BaseGrid::index(const Eigen::Vector2d& p) const {
-  const int i = static_cast<int>(std::floor((p.x() - x0_) / res_));
-  const int j = static_cast<int>(std::floor((p.y() - y0_) / res_));
+  const double fi = std::floor((p.x() - x0_) / res_), fj = std::floor((p.y() - y0_) / res_);
+  if (!(fi >= 0 && fj >= 0 && fi < nx_ && fj < ny_)) return -1;  // also NaN
+  const int i = static_cast<int>(fi);
+  const int j = static_cast<int>(fj);
   if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return -1;
   return j * nx_ + i;
 }

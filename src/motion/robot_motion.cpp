@@ -343,11 +343,18 @@ RobotMotionResult RobotMotion::plan(Group group, const Eigen::VectorXd& q_start,
   if (mode == geometry::CheckMode::kStaticOnly) {
     // Sample the path by length so that thin objects are not stepped over.
     double length = 0.0;
-    for (std::size_t i = 0; i + 1 < mr.path.size(); ++i) length += (mr.path[i + 1] - mr.path[i]).norm();
+    // Steps between waypoints the short way round in yaw, as the trajectory and
+    // the validity checks take them (waypoints may differ by whole turns).
+    auto step = [&](std::size_t i) {
+      Eigen::VectorXd d = mr.path[i + 1] - mr.path[i];
+      if (sp.has_base) d[2] = std::remainder(d[2], 2.0 * M_PI);
+      return d;
+    };
+    for (std::size_t i = 0; i + 1 < mr.path.size(); ++i) length += step(i).norm();
     const int steps = std::max(1, static_cast<int>(std::ceil(length / contact_step)));
     // Cumulative lengths map s in [0, 1] onto the waypoints.
     std::vector<double> cum{0.0};
-    for (std::size_t i = 0; i + 1 < mr.path.size(); ++i) cum.push_back(cum.back() + (mr.path[i + 1] - mr.path[i]).norm());
+    for (std::size_t i = 0; i + 1 < mr.path.size(); ++i) cum.push_back(cum.back() + step(i).norm());
     robot::KinematicsData data = model_->make_data();
     auto at = [&](double s, std::vector<geometry::Isometry>& poses) {
       const double target = s * length;
@@ -356,7 +363,7 @@ RobotMotionResult RobotMotion::plan(Group group, const Eigen::VectorXd& q_start,
       const double seg = cum[i + 1] - cum[i];
       const double u = seg > 0 ? (target - cum[i]) / seg : 0.0;
       Eigen::VectorXd sub = mr.path[i];
-      if (mr.path.size() > 1) sub += (mr.path[i + 1] - mr.path[i]) * u;
+      if (mr.path.size() > 1) sub += step(i) * u;
       robot::forward_kinematics(*model_, insert(group, sub, q_start), data);
       poses = data.link_poses;
     };
