@@ -35,7 +35,7 @@ std::string fmt_number(double v) {
 int main(int argc, char** argv) {
   using namespace ctamp;
   CLI::App app{"ctamp-task: FF-style task planner (EHC + helpful actions, GBFS, weighted A*, anytime, A*)"};
-  std::string domain_path, problem_path, plan_file, search_name = "ff", heuristic_name;
+  std::string domain_path, problem_path, plan_file, search_name = "ff", heuristic_name, cost_mode_name = "auto";
   double weight = 5.0, time_limit = 0.0;
   std::uint64_t max_expansions = 0;
   double max_memory_mb = 4096;
@@ -53,6 +53,10 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "print only the plan and the cost");
   app.add_flag("--no-landmarks", no_landmarks, "greedy best-first search without the landmark-count queues");
   app.add_flag("--no-goal-agenda", no_goal_agenda, "enforced hill-climbing on the whole goal at once (no FF goal agenda)");
+  app.add_option("--costs", cost_mode_name,
+                 "auto | unit | costs: guide and count by action costs or by plan length (auto: costs for "
+                 "wastar, anytime and astar on tasks with costs)")
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -76,6 +80,14 @@ int main(int argc, char** argv) {
   opt.weight = weight;
   opt.landmarks = !no_landmarks;
   opt.goal_agenda = !no_goal_agenda;
+  if (cost_mode_name == "unit") {
+    opt.cost_mode = task::SearchOptions::CostMode::kUnit;
+  } else if (cost_mode_name == "costs") {
+    opt.cost_mode = task::SearchOptions::CostMode::kCosts;
+  } else if (cost_mode_name != "auto") {
+    std::cerr << "ctamp-task: unknown --costs '" << cost_mode_name << "' (expected auto, unit or costs)\n";
+    return 2;
+  }
   opt.termination.set_time_limit(time_limit);
   opt.termination.set_max_expansions(max_expansions);
   opt.max_memory_bytes = static_cast<std::size_t>(max_memory_mb * 1024 * 1024);

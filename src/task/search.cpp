@@ -926,11 +926,11 @@ SearchResult Searcher::run() {
     case SearchAlgorithm::kAnytime: {
       // LAMA's schedule (seq-sat-lama-2011), each iteration a fresh search:
       //  1. a first plan from FF's mode with unit costs (as lama-first);
-      //  2. lazy greedy best-first search guided by cost-aware h (cost + 1, so
+      //  2. lazy greedy best-first search with unit costs, with and without the
+      //     landmark queues (the first is lama-first's search, whose plans are
+      //     often cheaper than EHC's); then the same guided by cost-aware h (cost + 1, so
       //     that zero-cost actions are not free to the heuristic) and the
-      //     cost-weighted landmark count, with preferred operators; after it,
-      //     when EHC found the first plan, the same with unit costs (the
-      //     lama-first search, whose plans are often cheaper than EHC's);
+      //     cost-weighted landmark count, with preferred operators;
       //  3. lazy weighted A* with the same guidance, w = 5, 3, 2, 1 and then 1
       //     again for as long as plans keep improving;
       // 2 and 3 alternate under expansion budgets (below) until 2 is over.
@@ -981,11 +981,34 @@ SearchResult Searcher::run() {
         // restarting under the current bound in the next cycle. Neither can
         // starve the other: each gets half of the expansions, and the restarts
         // cost a sequence at most as much again as its last, successful try.
-        // Greedy rounds: 0 with cost + 1, 1 with unit costs (only after an EHC
-        // plan: otherwise it is the search that found the first plan).
-        const int last_greedy_round = stats_.ehc_failed || !use_costs_ ? 0 : 1;
-        int greedy_round = 0;
+        // Greedy rounds, each run once (as LAMA's): unit-cost search with the
+        // landmark queues (lama-first's search; only after an EHC plan, else it
+        // found the first plan) and without them (it wins on domains where the
+        // landmark count misleads, elevators);
+        // then cost + 1 guidance. A round cut by its budget hands the next cycle
+        // to the next unfinished round, so that none starves the others.
+        struct GreedyRound {
+          bool unit, landmarks;
+        };
+        std::vector<GreedyRound> greedy_rounds;
+        if (use_costs_) {
+          if (!stats_.ehc_failed) greedy_rounds.push_back({true, true});
+          if (lm()) greedy_rounds.push_back({true, false});
+        }
+        greedy_rounds.push_back({false, true});
+        std::vector<char> greedy_finished(greedy_rounds.size(), 0);
+        std::size_t greedy_round = 0;
         bool greedy_done = false;
+        auto next_greedy = [&]() {
+          for (std::size_t k = 1; k <= greedy_rounds.size(); ++k) {
+            const std::size_t c = (greedy_round + k) % greedy_rounds.size();
+            if (!greedy_finished[c]) {
+              greedy_round = c;
+              return;
+            }
+          }
+          greedy_done = true;
+        };
         int wi = 1;  // index into weights of the next weighted A* round
         std::uint64_t budget = 2000;
         while (!(best_g <= 0.0) && last != Outcome::kLimit) {
@@ -995,24 +1018,26 @@ SearchResult Searcher::run() {
             // A round that finishes leaves the rest of its turn's budget to the next round of its sequence.
             const std::uint64_t turn_end = stats_.expansions + budget;
             while (!(best_g <= 0.0)) {
-              // Once the greedy round is over, the weighted A* rounds have the time to themselves.
+              // Once the greedy rounds are over, the weighted A* rounds have the time to themselves.
               round_budget_end_ = greedy_done ? std::numeric_limits<std::uint64_t>::max() : turn_end;
               std::vector<OpId> p;
               bool pr = false;
-              const bool unit_greedy = turn == 0 && greedy_round == 1;
-              lm_costs_ = use_costs_ && !unit_greedy;
-              Heuristic& hr = unit_greedy ? *h_unit : h_round;
-              last = turn == 0 ? best_first(hr, 0.0, 1.0, opt_.helpful_actions, true, best_g, p, pr, lm())
-                               : best_first(hr, 1.0, weights[wi], opt_.helpful_actions, true, best_g, p, pr, lm());
+              const GreedyRound gr = turn == 0 ? greedy_rounds[greedy_round] : GreedyRound{false, true};
+              lm_costs_ = use_costs_ && !gr.unit;
+              Heuristic& hr = gr.unit ? *h_unit : h_round;
+              Landmarks* lmr = gr.landmarks ? lm() : nullptr;
+              last = turn == 0 ? best_first(hr, 0.0, 1.0, opt_.helpful_actions, true, best_g, p, pr, lmr)
+                               : best_first(hr, 1.0, weights[wi], opt_.helpful_actions, true, best_g, p, pr, lmr);
+              if (last == Outcome::kBudget && turn == 0) next_greedy();
               if (last == Outcome::kLimit || last == Outcome::kBudget) break;
               if (last == Outcome::kFound && !improved(p)) {
                 proven = true;  // cannot happen under the bound; guards against looping
                 break;
               }
               if (turn == 0) {
-                // Each greedy round runs once (as LAMA's); they do not reopen,
-                // so their exhaustion proves nothing.
-                greedy_done = ++greedy_round > last_greedy_round;
+                // Greedy rounds do not reopen, so their exhaustion proves nothing.
+                greedy_finished[greedy_round] = 1;
+                next_greedy();
                 if (greedy_done || stats_.expansions >= turn_end) break;
                 continue;
               }
