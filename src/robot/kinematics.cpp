@@ -111,6 +111,26 @@ std::optional<Eigen::VectorXd> solve_ik(const RobotModel& model, const PlanningG
   }
   KinematicsData data = model.make_data();
   Eigen::VectorXd q = seed;
+  // Only the joints from the first arm joint to the tool move: the attempts
+  // update those links alone, on top of one full pass at the seed.
+  std::vector<int> chain;
+  for (int link = groups.tool_link; model.links()[link].parent_joint >= 0;) {
+    const int ji = model.links()[link].parent_joint;
+    chain.push_back(ji);
+    link = model.joints()[ji].parent_link;
+  }
+  std::reverse(chain.begin(), chain.end());
+  {
+    auto moves = [&](int ji) {
+      const Joint& j = model.joints()[ji];
+      const int src = j.mimic_of >= 0 ? j.mimic_of : ji;
+      return std::find(groups.arm_joints.begin(), groups.arm_joints.end(), src) != groups.arm_joints.end();
+    };
+    const auto first = std::find_if(chain.begin(), chain.end(), moves);
+    chain.erase(chain.begin(), first);
+  }
+  forward_kinematics(model, seed, data);
+  auto fk = [&](const Eigen::VectorXd& v) { forward_kinematics_chain(model, v, chain, data); };
   // Steps are capped so that one iteration far from the goal cannot fling the arm
   // across its range (DLS steps grow near singularities).
   constexpr double kMaxStep = 0.4;  // rad or m per joint per iteration
@@ -127,7 +147,7 @@ std::optional<Eigen::VectorXd> solve_ik(const RobotModel& model, const PlanningG
   };
   auto attempt = [&]() -> bool {
     clamp_arm(q);
-    forward_kinematics(model, q, data);
+    fk(q);
     Eigen::Matrix<double, 6, 1> e = pose_error(target, data.link_poses[groups.tool_link]);
     double lambda = std::max(options.damping, 1e-6);
     Eigen::VectorXd trial = q;
@@ -150,7 +170,7 @@ std::optional<Eigen::VectorXd> solve_ik(const RobotModel& model, const PlanningG
       trial = q;
       for (int c = 0; c < n; ++c) trial[qi[c]] += dq[c];
       clamp_arm(trial);
-      forward_kinematics(model, trial, data);
+      fk(trial);
       const Eigen::Matrix<double, 6, 1> e_new = pose_error(target, data.link_poses[groups.tool_link]);
       if (e_new.squaredNorm() < e.squaredNorm()) {
         q = trial;
@@ -159,7 +179,7 @@ std::optional<Eigen::VectorXd> solve_ik(const RobotModel& model, const PlanningG
       } else {
         lambda *= 4.0;
         if (lambda > 1e3) break;  // no descent direction left within the limits: restart
-        forward_kinematics(model, q, data);
+        fk(q);
       }
     }
     return converged(e);

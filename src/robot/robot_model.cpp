@@ -146,6 +146,49 @@ KinematicsData RobotModel::make_data() const {
   return d;
 }
 
+namespace {
+// Places joint `ji`'s child link from its parent link's pose in data.
+void apply_joint(const std::vector<Joint>& joints, int ji, const Eigen::VectorXd& q, KinematicsData& data) {
+  const Joint& j = joints[ji];
+  Isometry t = data.link_poses[j.parent_link] * j.origin;
+  switch (j.type) {
+    case Joint::Type::kFixed:
+      break;
+    case Joint::Type::kRevolute:
+    case Joint::Type::kContinuous:
+    case Joint::Type::kPrismatic: {
+      const double v = j.mimic_of >= 0 ? j.mimic_multiplier * q[joints[j.mimic_of].q_index] + j.mimic_offset
+                                       : q[j.q_index];
+      data.joint_values[ji] = v;
+      if (j.type == Joint::Type::kPrismatic) {
+        t.translation() += t.linear() * (j.axis * v);
+      } else {
+        t.linear() = t.linear() * Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
+      }
+      break;
+    }
+    case Joint::Type::kPlanar: {
+      const int i = j.q_index;
+      t.translation() += t.linear() * Eigen::Vector3d(q[i], q[i + 1], 0.0);
+      t.linear() = t.linear() * Eigen::AngleAxisd(q[i + 2], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      break;
+    }
+    case Joint::Type::kFloating: {
+      const int i = j.q_index;
+      t.translation() += t.linear() * Eigen::Vector3d(q[i], q[i + 1], q[i + 2]);
+      // URDF rpy convention: R = Rz(yaw) Ry(pitch) Rx(roll).
+      const Eigen::Matrix3d r = (Eigen::AngleAxisd(q[i + 5], Eigen::Vector3d::UnitZ()) *
+                                 Eigen::AngleAxisd(q[i + 4], Eigen::Vector3d::UnitY()) *
+                                 Eigen::AngleAxisd(q[i + 3], Eigen::Vector3d::UnitX()))
+                                    .toRotationMatrix();
+      t.linear() = t.linear() * r;
+      break;
+    }
+  }
+  data.link_poses[j.child_link] = t;
+}
+}  // namespace
+
 void forward_kinematics(const RobotModel& model, const Eigen::VectorXd& q, KinematicsData& data) {
   check_size(model, q, "forward_kinematics");
   const std::vector<Joint>& joints = model.joints();
@@ -160,45 +203,13 @@ void forward_kinematics(const RobotModel& model, const Eigen::VectorXd& q, Kinem
   } else if (!data.link_poses.empty()) {
     data.link_poses[0].setIdentity();
   }
-  for (int ji : order) {
-    const Joint& j = joints[ji];
-    Isometry t = data.link_poses[j.parent_link] * j.origin;
-    switch (j.type) {
-      case Joint::Type::kFixed:
-        break;
-      case Joint::Type::kRevolute:
-      case Joint::Type::kContinuous:
-      case Joint::Type::kPrismatic: {
-        const double v = j.mimic_of >= 0 ? j.mimic_multiplier * q[joints[j.mimic_of].q_index] + j.mimic_offset
-                                         : q[j.q_index];
-        data.joint_values[ji] = v;
-        if (j.type == Joint::Type::kPrismatic) {
-          t.translation() += t.linear() * (j.axis * v);
-        } else {
-          t.linear() = t.linear() * Eigen::AngleAxisd(v, j.axis).toRotationMatrix();
-        }
-        break;
-      }
-      case Joint::Type::kPlanar: {
-        const int i = j.q_index;
-        t.translation() += t.linear() * Eigen::Vector3d(q[i], q[i + 1], 0.0);
-        t.linear() = t.linear() * Eigen::AngleAxisd(q[i + 2], Eigen::Vector3d::UnitZ()).toRotationMatrix();
-        break;
-      }
-      case Joint::Type::kFloating: {
-        const int i = j.q_index;
-        t.translation() += t.linear() * Eigen::Vector3d(q[i], q[i + 1], q[i + 2]);
-        // URDF rpy convention: R = Rz(yaw) Ry(pitch) Rx(roll).
-        const Eigen::Matrix3d r = (Eigen::AngleAxisd(q[i + 5], Eigen::Vector3d::UnitZ()) *
-                                   Eigen::AngleAxisd(q[i + 4], Eigen::Vector3d::UnitY()) *
-                                   Eigen::AngleAxisd(q[i + 3], Eigen::Vector3d::UnitX()))
-                                      .toRotationMatrix();
-        t.linear() = t.linear() * r;
-        break;
-      }
-    }
-    data.link_poses[j.child_link] = t;
-  }
+  for (int ji : order) apply_joint(joints, ji, q, data);
+}
+
+void forward_kinematics_chain(const RobotModel& model, const Eigen::VectorXd& q, const std::vector<int>& chain,
+                              KinematicsData& data) {
+  const std::vector<Joint>& joints = model.joints();
+  for (int ji : chain) apply_joint(joints, ji, q, data);
 }
 
 PlanningGroups make_groups(const RobotModel& model, const std::string& arm_root_link, const std::string& tool_link,

@@ -128,6 +128,13 @@ class RobotModel {
 /// Throws std::invalid_argument naming both sizes when q has the wrong size.
 void forward_kinematics(const RobotModel& model, const Eigen::VectorXd& q, KinematicsData& data);
 
+/// Updates only the child links of `chain` (joint indices, parents before children),
+/// from the poses already in data: the rest of a forward_kinematics for a
+/// configuration that differs from the last one only in those joints (IK moves
+/// only the arm's chain). data must come from a forward_kinematics call.
+void forward_kinematics_chain(const RobotModel& model, const Eigen::VectorXd& q, const std::vector<int>& chain,
+                              KinematicsData& data);
+
 /// The parts of the robot that the planners move.
 struct PlanningGroups {
   int base_joint = -1;             ///< a planar joint (x, y, yaw)
