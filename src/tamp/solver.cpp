@@ -32,6 +32,12 @@ using Clock = std::chrono::steady_clock;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // The farthest a base pose stands from an object it picks or places (m).
 constexpr double kPickRadius = 1.1;
+// Exploratory queries (choosing a pick base, trying an approach, the way on
+// from a placement) get this fraction of SolverOptions::query_time: enough for
+// the grid or a clear approach, and a candidate that needs more is not worth
+// the whole budget. A fraction, so that a caller scaling query_time (a slow
+// machine, a sanitizer build) scales them too.
+constexpr double kShortLook = 0.2;
 
 struct State {
   Eigen::VectorXd q;
@@ -183,6 +189,30 @@ class Engine {
     return opt_.effort == "time" ? base_bound(a, b) : 0.0;
   }
 
+  // Admissible, for pruning: the arm's straight joint-space motion at its
+  // limits, under the time effort (any path between the two is no faster);
+  // 0 under energy.
+  double arm_bound(const motion::RobotMotion& m, const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    if (opt_.effort != "time") return 0.0;
+    const Eigen::VectorXd from = m.extract(motion::Group::kArm, a);
+    Eigen::VectorXd to = m.extract(motion::Group::kArm, b);
+    for (std::size_t k = 0; k < sc_.groups.arm_joints.size() && static_cast<Eigen::Index>(k) < to.size(); ++k) {
+      const auto i = static_cast<Eigen::Index>(k);
+      if (sc_.model->joints()[sc_.groups.arm_joints[k]].type == robot::Joint::Type::kContinuous) {
+        to[i] = from[i] + std::remainder(to[i] - from[i], 2.0 * M_PI);  // the short way round
+      }
+    }
+    return motion::time_parameterize({from, to}, m.timing(motion::Group::kArm)).duration();
+  }
+
+  // Admissible: driving `d` metres in a straight line at the base's limits.
+  double drive_bound(double d) const {
+    if (!(d > 0.0)) return 0.0;
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(3), b = Eigen::VectorXd::Zero(3);
+    b[0] = d;
+    return effort_bound(a, b);
+  }
+
   int add_node(const std::string& label, double cost, int parent, const std::string& edge) {
     KTreeNode n;
     n.id = static_cast<int>(sol_.ktree.size());
@@ -325,7 +355,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     ++tried;
     // A short look each: the grid answers a reachable pick at once, and a pick
     // boxed in by other objects is not worth the planner's whole budget.
-    auto r = query(*m, motion::Group::kBase, s.q, cand.q.head<3>(), CheckMode::kAll, 0.0, 1.0);
+    auto r = query(*m, motion::Group::kBase, s.q, cand.q.head<3>(), CheckMode::kAll, 0.0, kShortLook * opt_.query_time);
     if (r.exact() && r.effort < pick_effort) {
       pick = cand;
       pick_effort = r.effort;
@@ -338,7 +368,10 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   }
   // What every placement adds at least: the grasp and the release. With the
   // drive to the pick and the straight line on from it, already beaten?
-  const double hand = effort_->action(motion::DiscreteAction::kGrasp) + effort_->action(motion::DiscreteAction::kRelease);
+  // And the arm: out to the grasp and back to tucked for the drive.
+  const double hand = effort_->action(motion::DiscreteAction::kGrasp) +
+                      effort_->action(motion::DiscreteAction::kRelease) + arm_bound(*m, s.q, pick.q) +
+                      arm_bound(*m, pick.q, tucked_);
   if (cost_so_far + pick_effort + hand + effort_bound(pick.q, target) >= incumbent_) {
     trace("prune relocating %s at its pick (%.2f + %.2f + %.2f + bound %.2f >= c* %.2f)", object.c_str(), cost_so_far,
           pick_effort, hand, effort_bound(pick.q, target), incumbent_);
@@ -371,6 +404,14 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     place.linear() = Eigen::AngleAxisd(uyaw(rng_), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
                      Eigen::AngleAxisd(0, Eigen::Vector3d::UnitX()).toRotationMatrix();
     if (distance_to_path(lazy_path, place.translation().head<2>()) < keep_out) continue;
+    // Before any IK: the drop stands within reach of the placement, so the
+    // carry and the drive on are at least the straight lines less that reach.
+    {
+      const Eigen::Vector2d at = place.translation().head<2>();
+      const double carry = std::max(0.0, (at - pick.q.head<2>()).norm() - kPickRadius);
+      const double on = std::max(0.0, (target.head<2>() - at).norm() - kPickRadius);
+      if (cost_so_far + effort_bound(s.q, pick.q) + hand + drive_bound(carry) + drive_bound(on) >= incumbent_) continue;
+    }
     State s2 = s;
     s2.poses[object] = place;
     auto m2 = motion_for(s2);
@@ -395,7 +436,8 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     {
       Eigen::VectorXd tucked_there = s.q;
       tucked_there.head<3>() = places.front().q.head<3>();
-      auto on = query(*m2, motion::Group::kBase, tucked_there, target, CheckMode::kStaticOnly, 0.0, 0.5);
+      auto on = query(*m2, motion::Group::kBase, tucked_there, target, CheckMode::kStaticOnly, 0.0,
+                      0.5 * kShortLook * opt_.query_time);
       way_on_effort = on.exact() ? on.effort : 0.0;
       std::vector<Eigen::VectorXd> way = on.exact() ? on.path : std::vector<Eigen::VectorXd>{tucked_there, target};
       const double clear = 0.35 + so->shape.half_extents().head<2>().norm();
@@ -415,9 +457,11 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     // The way on from the drop is known (the lazy path above): its effort is
     // a far better guess than the straight line when a wall stands between.
     const double straight = base_bound(s.q, pick.q) + base_bound(pick.q, places.front().q);
+    // The arm at the drop: out to the placement and back to tucked.
+    const double place_arm = arm_bound(*m2, tucked_, places.front().q) + arm_bound(*m2, places.front().q, tucked_);
     candidates.push_back({place, places.front(),
-                          straight + std::max(base_bound(places.front().q, target), way_on_effort),
-                          straight + base_bound(places.front().q, target)});
+                          straight + place_arm + std::max(base_bound(places.front().q, target), way_on_effort),
+                          straight + place_arm + base_bound(places.front().q, target)});
   }
   // Refine the most promising placements first: the lazy bound of the whole
   // detour through each (drive to the pick, carry, drive on to the target).
@@ -721,7 +765,8 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
     if (out_of_budget(why)) break;
     // A short look only: the fallback below keeps the full budget for the refinement.
     auto approach =
-        query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, *ik), CheckMode::kAll, 0.0, 1.0);
+        query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, *ik), CheckMode::kAll, 0.0,
+              kShortLook * opt_.query_time);
     if (approach.exact()) pick_q = *ik, grasp = static_cast<int>(g);
   }
   // None with an approach found in time: the first collision-free one still

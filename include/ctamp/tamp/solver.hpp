@@ -34,7 +34,7 @@ struct SolverOptions {
   int placements_per_object = 3;     ///< placement samples tried per blocking object
   int max_relocations = 3;           ///< depth: objects moved on one branch
   std::string planner = "rrtconnect"; ///< motion planner for every query
-  double query_time = 5.0;           ///< per motion query (s)
+  double query_time = 5.0;           ///< per motion query (s); exploratory queries get a fifth of it
   Termination stop;                  ///< shares a stop flag with the caller
   /// Replanning from an observed state: the scene object the gripper holds at
   /// the start (its scene pose is its pose in the hand). The plan then begins
