@@ -420,6 +420,40 @@ TEST(Kinematics, JacobianMatchesFiniteDifferences) {
   }
 }
 
+// The chain update IK relies on: after a full pass at one configuration,
+// updating the arm's chain for another gives the full pass's tool pose there.
+TEST(ForwardKinematics, ChainUpdateMatchesTheFullPass) {
+  auto m = shipped();
+  const PlanningGroups g = shipped_groups(*m);
+  const std::vector<int> qi = arm_q_indices(*m, g);
+  std::vector<int> chain;
+  for (int link = g.tool_link; m->links()[link].parent_joint >= 0;) {
+    chain.push_back(m->links()[link].parent_joint);
+    link = m->joints()[chain.back()].parent_link;
+  }
+  std::reverse(chain.begin(), chain.end());
+  std::mt19937_64 rng(11);
+  const Eigen::VectorXd lo = m->lower_limits(), hi = m->upper_limits();
+  KinematicsData partial = m->make_data(), full = m->make_data();
+  Eigen::VectorXd q = m->neutral();
+  q[0] = 1.5, q[1] = -0.7, q[2] = 2.0;
+  forward_kinematics(*m, q, partial);
+  for (int trial = 0; trial < 10; ++trial) {
+    for (int i : qi) q[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+    forward_kinematics_chain(*m, q, chain, partial);
+    forward_kinematics(*m, q, full);
+    for (int ji : chain) {
+      const int l = m->joints()[ji].child_link;
+      EXPECT_TRUE(partial.link_poses[l].isApprox(full.link_poses[l], 1e-12)) << "trial " << trial << " link " << l;
+    }
+  }
+  // Without the update the tool stays where it was: the check above can fail.
+  Eigen::VectorXd q2 = q;
+  q2[qi[0]] = q[qi[0]] > 0 ? q[qi[0]] - 0.5 : q[qi[0]] + 0.5;
+  forward_kinematics(*m, q2, full);
+  EXPECT_FALSE(partial.link_poses[g.tool_link].isApprox(full.link_poses[g.tool_link], 1e-6));
+}
+
 TEST(Kinematics, IkRoundTripsOnRandomReachableTargets) {
   auto m = shipped();
   const PlanningGroups g = shipped_groups(*m);
