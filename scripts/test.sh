@@ -16,12 +16,15 @@ cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCTAMP_WERROR=ON -DC
 cmake --build build/asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j"$jobs" -L unit
-# Whole planning runs under the sanitizers: the NAMO tests (about 35 s each there). The table
-# and execution tests still run out of their wall-clock budgets under ASan, several times
-# slower, on a loaded 2-core machine (docs/robustness.md).
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+# Whole planning runs under the sanitizers, their wall-clock budgets scaled by 4 (the planners
+# run several times slower there; tests/common/time_scale.hpp). CI runs the NAMO tests (about
+# 35 s each there); CTAMP_SANITIZE_ALL=1 runs every integration test (about 40 minutes on two
+# cores; docs/robustness.md).
+integration=(-R '^Namo\.')
+if [ "${CTAMP_SANITIZE_ALL:-0}" = 1 ]; then integration=(); fi
+CTAMP_TEST_TIME_SCALE=4 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j"$jobs" -L integration \
-  -R '^Namo\.' --no-tests=error
+  "${integration[@]}" --no-tests=error
 # The command-line tools over benchmarks, examples and malformed input with LeakSanitizer
 # (scripts/leakcheck.sh): expected exit statuses, no leak, no sanitizer report.
 ctest --test-dir build/asan --output-on-failure -j"$jobs" -L leakcheck --no-tests=error

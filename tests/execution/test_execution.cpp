@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include "../common/time_scale.hpp"
 #include "ctamp/execution/executor.hpp"
 #include "ctamp/execution/simulated_world.hpp"
 #include "ctamp/io/events.hpp"
@@ -32,6 +33,7 @@ Outcome run(const std::string& scene, const std::string& faults_yaml, ExecutionO
   const io::FaultScript script = io::load_faults_string(faults_yaml.empty() ? "faults: []\n" : faults_yaml, "test faults");
   SimulatedWorld sim(ls, script.faults, sim_opt);
   opt.solver.time_limit = 60;
+  opt.solver = test_support::scaled(opt.solver);
   Outcome r;
   r.report = execute(ls, sim, opt);
   r.truth = sim.truth();
@@ -226,7 +228,7 @@ TEST(Execution, GraspFailuresCountPerObject) {
 
 TEST(ConditionalPlan, BranchesAtThePickWithExpectedAndWorstEffort) {
   const io::LoadedScene ls = io::build_scene(io::load_scene(kExamples + "/replanning/namo_contingencies.yaml"));
-  tamp::SolverOptions opt;
+  const tamp::SolverOptions opt = test_support::scaled({});
   const ConditionalPlan cp = plan_conditional(ls, initial_state(ls), opt);
   ASSERT_TRUE(cp.solved());
   ASSERT_EQ(cp.branches.size(), 2u);
@@ -262,7 +264,7 @@ TEST(ConditionalPlan, BranchesAtThePickWithExpectedAndWorstEffort) {
 
 TEST(ConditionalPlan, StateAfterFollowsPicksAndPlaces) {
   const io::LoadedScene ls = io::build_scene(io::load_scene(kExamples + "/" + kLong));
-  tamp::SolverOptions opt;
+  const tamp::SolverOptions opt = test_support::scaled({});
   const tamp::Solution sol = tamp::solve(ls, opt);
   ASSERT_EQ(sol.status, tamp::Status::kSolved);
   const WorldState start = initial_state(ls);

@@ -2,6 +2,7 @@
 // moving pays, the baseline only where there is no detour.
 #include <gtest/gtest.h>
 
+#include "../common/time_scale.hpp"
 #include "ctamp/tamp/solver.hpp"
 
 using namespace ctamp;
@@ -13,7 +14,7 @@ tamp::Solution run(const std::string& scene, tamp::Mode mode) {
   opt.mode = mode;
   opt.seed = 1;
   opt.time_limit = 60;
-  return tamp::solve(ls, opt);
+  return tamp::solve(ls, test_support::scaled(opt));
 }
 bool moved(const tamp::Solution& s, const std::string& o) {
   return std::find(s.moved_objects.begin(), s.moved_objects.end(), o) != s.moved_objects.end();
@@ -65,7 +66,7 @@ TEST(Namo, UnsupportedGoalsAndBudgetsAreReported) {
   io::LoadedScene ls = io::build_scene(io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/namo/all_blocked.yaml"));
   tamp::SolverOptions opt;
   opt.max_attempts = 2;  // the lazy and the full query, then nothing is left for a relocation
-  const tamp::Solution s = tamp::solve(ls, opt);
+  const tamp::Solution s = tamp::solve(ls, test_support::scaled(opt));
   EXPECT_NE(s.status, tamp::Status::kSolved);
   EXPECT_NE(s.message.find("Tried:"), std::string::npos) << s.message;
   ls.scene.task.goal = "(item-at board p)";
@@ -89,7 +90,7 @@ TEST(ClutteredTable, TheCanIsPickedAfterTheCupsAreMovedAside) {
     tamp::SolverOptions opt;
     opt.mode = m;
     opt.time_limit = 120;
-    const tamp::Solution s = tamp::solve(ls, opt);
+    const tamp::Solution s = tamp::solve(ls, test_support::scaled(opt));
     ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
     EXPECT_EQ(s.actions.front().name, "move-base");  // drives to the table first
     EXPECT_EQ(s.actions.back().name, "pick");
@@ -110,7 +111,7 @@ TEST(Namo, EnergyEffortIsAccepted) {
   const io::LoadedScene ls = io::build_scene(io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/namo/long_detour.yaml"));
   tamp::SolverOptions opt;
   opt.effort = "energy";
-  const tamp::Solution s = tamp::solve(ls, opt);
+  const tamp::Solution s = tamp::solve(ls, test_support::scaled(opt));
   ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
   double sum = 0, seconds = 0;
   for (const auto& a : s.actions) sum += a.effort, seconds += a.duration;
