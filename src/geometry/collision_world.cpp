@@ -89,6 +89,10 @@ struct CollisionWorld::Impl {
   std::vector<RobotBody> body_specs;
   int num_links = 0;
   std::set<std::pair<int, int>> disabled;
+  // Robot body pairs (indices into bodies) that self collision tests: not on
+  // the same link, not disabled. Rebuilt when the robot or the exclusions change.
+  mutable std::vector<std::pair<int, int>> body_pairs;
+  mutable bool body_pairs_valid = false;
   std::unordered_map<const Mesh*, GeomPtr> mesh_cache;
   mutable CollisionStats stats;
 
@@ -205,6 +209,7 @@ CollisionWorld::CollisionWorld(const CollisionWorld& other) : impl_(std::make_un
   for (const auto& b : other.impl_->bodies) bodies.push_back(b.spec);
   set_robot(bodies, other.impl_->num_links);
   impl_->disabled = other.impl_->disabled;
+  impl_->body_pairs_valid = false;
   for (const auto& o : other.impl_->objects) {
     if (!o) continue;
     add_object(o->name, o->shape, o->pose, o->movable);
@@ -280,6 +285,7 @@ std::vector<std::string> CollisionWorld::object_names() const {
 void CollisionWorld::set_robot(std::vector<RobotBody> bodies, int num_links) {
   if (num_links < 0) throw std::invalid_argument("collision world: negative link count");
   impl_->bodies.clear();
+  impl_->body_pairs_valid = false;
   impl_->num_links = num_links;
   impl_->bodies.reserve(bodies.size());
   for (std::size_t i = 0; i < bodies.size(); ++i) {
@@ -302,7 +308,10 @@ void CollisionWorld::set_robot(std::vector<RobotBody> bodies, int num_links) {
   }
 }
 
-void CollisionWorld::disable_self_collision(int a, int b) { impl_->disabled.insert({std::min(a, b), std::max(a, b)}); }
+void CollisionWorld::disable_self_collision(int a, int b) {
+  impl_->disabled.insert({std::min(a, b), std::max(a, b)});
+  impl_->body_pairs_valid = false;
+}
 
 const std::vector<RobotBody>& CollisionWorld::robot_bodies() const { return impl_->body_specs; }
 
@@ -353,33 +362,46 @@ bool CollisionWorld::robot_in_collision(const std::vector<Isometry>& link_poses,
 
 bool CollisionWorld::robot_self_collision(const std::vector<Isometry>& link_poses) const {
   impl_->pose_robot(link_poses);
-  // Parts with the link each belongs to; a carried object belongs to its link
-  // and may touch its touch links.
-  struct Part {
-    fcl::CollisionObjectd* obj;
-    int link;
-    const std::vector<int>* touch;
-  };
-  std::vector<Part> parts;
-  for (const auto& b : impl_->bodies) parts.push_back({b.fcl.get(), b.spec.link, nullptr});
-  for (int slot : impl_->attached_slots) {
-    const auto& o = *impl_->objects[slot];
-    parts.push_back({o.fcl.get(), o.attached_link, &o.touch_links});
+  auto& bodies = impl_->bodies;
+  if (!impl_->body_pairs_valid) {
+    impl_->body_pairs.clear();
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      for (std::size_t j = i + 1; j < bodies.size(); ++j) {
+        const int a = bodies[i].spec.link, b = bodies[j].spec.link;
+        if (a == b || impl_->disabled.count({std::min(a, b), std::max(a, b)})) continue;
+        impl_->body_pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
+      }
+    }
+    impl_->body_pairs_valid = true;
   }
-  auto touches = [](const Part& p, int link) {
-    return p.touch && std::find(p.touch->begin(), p.touch->end(), link) != p.touch->end();
+  auto collide = [&](fcl::CollisionObjectd* x, fcl::CollisionObjectd* y) {
+    // Most pairs are far apart: their boxes (computed when posed) say so cheaply.
+    if (!x->getAABB().overlap(y->getAABB())) return false;
+    ++impl_->stats.pair_tests;
+    fcl::CollisionRequestd req;
+    fcl::CollisionResultd res;
+    return fcl::collide(x, y, req, res) > 0;
   };
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    for (std::size_t j = i + 1; j < parts.size(); ++j) {
-      const int a = parts[i].link, b = parts[j].link;
-      if (a == b || impl_->disabled.count({std::min(a, b), std::max(a, b)})) continue;
-      if (touches(parts[i], b) || touches(parts[j], a)) continue;
-      // Most pairs are far apart: their boxes (computed when posed) say so cheaply.
-      if (!parts[i].obj->getAABB().overlap(parts[j].obj->getAABB())) continue;
-      ++impl_->stats.pair_tests;
-      fcl::CollisionRequestd req;
-      fcl::CollisionResultd res;
-      if (fcl::collide(parts[i].obj, parts[j].obj, req, res) > 0) return true;
+  for (const auto& [i, j] : impl_->body_pairs) {
+    if (collide(bodies[i].fcl.get(), bodies[j].fcl.get())) return true;
+  }
+  // A carried object belongs to its link and may touch its touch links.
+  const auto& slots = impl_->attached_slots;
+  for (std::size_t k = 0; k < slots.size(); ++k) {
+    const auto& o = *impl_->objects[slots[k]];
+    auto exempt = [&](const Impl::Object& c, int link) {
+      const int a = c.attached_link;
+      return a == link || impl_->disabled.count({std::min(a, link), std::max(a, link)}) ||
+             std::find(c.touch_links.begin(), c.touch_links.end(), link) != c.touch_links.end();
+    };
+    for (const auto& body : bodies) {
+      if (exempt(o, body.spec.link)) continue;
+      if (collide(o.fcl.get(), body.fcl.get())) return true;
+    }
+    for (std::size_t l = k + 1; l < slots.size(); ++l) {
+      const auto& p = *impl_->objects[slots[l]];
+      if (exempt(o, p.attached_link) || exempt(p, o.attached_link)) continue;
+      if (collide(o.fcl.get(), p.fcl.get())) return true;
     }
   }
   return false;
