@@ -229,8 +229,26 @@ bool Executor::replan(const std::string& reason, std::size_t idx) {
   if (opt_.solver.stop.stop_requested()) return fail("stopped on request");
   const auto t0 = Clock::now();
   ConditionalPlan p;
+  tamp::SolverOptions so = opt_.solver;
+  if (opt_.reuse_placements) {
+    for (const PlanBranch& b : plan_.branches) {
+      const auto& acts = b.plan.actions;
+      for (std::size_t i = 0; i < acts.size(); ++i) {
+        if (acts[i].name != "place" || acts[i].object.empty()) continue;
+        tamp::PlacementHint h;
+        h.pose = acts[i].object_pose;
+        for (std::size_t k = i; k-- > 0;) {  // where the last motion before the release ended
+          if (!acts[k].path.empty()) {
+            h.robot = acts[k].path.back();
+            break;
+          }
+        }
+        so.placement_hints[acts[i].object].push_back(h);
+      }
+    }
+  }
   try {
-    p = plan_conditional(scene_, belief_, opt_.solver, opt_.max_depth);
+    p = plan_conditional(scene_, belief_, so, opt_.max_depth);
   } catch (const std::exception& e) {
     return fail("replanning after \"" + reason + "\" failed: " + e.what());
   }

@@ -390,44 +390,127 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   };
   std::vector<Candidate> candidates;
   int found = 0;
-  for (int attempt = 0; attempt < 300 && found < 6 * opt_.placements_per_object; ++attempt) {
+  // Placements of this object that an earlier plan used (SolverOptions::placement_hints)
+  // are tried first, each under the same checks as a fresh sample; upright ones only.
+  // Each gets three tries: the drop base is sampled, and one on the far side
+  // of the object would find it in its own way on.
+  std::vector<Isometry> hints;
+  std::vector<int> hint_of;  // per try: which hint
+  std::vector<Eigen::VectorXd> hint_robot;  // per hint
+  if (auto h = opt_.placement_hints.find(object); h != opt_.placement_hints.end()) {
+    for (const PlacementHint& ph : h->second) {
+      const Isometry& p = ph.pose;
+      const Eigen::Matrix3d r = p.linear();
+      if (r(2, 2) < 0.999) continue;
+      Isometry upright = Isometry::Identity();
+      upright.translation() = p.translation();
+      upright.linear() = Eigen::AngleAxisd(std::atan2(r(1, 0), r(0, 0)), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      const int id = hint_of.empty() ? 0 : hint_of.back() + 1;
+      hint_robot.push_back(ph.robot);
+      for (int k = 0; k < 3; ++k) {
+        hints.push_back(upright);
+        hint_of.push_back(id);
+      }
+    }
+  }
+  std::vector<char> hint_taken(hints.size(), 0);
+  const int max_attempts = 300 + static_cast<int>(hints.size());
+  // With a reused placement still valid, a few fresh samples beside it are
+  // enough: that is where the replan saves its time.
+  int wanted = 6 * opt_.placements_per_object;
+  for (int attempt = 0; attempt < max_attempts && found < wanted; ++attempt) {
     std::string why;
     if (out_of_budget(why)) break;
     Isometry place = Isometry::Identity();
-    const double r = ur(rng_), ang = uang(rng_);
-    place.translation() << pose.translation().x() + r * std::cos(ang), pose.translation().y() + r * std::sin(ang),
-        pose.translation().z();
+    const bool hinted = static_cast<std::size_t>(attempt) < hints.size();
+    auto dropped = [&](const char* why) {
+      if (hinted) {
+        trace("placement hint for %s at (%.2f, %.2f) dropped: %s", object.c_str(), place.translation().x(),
+              place.translation().y(), why);
+      }
+    };
+    if (hinted && hint_taken[static_cast<std::size_t>(hint_of[static_cast<std::size_t>(attempt)])]) continue;
+    if (hinted) {
+      // An earlier plan's placement: only its floor position and yaw are
+      // kept, at the object's current height (a dropped object lies lower).
+      place = hints[static_cast<std::size_t>(attempt)];
+      place.translation().z() = pose.translation().z();
+    } else {
+      const double r = ur(rng_), ang = uang(rng_);
+      place.translation() << pose.translation().x() + r * std::cos(ang), pose.translation().y() + r * std::sin(ang),
+          pose.translation().z();
+      place.linear() = Eigen::AngleAxisd(uyaw(rng_), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    }
     if (place.translation().x() < sc_.scene.x_min + 0.3 || place.translation().x() > sc_.scene.x_max - 0.3 ||
         place.translation().y() < sc_.scene.y_min + 0.3 || place.translation().y() > sc_.scene.y_max - 0.3) {
+      dropped("outside the workspace");
       continue;
     }
-    place.linear() = Eigen::AngleAxisd(uyaw(rng_), Eigen::Vector3d::UnitZ()).toRotationMatrix() *
-                     Eigen::AngleAxisd(0, Eigen::Vector3d::UnitX()).toRotationMatrix();
-    if (distance_to_path(lazy_path, place.translation().head<2>()) < keep_out) continue;
+    if (distance_to_path(lazy_path, place.translation().head<2>()) < keep_out) {
+      dropped("too near the path");
+      continue;
+    }
     // Before any IK: the drop stands within reach of the placement, so the
     // carry and the drive on are at least the straight lines less that reach.
     {
       const Eigen::Vector2d at = place.translation().head<2>();
       const double carry = std::max(0.0, (at - pick.q.head<2>()).norm() - kPickRadius);
       const double on = std::max(0.0, (target.head<2>() - at).norm() - kPickRadius);
-      if (cost_so_far + effort_bound(s.q, pick.q) + hand + drive_bound(carry) + drive_bound(on) >= incumbent_) continue;
+      if (cost_so_far + effort_bound(s.q, pick.q) + hand + drive_bound(carry) + drive_bound(on) >= incumbent_) {
+        dropped("cannot beat c*");
+        continue;
+      }
     }
     State s2 = s;
     s2.poses[object] = place;
     auto m2 = motion_for(s2);
-    if (!m2->world().objects_touching(object).empty()) continue;
-    auto places = robot::sample_base_poses(*sc_.model, sc_.groups, m2->world(), object, place, {grasps[pick.grasp]},
-                                           s.q, rng_, 1, 40, 0.45, kPickRadius, &deadline_);
-    if (places.empty()) continue;
+    if (!m2->world().objects_touching(object).empty()) {
+      dropped("not free");
+      continue;
+    }
+    std::vector<robot::BaseSample> places;
+    if (hinted) {
+      // The earlier plan's stance, when it still holds the object there in
+      // this grasp and is free: the KTree state reused as it was.
+      const Eigen::VectorXd& q = hint_robot[static_cast<std::size_t>(hint_of[static_cast<std::size_t>(attempt)])];
+      if (q.size() == s.q.size()) {
+        robot::KinematicsData data = sc_.model->make_data();
+        robot::forward_kinematics(*sc_.model, q, data);
+        const Isometry held = data.link_poses[sc_.groups.tool_link] * grasps[pick.grasp].inverse();
+        if ((held.translation() - place.translation()).norm() < 1e-3 &&
+            Eigen::AngleAxisd(held.linear().transpose() * place.linear()).angle() < 1e-2) {
+          // The fingers touch the object at the release: it is left out, as the sampler does.
+          motion::RobotMotion without(sc_.model, sc_.groups, m2->world(), limits_);
+          without.world().remove_object(object);
+          if (without.valid(q, CheckMode::kAll)) {
+            places.push_back({q[0], q[1], q[2], q, pick.grasp});
+            trace("placement hint for %s at (%.2f, %.2f): the earlier stance still holds", object.c_str(),
+                  place.translation().x(), place.translation().y());
+          }
+        }
+      }
+    }
+    if (places.empty()) {
+      places = robot::sample_base_poses(*sc_.model, sc_.groups, m2->world(), object, place, {grasps[pick.grasp]}, s.q,
+                                        rng_, 1, 40, 0.45, kPickRadius, &deadline_);
+    }
+    if (places.empty()) {
+      dropped("no base pose reaches it");
+      continue;
+    }
     {
       Eigen::VectorXd tucked_there = s.q;
       tucked_there.head<3>() = places.front().q.head<3>();
-      if (!m2->valid(tucked_there, CheckMode::kAll)) continue;
+      if (!m2->valid(tucked_there, CheckMode::kAll)) {
+        dropped("its base pose collides with the arm tucked");
+        continue;
+      }
     }
     if (opt_.effort == "time" && cost_so_far + base_bound(s.q, pick.q) + base_bound(pick.q, places.front().q) +
                                          base_bound(places.front().q, target) + hand >=
                                      incumbent_) {
-      continue;  // cannot beat c*: not worth the lazy query below
+      dropped("cannot beat c*");
+      continue;  // not worth the lazy query below
     }
     double way_on_effort = 0.0;
     // The placement must also stay clear of the way on from where it is dropped
@@ -451,9 +534,14 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
           in_way = (p - from).norm() > 0.8 && (p - c).norm() < clear;
         }
       }
-      if (in_way) continue;
+      if (in_way) {
+        dropped("in the way on from its drop");
+        continue;
+      }
     }
     ++found;
+    if (hinted) hint_taken[static_cast<std::size_t>(hint_of[static_cast<std::size_t>(attempt)])] = 1;
+    if (hinted) wanted = std::min(wanted, std::max(opt_.placements_per_object, found));
     // The way on from the drop is known (the lazy path above): its effort is
     // a far better guess than the straight line when a wall stands between.
     const double straight = base_bound(s.q, pick.q) + base_bound(pick.q, places.front().q);

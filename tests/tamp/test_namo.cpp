@@ -118,3 +118,50 @@ TEST(Namo, EnergyEffortIsAccepted) {
   EXPECT_NEAR(s.total_effort, sum, 1e-6);
   EXPECT_GT(s.total_effort, 20.0 * seconds);  // idle power alone is 20 W
 }
+
+// A replan reuses the placements of the plan it replaces (SolverOptions::placement_hints):
+// a hinted placement that is still valid is refined as a branch of its own.
+TEST(Namo, PlacementHintsAreRefinedFirst) {
+  const io::LoadedScene ls = io::build_scene(io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/namo/long_detour.yaml"));
+  auto solve_tracing = [](const io::LoadedScene& scene, const tamp::SolverOptions& base, std::vector<std::string>& lines) {
+    tamp::SolverOptions opt = test_support::scaled(base);
+    opt.trace = [&](const std::string& line) { lines.push_back(line); };
+    return tamp::solve(scene, opt);
+  };
+  auto refined_at = [](const std::vector<std::string>& lines, const Eigen::Vector3d& p) {
+    char where[64];
+    std::snprintf(where, sizeof where, "relocation of board to (%.2f, %.2f)", p.x(), p.y());
+    return std::any_of(lines.begin(), lines.end(), [&](const std::string& l) { return l.find(where) != std::string::npos; });
+  };
+  std::vector<std::string> lines;
+  const tamp::Solution first = solve_tracing(ls, {}, lines);
+  ASSERT_EQ(first.status, tamp::Status::kSolved) << first.message;
+  const auto place = std::find_if(first.actions.begin(), first.actions.end(),
+                                  [](const tamp::SolvedAction& a) { return a.name == "place"; });
+  ASSERT_NE(place, first.actions.end());
+  const geometry::Isometry used = place->object_pose;
+  const Eigen::VectorXd stance = (place - 1)->path.back();  // the arm's motion to the release
+  // The robot starts elsewhere: the samples differ, the placement stays valid.
+  io::LoadedScene moved_start = ls;
+  moved_start.q_start[1] += 0.7;
+  lines.clear();
+  const tamp::Solution fresh = solve_tracing(moved_start, {}, lines);
+  ASSERT_EQ(fresh.status, tamp::Status::kSolved) << fresh.message;
+  EXPECT_FALSE(refined_at(lines, used.translation()));  // no sample lands there by chance
+  tamp::SolverOptions hinted;
+  hinted.placement_hints["board"] = {{used, stance}};
+  lines.clear();
+  const tamp::Solution reused = solve_tracing(moved_start, hinted, lines);
+  ASSERT_EQ(reused.status, tamp::Status::kSolved) << reused.message;
+  EXPECT_TRUE(refined_at(lines, used.translation()));
+  // A hint inside the wall is checked like any sample and dropped.
+  geometry::Isometry wall = geometry::Isometry::Identity();
+  wall.translation() << 0.0, 3.0, 0.251;
+  hinted.placement_hints["board"] = {{wall, {}}};
+  lines.clear();
+  ASSERT_EQ(solve_tracing(moved_start, hinted, lines).status, tamp::Status::kSolved);
+  EXPECT_FALSE(refined_at(lines, wall.translation()));
+  EXPECT_TRUE(std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
+    return l.find("placement hint for board at (0.00, 3.00) dropped: not free") != std::string::npos;
+  }));
+}

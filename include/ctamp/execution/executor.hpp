@@ -23,6 +23,10 @@ struct ExecutionOptions {
   int max_depth = 2;            ///< levels of contingency branches
   double step = 0.05;           ///< m (base) and rad (joints) between monitored configurations
   double pose_tolerance = 0.03; ///< m: a known object seen further than this from its believed pose has moved
+  /// A replan first tries the placements the plan it replaces chose (still
+  /// checked against the new state): the part of the old KTree that usually
+  /// stays valid after a drop or a new obstacle, and the dearest to sample.
+  bool reuse_placements = true;
 };
 
 /// Something the monitor noticed.

@@ -13,6 +13,7 @@
 #include <limits>
 #include <memory>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,15 @@ namespace ctamp::tamp {
 
 /// Effort mode (the paper) or the "relocate only when blocked" baseline.
 enum class Mode { kEffort, kBlockedOnly };
+
+/// A placement an earlier plan used: where the object ended and how the robot stood.
+struct PlacementHint {
+  geometry::Isometry pose = geometry::Isometry::Identity();  ///< the object's; only floor position and yaw are kept
+  /// Full configuration at the release (arm extended); reused when it still
+  /// holds the object there in the new plan's grasp and is collision free,
+  /// else a base pose is sampled. Empty: always sampled.
+  Eigen::VectorXd robot;
+};
 
 struct SolverOptions {
   Mode mode = Mode::kEffort;
@@ -40,6 +50,11 @@ struct SolverOptions {
   /// the start (its scene pose is its pose in the hand). The plan then begins
   /// by putting it down on the floor beside the robot, unless it is the goal.
   std::string held_object;
+  /// Placements worth trying first when an object must be moved, by object
+  /// name: the states an earlier plan's place actions reached (a replan after
+  /// an unexpected event reuses them). Each is checked like a fresh sample
+  /// (inside the workspace, clear of the new path, free, reachable).
+  std::map<std::string, std::vector<PlacementHint>> placement_hints;
   /// The arm's rest ("tucked") configuration, full robot vector; empty: the
   /// scene's start. A plan that starts with the arm elsewhere first tucks it.
   Eigen::VectorXd tucked;
