@@ -175,6 +175,8 @@ group_task() {
   check task-missing-cost 2 -- "$t" pddl/mobile_manipulator/domain.pddl "$work/missing-cost.pddl"
   check task-bad-search 2 -- "$t" "$bd" "$bp" --search nope
   check task-bad-weight 2 -- "$t" "$bd" "$bp" --weight 0.5
+  check task-bad-costs 2 -- "$t" "$bd" "$bp" --costs free
+  check task-unit-costs 0 -- "$t" "$bd" "$bp" --search wastar --costs unit --validate
   check task-no-arguments 2 -- "$t"
   check task-help 0 -- "$t" --help
 }
