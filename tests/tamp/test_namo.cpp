@@ -148,20 +148,17 @@ TEST(Namo, PlacementHintsAreRefinedFirst) {
   const tamp::Solution fresh = solve_tracing(moved_start, {}, lines);
   ASSERT_EQ(fresh.status, tamp::Status::kSolved) << fresh.message;
   EXPECT_FALSE(refined_at(lines, used.translation()));  // no sample lands there by chance
+  // A hint inside the wall is checked like any sample and dropped; the valid one is refined.
+  geometry::Isometry wall = geometry::Isometry::Identity();
+  wall.translation() << 0.0, 3.0, 0.251;
   tamp::SolverOptions hinted;
-  hinted.placement_hints["board"] = {{used, stance}};
+  hinted.placement_hints["board"] = {{wall, {}}, {used, stance}};
   lines.clear();
   const tamp::Solution reused = solve_tracing(moved_start, hinted, lines);
   ASSERT_EQ(reused.status, tamp::Status::kSolved) << reused.message;
   EXPECT_TRUE(refined_at(lines, used.translation()));
-  // A hint inside the wall is checked like any sample and dropped.
-  geometry::Isometry wall = geometry::Isometry::Identity();
-  wall.translation() << 0.0, 3.0, 0.251;
-  hinted.placement_hints["board"] = {{wall, {}}};
-  lines.clear();
-  ASSERT_EQ(solve_tracing(moved_start, hinted, lines).status, tamp::Status::kSolved);
-  EXPECT_FALSE(refined_at(lines, wall.translation()));
   EXPECT_TRUE(std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
     return l.find("placement hint for board at (0.00, 3.00) dropped: not free") != std::string::npos;
   }));
+  EXPECT_FALSE(refined_at(lines, wall.translation()));
 }
