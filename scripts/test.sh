@@ -17,10 +17,11 @@ cmake --build build/asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j"$jobs" -L unit
 # Whole planning runs under the sanitizers, their wall-clock budgets scaled by 4 (the planners
-# run several times slower there; tests/common/time_scale.hpp). CI runs the NAMO tests (about
-# 35 s each there); CTAMP_SANITIZE_ALL=1 runs every integration test (about 40 minutes on two
-# cores; docs/robustness.md).
-integration=(-R '^Namo\.')
+# run several times slower there; tests/common/time_scale.hpp). CI runs the NAMO planning tests,
+# a replan after a drop, a contemplated branch and the conditional plan (about 6 minutes of
+# CPU); CTAMP_SANITIZE_ALL=1 runs all 24 integration tests (about 20 minutes of CPU;
+# docs/robustness.md).
+integration=(-R '^(Namo|ConditionalPlan)\.|^Execution\.(DroppedObject|ContemplatedOcclusion|CancelledBefore)')
 if [ "${CTAMP_SANITIZE_ALL:-0}" = 1 ]; then integration=(); fi
 CTAMP_TEST_TIME_SCALE=4 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j"$jobs" -L integration \
