@@ -25,7 +25,7 @@ integration=(-R '^(Namo|ConditionalPlan)\.|^Execution\.(DroppedObject|Contemplat
 if [ "${CTAMP_SANITIZE_ALL:-0}" = 1 ]; then integration=(); fi
 CTAMP_TEST_TIME_SCALE=4 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j"$jobs" -L integration \
-  "${integration[@]}" --no-tests=error
+  ${integration[@]+"${integration[@]}"} --no-tests=error
 # The command-line tools over benchmarks, examples and malformed input with LeakSanitizer
 # (scripts/leakcheck.sh): expected exit statuses, no leak, no sanitizer report.
 ctest --test-dir build/asan --output-on-failure -j"$jobs" -L leakcheck --no-tests=error

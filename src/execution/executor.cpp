@@ -243,7 +243,13 @@ bool Executor::replan(const std::string& reason, std::size_t idx) {
             break;
           }
         }
-        so.placement_hints[acts[i].object].push_back(h);
+        // The branches of a conditional plan share their placements: one try each.
+        auto& list = so.placement_hints[acts[i].object];
+        const bool known = std::any_of(list.begin(), list.end(), [&](const tamp::PlacementHint& o) {
+          return (o.pose.translation() - h.pose.translation()).norm() < 0.01 &&
+                 Eigen::AngleAxisd(o.pose.linear().transpose() * h.pose.linear()).angle() < 0.02;
+        });
+        if (!known) list.push_back(h);
       }
     }
   }

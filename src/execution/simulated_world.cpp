@@ -159,16 +159,24 @@ void SimulatedWorld::settle(const std::string& name) {
   const auto lp = link_poses(state_.q);
   Eigen::Vector2d away = p.head<2>() - state_.q.head<2>();
   away = away.norm() > 1e-6 ? away.normalized() : Eigen::Vector2d(1, 0);
+  // The nearest free spot: rings of growing radius, away from the robot
+  // first, then turning round to both sides. Sliding straight away alone
+  // fails where that way is a wall (a drop in a doorway), and the object
+  // would then rest inside the wall or the robot.
   for (int k = 0; k <= 30; ++k) {
-    geometry::Isometry t = rest;
-    t.translation().head<2>() += away * (0.05 * k);
-    world_.set_pose(name, t);
-    auto touching = world_.objects_touching(name);
-    touching.erase(std::remove(touching.begin(), touching.end(), support), touching.end());
-    const auto robot = world_.touching_movables(lp);
-    if (touching.empty() && std::find(robot.begin(), robot.end(), name) == robot.end()) {
-      o->pose = t;
-      return;
+    for (int turn = 0; turn < (k == 0 ? 1 : 8); ++turn) {
+      const double angle = (turn % 2 ? -1.0 : 1.0) * M_PI / 4.0 * ((turn + 1) / 2);
+      const Eigen::Vector2d dir = Eigen::Rotation2Dd(angle) * away;
+      geometry::Isometry t = rest;
+      t.translation().head<2>() += dir * (0.05 * k);
+      world_.set_pose(name, t);
+      auto touching = world_.objects_touching(name);
+      touching.erase(std::remove(touching.begin(), touching.end(), support), touching.end());
+      const auto robot = world_.touching_movables(lp);
+      if (touching.empty() && std::find(robot.begin(), robot.end(), name) == robot.end()) {
+        o->pose = t;
+        return;
+      }
     }
   }
   world_.set_pose(name, rest);

@@ -472,8 +472,16 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     if (hinted) {
       // The earlier plan's stance, when it still holds the object there in
       // this grasp and is free: the KTree state reused as it was.
-      const Eigen::VectorXd& q = hint_robot[static_cast<std::size_t>(hint_of[static_cast<std::size_t>(attempt)])];
-      if (q.size() == s.q.size()) {
+      // Only on a hint's first try (the later ones sample), within the reach
+      // the prunes assume, and on the current joints outside the base and arm.
+      const std::size_t a = static_cast<std::size_t>(attempt);
+      const bool first_try = a == 0 || hint_of[a - 1] != hint_of[a];
+      const Eigen::VectorXd& stance = hint_robot[static_cast<std::size_t>(hint_of[a])];
+      Eigen::VectorXd q = s.q;
+      if (first_try && stance.size() == s.q.size() &&
+          (stance.head<2>() - place.translation().head<2>()).norm() <= kPickRadius) {
+        q.head<3>() = stance.head<3>();
+        for (int i : robot::arm_q_indices(*sc_.model, sc_.groups)) q[i] = stance[i];
         robot::KinematicsData data = sc_.model->make_data();
         robot::forward_kinematics(*sc_.model, q, data);
         const Isometry held = data.link_poses[sc_.groups.tool_link] * grasps[pick.grasp].inverse();
@@ -541,7 +549,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     }
     ++found;
     if (hinted) hint_taken[static_cast<std::size_t>(hint_of[static_cast<std::size_t>(attempt)])] = 1;
-    if (hinted) wanted = std::min(wanted, std::max(opt_.placements_per_object, found));
+    if (hinted) wanted = std::min(wanted, std::max(2 * opt_.placements_per_object, found));
     // The way on from the drop is known (the lazy path above): its effort is
     // a far better guess than the straight line when a wall stands between.
     const double straight = base_bound(s.q, pick.q) + base_bound(pick.q, places.front().q);

@@ -432,6 +432,14 @@ TEST(ForwardKinematics, ChainUpdateMatchesTheFullPass) {
     link = m->joints()[chain.back()].parent_link;
   }
   std::reverse(chain.begin(), chain.end());
+  // As solve_ik does: from the first joint the arm drives (the base and the
+  // links before the arm keep the poses of the full pass).
+  const auto first = std::find_if(chain.begin(), chain.end(), [&](int ji) {
+    const int src = m->joints()[ji].mimic_of >= 0 ? m->joints()[ji].mimic_of : ji;
+    return std::find(g.arm_joints.begin(), g.arm_joints.end(), src) != g.arm_joints.end();
+  });
+  ASSERT_NE(first, chain.begin());  // the planar base joint and the mount come before the arm
+  chain.erase(chain.begin(), first);
   std::mt19937_64 rng(11);
   const Eigen::VectorXd lo = m->lower_limits(), hi = m->upper_limits();
   KinematicsData partial = m->make_data(), full = m->make_data();

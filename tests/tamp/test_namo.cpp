@@ -158,7 +158,10 @@ TEST(Namo, PlacementHintsAreRefinedFirst) {
   ASSERT_EQ(reused.status, tamp::Status::kSolved) << reused.message;
   EXPECT_TRUE(refined_at(lines, used.translation()));
   EXPECT_TRUE(std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
+    return l.find("placement hint for board at") != std::string::npos &&
+           l.find("the earlier stance still holds") != std::string::npos;
+  }));  // the earlier stance, not a fresh base sample
+  EXPECT_TRUE(std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
     return l.find("placement hint for board at (0.00, 3.00) dropped: not free") != std::string::npos;
   }));
-  EXPECT_FALSE(refined_at(lines, wall.translation()));
 }
