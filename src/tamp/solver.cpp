@@ -394,27 +394,22 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   // are tried first, each under the same checks as a fresh sample; upright ones only.
   // Each gets three tries: the drop base is sampled, and one on the far side
   // of the object would find it in its own way on.
-  std::vector<Isometry> hints;
-  std::vector<int> hint_of;  // per try: which hint
-  std::vector<Eigen::VectorXd> hint_robot;  // per hint
+  std::vector<PlacementHint> hints;
   if (auto h = opt_.placement_hints.find(object); h != opt_.placement_hints.end()) {
     for (const PlacementHint& ph : h->second) {
-      const Isometry& p = ph.pose;
-      const Eigen::Matrix3d r = p.linear();
+      const Eigen::Matrix3d r = ph.pose.linear();
       if (r(2, 2) < 0.999) continue;
-      Isometry upright = Isometry::Identity();
-      upright.translation() = p.translation();
-      upright.linear() = Eigen::AngleAxisd(std::atan2(r(1, 0), r(0, 0)), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      const int id = hint_of.empty() ? 0 : hint_of.back() + 1;
-      hint_robot.push_back(ph.robot);
-      for (int k = 0; k < 3; ++k) {
-        hints.push_back(upright);
-        hint_of.push_back(id);
-      }
+      PlacementHint upright{Isometry::Identity(), ph.robot};
+      upright.pose.translation() = ph.pose.translation();
+      upright.pose.linear() =
+          Eigen::AngleAxisd(std::atan2(r(1, 0), r(0, 0)), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      hints.push_back(std::move(upright));
     }
   }
+  constexpr int kTriesPerHint = 3;
   std::vector<char> hint_taken(hints.size(), 0);
-  const int max_attempts = 300 + static_cast<int>(hints.size());
+  const int hint_tries = kTriesPerHint * static_cast<int>(hints.size());
+  const int max_attempts = 300 + hint_tries;
   // With a reused placement still valid, a few fresh samples beside it are
   // enough: that is where the replan saves its time.
   int wanted = 6 * opt_.placements_per_object;
@@ -422,18 +417,19 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     std::string why;
     if (out_of_budget(why)) break;
     Isometry place = Isometry::Identity();
-    const bool hinted = static_cast<std::size_t>(attempt) < hints.size();
+    const bool hinted = attempt < hint_tries;
+    const std::size_t hint = hinted ? static_cast<std::size_t>(attempt / kTriesPerHint) : 0;
     auto dropped = [&](const char* why) {
       if (hinted) {
         trace("placement hint for %s at (%.2f, %.2f) dropped: %s", object.c_str(), place.translation().x(),
               place.translation().y(), why);
       }
     };
-    if (hinted && hint_taken[static_cast<std::size_t>(hint_of[static_cast<std::size_t>(attempt)])]) continue;
+    if (hinted && hint_taken[hint]) continue;
     if (hinted) {
       // An earlier plan's placement: only its floor position and yaw are
       // kept, at the object's current height (a dropped object lies lower).
-      place = hints[static_cast<std::size_t>(attempt)];
+      place = hints[hint].pose;
       place.translation().z() = pose.translation().z();
     } else {
       const double r = ur(rng_), ang = uang(rng_);
@@ -474,9 +470,8 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
       // this grasp and is free: the KTree state reused as it was.
       // Only on a hint's first try (the later ones sample), within the reach
       // the prunes assume, and on the current joints outside the base and arm.
-      const std::size_t a = static_cast<std::size_t>(attempt);
-      const bool first_try = a == 0 || hint_of[a - 1] != hint_of[a];
-      const Eigen::VectorXd& stance = hint_robot[static_cast<std::size_t>(hint_of[a])];
+      const bool first_try = attempt % kTriesPerHint == 0;
+      const Eigen::VectorXd& stance = hints[hint].robot;
       Eigen::VectorXd q = s.q;
       if (first_try && stance.size() == s.q.size() &&
           (stance.head<2>() - place.translation().head<2>()).norm() <= kPickRadius) {
@@ -548,8 +543,10 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
       }
     }
     ++found;
-    if (hinted) hint_taken[static_cast<std::size_t>(hint_of[static_cast<std::size_t>(attempt)])] = 1;
-    if (hinted) wanted = std::min(wanted, std::max(2 * opt_.placements_per_object, found));
+    if (hinted) {
+      hint_taken[hint] = 1;
+      wanted = std::min(wanted, std::max(2 * opt_.placements_per_object, found));
+    }
     // The way on from the drop is known (the lazy path above): its effort is
     // a far better guess than the straight line when a wall stands between.
     const double straight = base_bound(s.q, pick.q) + base_bound(pick.q, places.front().q);
