@@ -379,6 +379,9 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
     q[bq + 1] = y;
     q[bq + 2] = yaw;
     forward_kinematics(model, q, data);
+    // Unreachable by driving (the arm keeps the seed's posture on the way):
+    // about two IK calls in five in a cluttered corridor, each costing more than this check.
+    if (w.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) continue;
     const Eigen::Vector3d shoulder = data.link_poses[arm_root_link].translation();
     const int start = directed >= 0 ? directed : std::uniform_int_distribution<int>(0, ng - 1)(rng);
     for (int k = 0; k < ng; ++k) {

@@ -385,8 +385,9 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   struct Candidate {
     Isometry place;
     robot::BaseSample drop;
-    double bound;       // to rank: straight lines, and the lazy way on from the drop
-    double admissible;  // to prune: straight lines only
+    double way_on;      // lazy effort of the way on from the drop (or its straight line, if more)
+    double bound;       // to rank, and compare with a refined relocation plus its way on
+    double admissible;  // to prune against c*: straight lines only, with `hand` added there
   };
   std::vector<Candidate> candidates;
   int found = 0;
@@ -406,6 +407,8 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
       hints.push_back(std::move(upright));
     }
   }
+  auto yaw_of = [](const Isometry& p) { return std::atan2(p.linear()(1, 0), p.linear()(0, 0)); };
+  const bool object_upright = pose.linear()(2, 2) > 0.999;
   constexpr int kTriesPerHint = 3;
   std::vector<char> hint_taken(hints.size(), 0);
   const int hint_tries = kTriesPerHint * static_cast<int>(hints.size());
@@ -465,33 +468,47 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
       continue;
     }
     std::vector<robot::BaseSample> places;
-    if (hinted) {
-      // The earlier plan's stance, when it still holds the object there in
-      // this grasp and is free: the KTree state reused as it was.
-      // Only on a hint's first try (the later ones sample), within the reach
-      // the prunes assume, and on the current joints outside the base and arm.
-      const bool first_try = attempt % kTriesPerHint == 0;
-      const Eigen::VectorXd& stance = hints[hint].robot;
+    // A stance (base and arm taken from `stance`, the other joints as they are
+    // now) is reused when it holds the object at `place` in the pick's grasp
+    // and is free; the fingers touch the object at the release, so it is left
+    // out, as the sampler does.
+    auto reuse_stance = [&](const Eigen::VectorXd& stance) {
       Eigen::VectorXd q = s.q;
-      if (first_try && stance.size() == s.q.size() &&
-          (stance.head<2>() - place.translation().head<2>()).norm() <= kPickRadius) {
-        q.head<3>() = stance.head<3>();
-        for (int i : robot::arm_q_indices(*sc_.model, sc_.groups)) q[i] = stance[i];
-        robot::KinematicsData data = sc_.model->make_data();
-        robot::forward_kinematics(*sc_.model, q, data);
-        const Isometry held = data.link_poses[sc_.groups.tool_link] * grasps[pick.grasp].inverse();
-        if ((held.translation() - place.translation()).norm() < 1e-3 &&
-            Eigen::AngleAxisd(held.linear().transpose() * place.linear()).angle() < 1e-2) {
-          // The fingers touch the object at the release: it is left out, as the sampler does.
-          motion::RobotMotion without(sc_.model, sc_.groups, m2->world(), limits_);
-          without.world().remove_object(object);
-          if (without.valid(q, CheckMode::kAll)) {
-            places.push_back({q[0], q[1], q[2], q, pick.grasp});
-            trace("placement hint for %s at (%.2f, %.2f): the earlier stance still holds", object.c_str(),
-                  place.translation().x(), place.translation().y());
-          }
-        }
+      q.head<3>() = stance.head<3>();
+      for (int i : robot::arm_q_indices(*sc_.model, sc_.groups)) q[i] = stance[i];
+      robot::KinematicsData data = sc_.model->make_data();
+      robot::forward_kinematics(*sc_.model, q, data);
+      const Isometry held = data.link_poses[sc_.groups.tool_link] * grasps[pick.grasp].inverse();
+      if ((held.translation() - place.translation()).norm() >= 1e-3 ||
+          Eigen::AngleAxisd(held.linear().transpose() * place.linear()).angle() >= 1e-2) {
+        return false;
       }
+      motion::RobotMotion without(sc_.model, sc_.groups, m2->world(), limits_);
+      without.world().remove_object(object);
+      if (!without.valid(q, CheckMode::kAll)) return false;
+      places.push_back({q[0], q[1], q[2], q, pick.grasp});
+      return true;
+    };
+    // The earlier plan's stance: the KTree state reused as it was. Only on a
+    // hint's first try (the later ones look further), within the reach the
+    // prunes assume.
+    if (hinted && attempt % kTriesPerHint == 0 && hints[hint].robot.size() == s.q.size() &&
+        (hints[hint].robot.head<2>() - place.translation().head<2>()).norm() <= kPickRadius &&
+        reuse_stance(hints[hint].robot)) {
+      trace("placement hint for %s at (%.2f, %.2f): the earlier stance still holds", object.c_str(),
+            place.translation().x(), place.translation().y());
+    }
+    // The pick's stance carried along with the object (both upright on the
+    // same floor): the arm holds it there exactly as it did at the pick, so
+    // no IK is needed, only the collision check. Sampling with IK is the
+    // fallback, and the most expensive step of a relocation.
+    if (places.empty() && object_upright) {
+      const double turn = yaw_of(place) - yaw_of(pose);
+      const Eigen::Rotation2Dd rot(turn);
+      Eigen::VectorXd carried = pick.q;
+      carried.head<2>() = place.translation().head<2>() + rot * (pick.q.head<2>() - pose.translation().head<2>());
+      carried[2] = std::remainder(pick.q[2] + turn, 2.0 * M_PI);
+      reuse_stance(carried);
     }
     if (places.empty()) {
       places = robot::sample_base_poses(*sc_.model, sc_.groups, m2->world(), object, place, {grasps[pick.grasp]}, s.q,
@@ -549,12 +566,13 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     }
     // The way on from the drop is known (the lazy path above): its effort is
     // a far better guess than the straight line when a wall stands between.
-    const double straight = base_bound(s.q, pick.q) + base_bound(pick.q, places.front().q);
+    // The drive to the pick is known too (its full query above).
+    const double carry = base_bound(pick.q, places.front().q);
     // The arm at the drop: out to the placement and back to tucked.
     const double place_arm = arm_bound(*m2, tucked_, places.front().q) + arm_bound(*m2, places.front().q, tucked_);
-    candidates.push_back({place, places.front(),
-                          straight + place_arm + std::max(base_bound(places.front().q, target), way_on_effort),
-                          straight + place_arm + base_bound(places.front().q, target)});
+    const double way_on = std::max(base_bound(places.front().q, target), way_on_effort);
+    candidates.push_back({place, places.front(), way_on, pick_effort + hand + carry + place_arm + way_on,
+                          effort_bound(s.q, pick.q) + carry + place_arm + base_bound(places.front().q, target)});
   }
   // Refine the most promising placements first: the lazy bound of the whole
   // detour through each (drive to the pick, carry, drive on to the target).
@@ -595,7 +613,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     b.node = add_node("moved " + object, b.cost, parent, "relocate(" + object + ")");
     trace("relocation of %s to (%.2f, %.2f): cost %.2f, robot ends at (%.2f, %.2f)", object.c_str(),
           cand.place.translation().x(), cand.place.translation().y(), b.cost, q[0], q[1]);
-    best_refined = std::min(best_refined, b.cost + base_bound(b.end.q, target));
+    best_refined = std::min(best_refined, b.cost + std::max(base_bound(b.end.q, target), cand.way_on));
     best.push_back(std::move(b));
   }
   if (found == 0) failures_.push_back(object + ": no free, reachable placement away from the path");

@@ -93,8 +93,11 @@ TEST(Execution, NewStaticObstacleOnThePathIsReplannedOnce) {
 }
 
 TEST(Execution, NewMovableObstacleIsReplannedOnce) {
-  const Outcome r = run(kLong, "faults:\n  - {type: new_movable, at: 0.75, name: crate, size: [0.3, 0.08, 0.4], mass: 1}\n");
-  ASSERT_TRUE(r.log.at(0).injected) << r.log[0].what;
+  // Halfway: the robot is carrying the board, with the rest of the way ahead
+  // (later, the last drive may be too short to put the crate on).
+  const Outcome r = run(kLong, "faults:\n  - {type: new_movable, at: 0.5, name: crate, size: [0.3, 0.08, 0.4], mass: 1}\n");
+  ASSERT_EQ(r.log.size(), 1u);
+  ASSERT_TRUE(r.log[0].injected) << r.log[0].what;
   ASSERT_TRUE(r.report.succeeded) << describe(r);
   EXPECT_EQ(r.report.replans, 1) << describe(r);
   const io::SceneObject* crate = r.report.belief.find("crate");

@@ -139,9 +139,14 @@ TEST(Namo, PlacementHintsAreRefinedFirst) {
   const auto place = std::find_if(first.actions.begin(), first.actions.end(),
                                   [](const tamp::SolvedAction& a) { return a.name == "place"; });
   ASSERT_NE(place, first.actions.end());
-  const geometry::Isometry used = place->object_pose;
-  const Eigen::VectorXd stance = (place - 1)->path.back();  // the arm's motion to the release
-  // The robot starts elsewhere: the samples differ, the placement stays valid.
+  // The hint is that placement and stance, both 5 cm along x: the replan
+  // draws the same samples as the first plan did, so the placement itself
+  // would be found again without any hint.
+  geometry::Isometry used = place->object_pose;
+  used.translation().x() += 0.05;
+  Eigen::VectorXd stance = (place - 1)->path.back();  // the arm's motion to the release
+  stance[0] += 0.05;
+  // The robot starts elsewhere: the placement stays valid.
   io::LoadedScene moved_start = ls;
   moved_start.q_start[1] += 0.7;
   lines.clear();
