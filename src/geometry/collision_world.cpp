@@ -458,6 +458,21 @@ double CollisionWorld::object_distance(const std::string& a, const std::string& 
   return d < 0 ? 0.0 : d;
 }
 
+double CollisionWorld::link_distance(const std::vector<Isometry>& link_poses, int a, int b) const {
+  impl_->pose_robot(link_poses);
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& x : impl_->bodies) {
+    if (x.spec.link != a) continue;
+    for (const auto& y : impl_->bodies) {
+      if (y.spec.link != b) continue;
+      fcl::DistanceRequestd req = exact_distance_request();
+      fcl::DistanceResultd res;
+      best = std::min(best, std::max(0.0, fcl::distance(x.fcl.get(), y.fcl.get(), req, res)));
+    }
+  }
+  return best;
+}
+
 std::vector<std::string> CollisionWorld::objects_touching(const std::string& name) const {
   const Impl::Object& o = impl_->get(name);
   std::set<std::string> names;

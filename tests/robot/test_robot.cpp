@@ -832,3 +832,63 @@ TEST(GroupErrors, UnknownLinksAndJoints) {
   expect_group_error("arm_base_link", "tool_link", {"right_finger_joint"}, "mimics 'left_finger_joint'");
   expect_group_error("arm_base_link", "tool_link", {"torso_joint"}, "is fixed, not a 1-dof joint");
 }
+
+// A bar on a revolute joint sweeps past a post fixed to the same base, 0.3 m
+// from the axis at a quarter turn. Within +-0.5 rad the bar never reaches the
+// post (proven, so self collision skips the pair); within +-pi it does at pi/2
+// (kept). Links two joints from the base with their own freedom stay checked.
+TEST(SelfCollision, PairsProvenApartOnlyWhenTheyCannotMeet) {
+  auto urdf = [](double limit) {
+    const std::string lim = std::to_string(limit);
+    return wrap(
+        "<link name=\"base\"><collision><geometry><box size=\"0.1 0.1 0.1\"/></geometry></collision></link>\n"
+        "<link name=\"post\"><collision><geometry><box size=\"0.05 0.05 0.4\"/></geometry></collision></link>\n"
+        "<link name=\"bar\"><collision><origin xyz=\"0.25 0 0\"/><geometry><box size=\"0.5 0.04 0.04\"/></geometry>"
+        "</collision></link>\n"
+        "<joint name=\"fix\" type=\"fixed\"><parent link=\"base\"/><child link=\"post\"/><origin xyz=\"0 0.3 0.3\"/></joint>\n"
+        "<joint name=\"swing\" type=\"revolute\"><parent link=\"base\"/><child link=\"bar\"/><origin xyz=\"0 0 0.3\"/>"
+        "<axis xyz=\"0 0 1\"/><limit lower=\"-" + lim + "\" upper=\"" + lim + "\" velocity=\"1\" effort=\"1\"/></joint>\n");
+  };
+  auto proven = [](const RobotModel& m, const std::string& a, const std::string& b) {
+    const auto never = m.never_colliding_links();
+    const int i = m.link_index(a), j = m.link_index(b);
+    return std::find(never.begin(), never.end(), std::make_pair(std::min(i, j), std::max(i, j))) != never.end();
+  };
+  const auto narrow = RobotModel::load_urdf_string(urdf(0.5), ".");
+  EXPECT_TRUE(proven(*narrow, "post", "bar"));
+  const auto wide = RobotModel::load_urdf_string(urdf(3.1), ".");
+  EXPECT_FALSE(proven(*wide, "post", "bar"));
+  // The exempt list is the adjacent pairs and the proven ones.
+  EXPECT_EQ(narrow->self_collision_exempt_links().size(),
+            narrow->adjacent_links().size() + narrow->never_colliding_links().size());
+}
+
+// On the mobile manipulator: no pair proven apart ever collides over random
+// configurations, and the neighbours one joint apart whose boxes always
+// overlap (torso and first arm link, the two fingers) are among those proven.
+TEST(SelfCollision, ProvenPairsNeverCollideOnTheMobileManipulator) {
+  const auto m = RobotModel::load_urdf(robot_urdf());
+  const auto never = m->never_colliding_links();
+  auto has = [&](const std::string& a, const std::string& b) {
+    const int i = m->link_index(a), j = m->link_index(b);
+    return std::find(never.begin(), never.end(), std::make_pair(std::min(i, j), std::max(i, j))) != never.end();
+  };
+  EXPECT_TRUE(has("torso_link", "arm_link_1"));
+  EXPECT_TRUE(has("left_finger", "right_finger"));
+  EXPECT_FALSE(has("arm_link_2", "arm_link_4"));  // they do meet, folded at the elbow
+  geometry::CollisionWorld w;
+  w.set_robot(m->collision_bodies(), m->num_links());
+  std::mt19937_64 rng(7);
+  const Eigen::VectorXd lo = m->lower_limits(), hi = m->upper_limits();
+  KinematicsData data = m->make_data();
+  for (int i = 0; i < 3000; ++i) {
+    Eigen::VectorXd q = m->neutral();
+    for (Eigen::Index k = 0; k < q.size(); ++k) {
+      if (std::isfinite(lo[k]) && std::isfinite(hi[k])) q[k] = std::uniform_real_distribution<double>(lo[k], hi[k])(rng);
+    }
+    forward_kinematics(*m, q, data);
+    for (const auto& [a, b] : never) {
+      ASSERT_GT(w.link_distance(data.link_poses, a, b), 0.0) << m->links()[a].name << " - " << m->links()[b].name;
+    }
+  }
+}

@@ -103,6 +103,9 @@ class CollisionWorld {
 
   /// Distance between two objects of the world (m), 0 when touching.
   double object_distance(const std::string& a, const std::string& b) const;
+  /// Smallest distance (m) between the bodies of robot links `a` and `b`, 0
+  /// when they touch; infinity when either has no body.
+  double link_distance(const std::vector<Isometry>& link_poses, int a, int b) const;
   /// Objects of the world in contact with the named one.
   std::vector<std::string> objects_touching(const std::string& name) const;
 

@@ -109,6 +109,16 @@ class RobotModel {
   /// Pairs of links never checked for self collision: those joined by a joint,
   /// and any two welded together by fixed joints (their relative pose never changes).
   std::vector<std::pair<int, int>> adjacent_links() const;
+  /// Pairs of links proven never to collide within the joint limits: those with
+  /// one or two degrees of freedom between them whose smallest distance over a
+  /// grid of those joints exceeds how far any point can move between grid
+  /// points. Self collision need not test them (the pairs MoveIt's setup
+  /// assistant finds by sampling, here proven). Computed once per model, on
+  /// first use; pairs with more freedom, or that come within 1 mm, are kept.
+  std::vector<std::pair<int, int>> never_colliding_links() const;
+  /// adjacent_links() and never_colliding_links(): the pairs to pass to
+  /// geometry::CollisionWorld::disable_self_collision.
+  std::vector<std::pair<int, int>> self_collision_exempt_links() const;
 
   /// Sizes `data` for this model.
   KinematicsData make_data() const;
@@ -122,6 +132,10 @@ class RobotModel {
   std::vector<int> joint_order_;
   int root_link_ = 0;
   int nq_ = 0;
+  struct SelfCollisionCache;
+  // Shared by copies (they are the same model); filled on first use.
+  std::shared_ptr<SelfCollisionCache> self_collision_ = make_self_collision_cache();
+  static std::shared_ptr<SelfCollisionCache> make_self_collision_cache();
 };
 
 /// World pose of every link for configuration `q` (size model.nq()), into data.link_poses.
