@@ -535,6 +535,11 @@ class Searcher {
   Outcome ehc(Heuristic& h, const State& start, const Goal& goal, std::vector<OpId>& plan, State& end);
   // FF's first phase: EHC over the goal agenda's growing goal sets.
   Outcome ehc_agenda(Heuristic& h, std::vector<OpId>& plan);
+  // Greedy action elimination (after Nakhost & Mueller 2010): drops an action,
+  // with the later ones that it alone made applicable, wherever the rest still
+  // reaches the goal at a lower cost. Greedy plans carry such detours, and a
+  // search round under the incumbent's bound rarely undoes them cheaply.
+  void eliminate_actions(std::vector<OpId>& plan);
 
   const GroundTask& task_;
   Goal goal_;
@@ -843,6 +848,10 @@ Searcher::Outcome Searcher::ehc_agenda(Heuristic& h, std::vector<OpId>& plan) {
   return Outcome::kFound;
 }
 
+void Searcher::eliminate_actions(std::vector<OpId>& plan) {
+  eliminate_redundant_actions(task_, init_, goal_, plan, use_costs_, &opt_.termination);
+}
+
 double plan_cost(const GroundTask& t, const std::vector<OpId>& plan) {
   double c = 0.0;
   for (OpId o : plan) c += t.op(o).artificial ? 0.0 : t.op(o).cost;
@@ -948,6 +957,7 @@ SearchResult Searcher::run() {
       constexpr int kNumWeights = 5;
       Outcome last = Outcome::kExhausted;
       auto improved = [&](std::vector<OpId>& p) {
+        eliminate_actions(p);
         double g = 0.0;
         for (OpId o : p) g += op_cost(o);
         if (have_best && !(g < best_g)) return false;
@@ -1085,6 +1095,76 @@ SearchResult Searcher::run() {
 }
 
 }  // namespace
+
+double eliminate_redundant_actions(const GroundTask& task, const State& init, const Goal& goal,
+                                   std::vector<OpId>& plan, bool use_costs, const Termination* stop) {
+  auto cost = [&](OpId o) { return task.op(o).artificial ? 0.0 : use_costs ? task.op(o).cost : 1.0; };
+  const auto words = static_cast<std::size_t>(std::max(1, (task.num_facts() + 63) / 64));
+  State start = init;
+  start.words().resize(words, 0);
+  std::vector<State> before(plan.size() + 1, start);  // before[i]: the state action i applies to
+  auto replay_from = [&](std::size_t i) {
+    for (std::size_t k = i; k < plan.size(); ++k) {
+      if (plan[k] < 0 || plan[k] >= task.num_operators()) {
+        throw std::invalid_argument("eliminate_redundant_actions: action " + std::to_string(k + 1) +
+                                    " has no operator id " + std::to_string(plan[k]));
+      }
+      if (!task.applicable(before[k].words().data(), plan[k])) {
+        throw std::invalid_argument("eliminate_redundant_actions: action " + std::to_string(k + 1) + " (" +
+                                    task.op(plan[k]).name + ") is not applicable");
+      }
+      task.apply(before[k].words().data(), plan[k], before[k + 1]);
+      before[k + 1].words().resize(words, 0);
+    }
+  };
+  replay_from(0);
+  if (!task.satisfies(before.back().words().data(), goal)) {
+    throw std::invalid_argument("eliminate_redundant_actions: the plan does not reach the goal");
+  }
+  State cur = start, next = start;
+  std::vector<char> keep, best_keep;
+  double total = 0.0;
+  // The cost saved by dropping action i and the later ones left inapplicable
+  // (which `keep` marks), or 0 when the rest no longer reaches the goal.
+  auto saving = [&](std::size_t i) {
+    keep.assign(plan.size(), 1);
+    keep[i] = 0;
+    double saved = cost(plan[i]);
+    cur = before[i];
+    for (std::size_t k = i + 1; k < plan.size(); ++k) {
+      if (!task.applicable(cur.words().data(), plan[k])) {
+        keep[k] = 0;
+        saved += cost(plan[k]);
+        continue;
+      }
+      task.apply(cur.words().data(), plan[k], next);
+      next.words().resize(words, 0);
+      std::swap(cur, next);
+    }
+    return task.satisfies(cur.words().data(), goal) ? saved : 0.0;
+  };
+  // Each round drops the set that saves the most, as Nakhost and Mueller do:
+  // the first drop found may be a cheap detour that keeps a dear one.
+  for (;;) {
+    double best = 0.0;
+    std::size_t best_i = 0;
+    for (std::size_t i = 0; i < plan.size(); ++i) {
+      if (stop && stop->should_stop()) return total;
+      const double saved = saving(i);
+      if (saved > best) best = saved, best_i = i, best_keep = keep;
+    }
+    if (!(best > 0.0)) break;
+    std::vector<OpId> shorter;
+    for (std::size_t k = 0; k < plan.size(); ++k) {
+      if (best_keep[k]) shorter.push_back(plan[k]);
+    }
+    plan.swap(shorter);
+    before.resize(plan.size() + 1);
+    replay_from(best_i);
+    total += best;
+  }
+  return total;
+}
 
 SearchResult search(const GroundTask& task, const State& init, const Goal& goal, const SearchOptions& options) {
   if (static_cast<int>(init.words().size()) * 64 < task.num_facts()) {

@@ -1071,7 +1071,10 @@ TEST(SearchAnytime, CostAwareRoundsBeatTheUnitCostFirstPlan) {
   const SearchResult r = search(*t, o);
   expect_valid_plan(*t, r);
   ASSERT_GE(r.stats.improvements.size(), 2u);
-  EXPECT_NEAR(r.stats.improvements.front().cost, first.cost, 1e-9) << "the first plan is FF mode's";
+  // The first plan is FF mode's, less what action elimination drops from it.
+  std::vector<OpId> trimmed = first.plan;
+  const double saved = eliminate_redundant_actions(*t, t->initial_state(), t->goal(), trimmed, true);
+  EXPECT_NEAR(r.stats.improvements.front().cost, first.cost - saved, 1e-9);
   EXPECT_LT(r.cost, first.cost);
   EXPECT_LE(r.cost, 700.0 + 1e-9);
 }
@@ -1108,3 +1111,56 @@ TEST(HeuristicCostOffset, DominatesUnitAndPlainCosts) {
   EXPECT_FALSE(ff->helpful().empty());
 }
 
+
+// ------------------------------------------------------------ action elimination
+
+namespace {
+OpId op_named(const GroundTask& t, const std::string& name) {
+  for (OpId o = 0; o < t.num_operators(); ++o) {
+    if (t.op(o).name == name) return o;
+  }
+  ADD_FAILURE() << "no operator " << name;
+  return -1;
+}
+}  // namespace
+
+// A detour out and back is dropped with the way back it alone made applicable.
+TEST(ActionElimination, DropsADetourWithTheActionsThatNeedIt) {
+  const TaskPtr t = ground_text(kGraph, R"((define (problem loop) (:domain graph)
+  (:objects s a t - node)
+  (:init (at s) (edge s a) (edge a s) (edge s t) (= (w s a) 2) (= (w a s) 2) (= (w s t) 10) (= (total-cost) 0))
+  (:goal (at t)) (:metric minimize (total-cost))))");
+  std::vector<OpId> plan{op_named(*t, "(go s a)"), op_named(*t, "(go a s)"), op_named(*t, "(go s t)")};
+  EXPECT_DOUBLE_EQ(eliminate_redundant_actions(*t, t->initial_state(), t->goal(), plan, true), 4.0);
+  ASSERT_EQ(plan.size(), 1u);
+  EXPECT_EQ(t->op(plan[0]).name, "(go s t)");
+  // Nothing left to drop: the plan and the saving stay as they are.
+  EXPECT_DOUBLE_EQ(eliminate_redundant_actions(*t, t->initial_state(), t->goal(), plan, true), 0.0);
+  EXPECT_EQ(plan.size(), 1u);
+}
+
+// Two ways to open the door in one plan: the dearer one (smash, 3) is dropped,
+// not the first one met (unlock, 1); with unit costs either saves one action.
+TEST(ActionElimination, DropsTheDearestRedundantAction) {
+  const TaskPtr t = ground_text(kKeys, kKeysProblem);
+  const std::vector<OpId> both{op_named(*t, "(take-key)"), op_named(*t, "(unlock)"), op_named(*t, "(smash)"),
+                               op_named(*t, "(enter)")};
+  std::vector<OpId> plan = both;
+  EXPECT_DOUBLE_EQ(eliminate_redundant_actions(*t, t->initial_state(), t->goal(), plan, true), 3.0);
+  ASSERT_EQ(plan.size(), 3u);
+  EXPECT_EQ(t->op(plan[1]).name, "(unlock)");
+  // Unit costs: one of the two openings goes, and the key stays only if unlock does.
+  plan = both;
+  EXPECT_DOUBLE_EQ(eliminate_redundant_actions(*t, t->initial_state(), t->goal(), plan, false), 2.0);
+  EXPECT_EQ(plan.size(), 2u);  // smash, enter: the key and the unlock both dropped
+}
+
+TEST(ActionElimination, RejectsAPlanThatIsNotValid) {
+  const TaskPtr t = ground_text(kKeys, kKeysProblem);
+  std::vector<OpId> inapplicable{op_named(*t, "(unlock)"), op_named(*t, "(enter)")};
+  EXPECT_THROW(eliminate_redundant_actions(*t, t->initial_state(), t->goal(), inapplicable, true), std::invalid_argument);
+  std::vector<OpId> short_of_goal{op_named(*t, "(smash)")};
+  EXPECT_THROW(eliminate_redundant_actions(*t, t->initial_state(), t->goal(), short_of_goal, true), std::invalid_argument);
+  std::vector<OpId> bad_id{t->num_operators()};
+  EXPECT_THROW(eliminate_redundant_actions(*t, t->initial_state(), t->goal(), bad_id, true), std::invalid_argument);
+}

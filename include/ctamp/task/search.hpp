@@ -105,4 +105,14 @@ std::string to_string(SearchStatus s);
 /// The plan in IPC format, one "(action arg ...)" per line.
 std::string format_plan(const GroundTask& task, const std::vector<OpId>& plan);
 
+/// Greedy action elimination (after Nakhost & Mueller 2010): drops an action,
+/// with the later actions left inapplicable without it, wherever the rest of
+/// `plan` still reaches `goal` from `init` at a lower cost (action costs when
+/// `use_costs`, else one per action; artificial operators cost nothing), until
+/// no drop saves anything. The plan stays valid after every drop, so `stop`
+/// may end it early. Returns the cost saved. The anytime mode applies it to
+/// every plan it finds.
+double eliminate_redundant_actions(const GroundTask& task, const State& init, const Goal& goal,
+                                   std::vector<OpId>& plan, bool use_costs, const Termination* stop = nullptr);
+
 }  // namespace ctamp::task
