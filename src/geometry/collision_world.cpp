@@ -89,6 +89,9 @@ struct CollisionWorld::Impl {
   std::vector<RobotBody> body_specs;
   int num_links = 0;
   std::set<std::pair<int, int>> disabled;
+  // Link pairs whose own bodies never meet: only body-to-body checks skip them
+  // (a carried object on one of the links may still hit the other).
+  std::set<std::pair<int, int>> bodies_apart;
   // Robot body pairs (indices into bodies) that self collision tests: not on
   // the same link, not disabled. Rebuilt when the robot or the exclusions change.
   mutable std::vector<std::pair<int, int>> body_pairs;
@@ -209,6 +212,7 @@ CollisionWorld::CollisionWorld(const CollisionWorld& other) : impl_(std::make_un
   for (const auto& b : other.impl_->bodies) bodies.push_back(b.spec);
   set_robot(bodies, other.impl_->num_links);
   impl_->disabled = other.impl_->disabled;
+  impl_->bodies_apart = other.impl_->bodies_apart;
   impl_->body_pairs_valid = false;
   for (const auto& o : other.impl_->objects) {
     if (!o) continue;
@@ -313,6 +317,11 @@ void CollisionWorld::disable_self_collision(int a, int b) {
   impl_->body_pairs_valid = false;
 }
 
+void CollisionWorld::skip_body_pair(int a, int b) {
+  impl_->bodies_apart.insert({std::min(a, b), std::max(a, b)});
+  impl_->body_pairs_valid = false;
+}
+
 const std::vector<RobotBody>& CollisionWorld::robot_bodies() const { return impl_->body_specs; }
 
 void CollisionWorld::attach(const std::string& name, int link, const std::vector<Isometry>& link_poses,
@@ -368,7 +377,8 @@ bool CollisionWorld::robot_self_collision(const std::vector<Isometry>& link_pose
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       for (std::size_t j = i + 1; j < bodies.size(); ++j) {
         const int a = bodies[i].spec.link, b = bodies[j].spec.link;
-        if (a == b || impl_->disabled.count({std::min(a, b), std::max(a, b)})) continue;
+        const std::pair<int, int> key{std::min(a, b), std::max(a, b)};
+        if (a == b || impl_->disabled.count(key) || impl_->bodies_apart.count(key)) continue;
         impl_->body_pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
       }
     }

@@ -60,7 +60,7 @@ LoadedScene build_scene(const Scene& scene) {
   }
   for (const auto& o : scene.objects) out.world.add_object(o.name, o.shape, o.pose, o.movable);
   out.world.set_robot(m.collision_bodies(), m.num_links());
-  for (const auto& [a, b] : m.self_collision_exempt_links()) out.world.disable_self_collision(a, b);
+  m.exempt_self_collision(out.world);
   for (const auto& [a, b] : r.disabled_collisions) out.world.disable_self_collision(m.link_index(a), m.link_index(b));
   robot::KinematicsData data = m.make_data();
   robot::forward_kinematics(m, out.q_start, data);

@@ -68,7 +68,7 @@ RobotMotion::RobotMotion(std::shared_ptr<const robot::RobotModel> model, robot::
   if (!model_) throw std::invalid_argument("RobotMotion: no robot model");
   if (world_.robot_bodies().empty()) {
     world_.set_robot(model_->collision_bodies(), model_->num_links());
-    for (const auto& [a, b] : model_->self_collision_exempt_links()) world_.disable_self_collision(a, b);
+    model_->exempt_self_collision(world_);
   }
   if (groups_.base_joint >= 0) {
     const robot::Joint& j = model_->joints()[groups_.base_joint];

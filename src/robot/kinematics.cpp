@@ -303,7 +303,7 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
   if (!object_name.empty() && w.has_object(object_name)) w.remove_object(object_name);
   if (w.robot_bodies().empty()) {
     w.set_robot(model.collision_bodies(), model.num_links());
-    for (const auto& [a, b] : model.self_collision_exempt_links()) w.disable_self_collision(a, b);
+    model.exempt_self_collision(w);
   }
 
   const Joint& base = model.joints()[groups.base_joint];

@@ -103,7 +103,8 @@ bool proven_apart(const RobotModel& m, const geometry::CollisionWorld& w, int a,
     // A finer grid, with an equal share of the clearance per joint.
     for (std::size_t k = 0; k < dofs.size(); ++k) {
       const double step = 0.9 * 2.0 * (d_min - kMargin) / (static_cast<double>(dofs.size()) * dofs[k].lever);
-      n[k] = std::max(n[k] + 1, static_cast<int>(std::ceil((dofs[k].hi - dofs[k].lo) / step)) + 1);
+      const double wanted = std::ceil((dofs[k].hi - dofs[k].lo) / step) + 1.0;  // huge when barely apart
+      n[k] = std::max(n[k] + 1, static_cast<int>(std::min(wanted, static_cast<double>(kMaxSamples) + 1.0)));
     }
   }
   return false;
@@ -140,7 +141,8 @@ std::vector<std::pair<int, int>> find_never_colliding(const RobotModel& m) {
         const double mult = j.mimic_of >= 0 ? std::abs(j.mimic_multiplier) : 1.0;
         if (j.type == Joint::Type::kPrismatic) {
           lever_pri[src] += mult;
-          length += mult * std::max(std::abs(m.joints()[src].lower[0]), std::abs(m.joints()[src].upper[0]));
+          length += mult * std::max(std::abs(m.joints()[src].lower[0]), std::abs(m.joints()[src].upper[0])) +
+                    (j.mimic_of >= 0 ? std::abs(j.mimic_offset) : 0.0);
         } else {
           lever_rev[src] += mult;
         }
@@ -172,15 +174,14 @@ std::vector<std::pair<int, int>> find_never_colliding(const RobotModel& m) {
 }  // namespace
 
 std::vector<std::pair<int, int>> RobotModel::never_colliding_links() const {
+  if (!self_collision_) return {};  // a moved-from model
   std::call_once(self_collision_->once, [this] { self_collision_->never = find_never_colliding(*this); });
   return self_collision_->never;
 }
 
-std::vector<std::pair<int, int>> RobotModel::self_collision_exempt_links() const {
-  std::vector<std::pair<int, int>> pairs = adjacent_links();
-  const auto never = never_colliding_links();
-  pairs.insert(pairs.end(), never.begin(), never.end());
-  return pairs;
+void RobotModel::exempt_self_collision(geometry::CollisionWorld& world) const {
+  for (const auto& [a, b] : adjacent_links()) world.disable_self_collision(a, b);
+  for (const auto& [a, b] : never_colliding_links()) world.skip_body_pair(a, b);
 }
 
 }  // namespace ctamp::robot

@@ -385,6 +385,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   struct Candidate {
     Isometry place;
     robot::BaseSample drop;
+    bool hinted;        // an earlier plan's placement: always refined
     double way_on;      // lazy effort of the way on from the drop (or its straight line, if more)
     double bound;       // to rank, and compare with a refined relocation plus its way on
     double admissible;  // to prune against c*: straight lines only, with `hand` added there
@@ -502,13 +503,17 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     // same floor): the arm holds it there exactly as it did at the pick, so
     // no IK is needed, only the collision check. Sampling with IK is the
     // fallback, and the most expensive step of a relocation.
-    if (places.empty() && object_upright) {
+    // A hint's later tries sample (a base elsewhere round the same placement).
+    if (places.empty() && object_upright && (!hinted || attempt % kTriesPerHint == 0)) {
       const double turn = yaw_of(place) - yaw_of(pose);
       const Eigen::Rotation2Dd rot(turn);
       Eigen::VectorXd carried = pick.q;
       carried.head<2>() = place.translation().head<2>() + rot * (pick.q.head<2>() - pose.translation().head<2>());
       carried[2] = std::remainder(pick.q[2] + turn, 2.0 * M_PI);
-      reuse_stance(carried);
+      // The robot arrives with the arm tucked: a stance where that collides is left to the sampler.
+      Eigen::VectorXd tucked_there = s.q;
+      tucked_there.head<3>() = carried.head<3>();
+      if (m2->valid(tucked_there, CheckMode::kAll)) reuse_stance(carried);
     }
     if (places.empty()) {
       places = robot::sample_base_poses(*sc_.model, sc_.groups, m2->world(), object, place, {grasps[pick.grasp]}, s.q,
@@ -571,7 +576,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     // The arm at the drop: out to the placement and back to tucked.
     const double place_arm = arm_bound(*m2, tucked_, places.front().q) + arm_bound(*m2, places.front().q, tucked_);
     const double way_on = std::max(base_bound(places.front().q, target), way_on_effort);
-    candidates.push_back({place, places.front(), way_on, pick_effort + hand + carry + place_arm + way_on,
+    candidates.push_back({place, places.front(), hinted, way_on, pick_effort + hand + carry + place_arm + way_on,
                           effort_bound(s.q, pick.q) + carry + place_arm + base_bound(places.front().q, target)});
   }
   // Refine the most promising placements first: the lazy bound of the whole
@@ -584,7 +589,8 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   double best_refined = kInf;
   int refined = 0;
   for (const Candidate& cand : candidates) {
-    if (refined >= opt_.placements_per_object && cand.bound >= best_refined) break;
+    // Sorted by bound: once one cannot beat the best refined, no later fresh one can.
+    if (refined >= opt_.placements_per_object && cand.bound >= best_refined && !cand.hinted) continue;
     if (opt_.effort == "time" && cost_so_far + cand.admissible + hand >= incumbent_) {
       ++sol_.stats.branches_pruned;
       continue;

@@ -163,6 +163,27 @@ TEST(CollisionWorld, SelfCollisionHonoursDisabledPairs) {
   EXPECT_TRUE(w.robot_self_collision({at(0, 0, 0), at(3, 0, 0), at(0.1, 0.1, 0)}));
 }
 
+// A pair proven apart skips its bodies only: what link 0 carries is still
+// checked against link 1 (a disabled pair would exempt it too), and copies keep the rule.
+TEST(CollisionWorld, SkippedBodyPairStillChecksWhatTheLinkCarries) {
+  CollisionWorld w;
+  w.set_robot({RobotBody{0, Shape::box(0.2, 0.2, 0.2), Isometry::Identity(), "a"},
+               RobotBody{1, Shape::box(0.2, 0.2, 0.2), Isometry::Identity(), "b"}},
+              2);
+  const std::vector<Isometry> overlapping{at(0, 0, 0), at(0.15, 0, 0)};
+  w.skip_body_pair(1, 0);
+  EXPECT_FALSE(w.robot_self_collision(overlapping));
+  const std::vector<Isometry> apart{at(0, 0, 0), at(0.6, 0, 0)};
+  w.add_object("bar", Shape::box(0.4, 0.1, 0.1), at(0.35, 0, 0), true);
+  w.attach("bar", 0, apart);
+  EXPECT_TRUE(w.robot_self_collision(apart));  // the bar reaches link 1
+  const CollisionWorld copy = w;
+  EXPECT_TRUE(copy.robot_self_collision(apart));
+  EXPECT_FALSE(copy.robot_self_collision({at(0, 0, 0), at(3, 0, 0)}));
+  w.disable_self_collision(0, 1);
+  EXPECT_FALSE(w.robot_self_collision(apart));
+}
+
 TEST(CollisionWorld, CopiesAreIndependentAndRemovalWorks) {
   CollisionWorld w = world_with_cube_robot();
   w.add_object("crate", Shape::box(0.4, 0.4, 0.4), at(1, 0, 0), true);

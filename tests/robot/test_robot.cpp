@@ -836,7 +836,7 @@ TEST(GroupErrors, UnknownLinksAndJoints) {
 // A bar on a revolute joint sweeps past a post fixed to the same base, 0.3 m
 // from the axis at a quarter turn. Within +-0.5 rad the bar never reaches the
 // post (proven, so self collision skips the pair); within +-pi it does at pi/2
-// (kept). Links two joints from the base with their own freedom stay checked.
+// (kept).
 TEST(SelfCollision, PairsProvenApartOnlyWhenTheyCannotMeet) {
   auto urdf = [](double limit) {
     const std::string lim = std::to_string(limit);
@@ -858,9 +858,17 @@ TEST(SelfCollision, PairsProvenApartOnlyWhenTheyCannotMeet) {
   EXPECT_TRUE(proven(*narrow, "post", "bar"));
   const auto wide = RobotModel::load_urdf_string(urdf(3.1), ".");
   EXPECT_FALSE(proven(*wide, "post", "bar"));
-  // The exempt list is the adjacent pairs and the proven ones.
-  EXPECT_EQ(narrow->self_collision_exempt_links().size(),
-            narrow->adjacent_links().size() + narrow->never_colliding_links().size());
+  // A world set up for the narrow one skips the pair's bodies: the bar laid
+  // through the post by hand is not reported (only reachable beyond the limits).
+  geometry::CollisionWorld w;
+  w.set_robot(narrow->collision_bodies(), narrow->num_links());
+  KinematicsData data = narrow->make_data();
+  Eigen::VectorXd q = narrow->neutral();
+  q[narrow->joints()[narrow->joint_index("swing")].q_index] = M_PI / 2;
+  forward_kinematics(*narrow, q, data);
+  EXPECT_TRUE(w.robot_self_collision(data.link_poses));
+  narrow->exempt_self_collision(w);
+  EXPECT_FALSE(w.robot_self_collision(data.link_poses));
 }
 
 // On the mobile manipulator: no pair proven apart ever collides over random

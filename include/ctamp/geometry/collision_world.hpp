@@ -73,6 +73,10 @@ class CollisionWorld {
   void set_robot(std::vector<RobotBody> bodies, int num_links);
   /// Link pairs never checked against each other (adjacent links, pairs the user disables).
   void disable_self_collision(int link_a, int link_b);
+  /// Link pairs whose bodies never meet (robot::RobotModel::never_colliding_links):
+  /// their bodies are not checked against each other, but an object carried on
+  /// one of them still is against the other.
+  void skip_body_pair(int link_a, int link_b);
   const std::vector<RobotBody>& robot_bodies() const;
 
   /// Attaches a movable object to `link`: it keeps its current pose relative to the

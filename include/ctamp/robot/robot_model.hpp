@@ -115,10 +115,11 @@ class RobotModel {
   /// points. Self collision need not test them (the pairs MoveIt's setup
   /// assistant finds by sampling, here proven). Computed once per model, on
   /// first use; pairs with more freedom, or that come within 1 mm, are kept.
+  /// Only the links' own bodies are proven apart, not what they carry.
   std::vector<std::pair<int, int>> never_colliding_links() const;
-  /// adjacent_links() and never_colliding_links(): the pairs to pass to
-  /// geometry::CollisionWorld::disable_self_collision.
-  std::vector<std::pair<int, int>> self_collision_exempt_links() const;
+  /// Sets `world`'s self-collision exemptions for this robot: adjacent_links()
+  /// disabled, never_colliding_links() skipped between the links' own bodies.
+  void exempt_self_collision(geometry::CollisionWorld& world) const;
 
   /// Sizes `data` for this model.
   KinematicsData make_data() const;

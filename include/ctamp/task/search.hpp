@@ -111,7 +111,9 @@ std::string format_plan(const GroundTask& task, const std::vector<OpId>& plan);
 /// `use_costs`, else one per action; artificial operators cost nothing), until
 /// no drop saves anything. The plan stays valid after every drop, so `stop`
 /// may end it early. Returns the cost saved. The anytime mode applies it to
-/// every plan it finds.
+/// every plan it finds. Throws std::invalid_argument when `plan` is not valid;
+/// where the goal was compiled into artificial operators (SearchResult::plan
+/// leaves them out), pass them in too.
 double eliminate_redundant_actions(const GroundTask& task, const State& init, const Goal& goal,
                                    std::vector<OpId>& plan, bool use_costs, const Termination* stop = nullptr);
 
