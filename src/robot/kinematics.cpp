@@ -298,13 +298,16 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
   std::vector<BaseSample> out;
   if (count <= 0 || grasps.empty()) return out;
 
-  // The target is what we grasp: it must not count as an obstacle.
-  geometry::CollisionWorld w = world;
-  if (!object_name.empty() && w.has_object(object_name)) w.remove_object(object_name);
-  if (w.robot_bodies().empty()) {
-    w.set_robot(model.collision_bodies(), model.num_links());
-    model.exempt_self_collision(w);
+  // The robot drives to the base with the seed's arm, clear of everything,
+  // the target too (`around`); at the grasp the arm may touch the target, so
+  // the IK answer is checked without it (`w`).
+  geometry::CollisionWorld around = world;
+  if (around.robot_bodies().empty()) {
+    around.set_robot(model.collision_bodies(), model.num_links());
+    model.exempt_self_collision(around);
   }
+  geometry::CollisionWorld w = around;
+  if (!object_name.empty() && w.has_object(object_name)) w.remove_object(object_name);
 
   const Joint& base = model.joints()[groups.base_joint];
   const int bq = base.q_index;
@@ -360,7 +363,7 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
           probe[bq + 1] = b.y();
           probe[bq + 2] = std::atan2(obj.y() - b.y(), obj.x() - b.x());
           forward_kinematics(model, probe, data);
-          if (!w.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) break;
+          if (!around.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) break;
         }
         const Eigen::Vector2d b = tool.translation().head<2>() - dir * back + side * lateral;
         // The caller's annulus still holds (its bounds prune on it).
@@ -380,8 +383,10 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
     q[bq + 2] = yaw;
     forward_kinematics(model, q, data);
     // Unreachable by driving (the arm keeps the seed's posture on the way):
-    // about two IK calls in five in a cluttered corridor, each costing more than this check.
-    if (w.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) continue;
+    // about two IK calls in five in a cluttered corridor, each costing more
+    // than this check. Standing on the target itself counts: near a board in a
+    // doorway most samples did, and every caller then dropped them.
+    if (around.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) continue;
     const Eigen::Vector3d shoulder = data.link_poses[arm_root_link].translation();
     const int start = directed >= 0 ? directed : std::uniform_int_distribution<int>(0, ng - 1)(rng);
     for (int k = 0; k < ng; ++k) {

@@ -54,10 +54,11 @@ double arm_reach(const RobotModel& model, const PlanningGroups& groups);
 
 /// Samples base poses (x, y, yaw) around `object_pose` from which some grasp of
 /// `grasps` (object frame) is reachable by IK and the whole robot is collision
-/// free in `world` (all objects except `object_name` itself). Returns up to
+/// free in `world` (all objects except `object_name` itself, which the hand may touch). Returns up to
 /// `count` base poses with the arm configuration found for each. The robot
 /// drives to a base with its arm as in `seed`, so a base where that
-/// configuration collides is skipped before any IK.
+/// configuration collides with anything, `object_name` included, is skipped
+/// before any IK.
 struct BaseSample {
   double x = 0, y = 0, yaw = 0;
   Eigen::VectorXd q;     ///< full configuration (base and arm)
