@@ -1009,7 +1009,7 @@ Solution Engine::run_fetch(const std::string& target, Clock::time_point t0) {
     if (name != target) statics.remove_object(name);
   }
   auto bases = robot::sample_base_poses(*sc_.model, sc_.groups, statics, target, start_.poses.at(target), grasps,
-                                        start_.q, rng_, 4, 800, 0.45, kPickRadius, &deadline_);
+                                        start_.q, rng_, 4, 2400, 0.45, kPickRadius, &deadline_);
   if (bases.empty()) {
     // The sampler stops with the budget: then nothing was proven.
     std::string why;
