@@ -134,9 +134,11 @@ double median(std::vector<double> v) {
 int main(int argc, char** argv) {
   CLI::App app{"fault_bench: random faults during execution, over seeds"};
   int seeds = 50, attempts = 5;
+  unsigned first_seed = 1;
   double limit = 60;
   std::string scenes_arg = "namo/long_detour.yaml,cluttered_table/table.yaml", csv;
   app.add_option("--seeds", seeds)->capture_default_str();
+  app.add_option("--first-seed", first_seed, "seeds first-seed .. first-seed + seeds - 1")->capture_default_str();
   app.add_option("--scenes", scenes_arg, "comma-separated, relative to examples/")->capture_default_str();
   app.add_option("--max-attempts", attempts)->capture_default_str();
   app.add_option("--time-limit", limit, "per (re)plan (s)")->capture_default_str();
@@ -162,9 +164,10 @@ int main(int argc, char** argv) {
     const std::string path = std::string(CTAMP_EXAMPLES_DIR) + "/" + scene;
     std::vector<double> reference(static_cast<std::size_t>(seeds), std::nan(""));
     for (int s = 0; s < seeds; ++s) {
-      const Result r = run_child(path, "faults: []\n", static_cast<std::uint64_t>(s + 1), attempts, limit);
+      const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(s);
+      const Result r = run_child(path, "faults: []\n", seed, attempts, limit);
       if (r.ran && r.succeeded) reference[static_cast<std::size_t>(s)] = r.effort;
-      std::fprintf(stderr, "%s seed %d fault-free: %s effort %.2f\n", scene.c_str(), s + 1, r.succeeded ? "ok" : "FAILED", r.effort);
+      std::fprintf(stderr, "%s seed %llu fault-free: %s effort %.2f\n", scene.c_str(), static_cast<unsigned long long>(seed), r.succeeded ? "ok" : "FAILED", r.effort);
     }
     for (double at : {0.25, 0.5, 0.75}) {
       int runs = 0, ok = 0, injected = 0, accounted = 0;
@@ -172,10 +175,11 @@ int main(int argc, char** argv) {
       std::vector<double> latency, overhead;
       double latency_max = 0;
       for (int s = 0; s < seeds; ++s) {
-        std::mt19937_64 rng(static_cast<std::uint64_t>(s + 1) * 1000 + static_cast<std::uint64_t>(at * 100));
+        const std::uint64_t seed = first_seed + static_cast<std::uint64_t>(s);
+        std::mt19937_64 rng(seed * 1000 + static_cast<std::uint64_t>(at * 100));
         std::string kind;
         const std::string faults = random_fault(rng, at, kind);
-        const Result r = run_child(path, faults, static_cast<std::uint64_t>(s + 1), attempts, limit);
+        const Result r = run_child(path, faults, seed, attempts, limit);
         ++runs;
         ok += r.succeeded;
         injected += r.injected;
@@ -185,10 +189,10 @@ int main(int argc, char** argv) {
         latency_max = std::max(latency_max, r.latency_max);
         const double ref = reference[static_cast<std::size_t>(s)];
         if (r.succeeded && std::isfinite(ref) && ref > 0) overhead.push_back(r.effort / ref);
-        std::fprintf(stderr, "%s seed %d at %.2f %s: %s, %d replans, effort %.2f\n", scene.c_str(), s + 1, at, kind.c_str(),
+        std::fprintf(stderr, "%s seed %llu at %.2f %s: %s, %d replans, effort %.2f\n", scene.c_str(), static_cast<unsigned long long>(seed), at, kind.c_str(),
                      r.succeeded ? "ok" : "FAILED", r.replans, r.effort);
         if (rows.is_open()) {
-          rows << scene << "," << s + 1 << "," << at << "," << kind << "," << r.injected << "," << r.succeeded << "," << r.replans
+          rows << scene << "," << seed << "," << at << "," << kind << "," << r.injected << "," << r.succeeded << "," << r.replans
                << "," << r.latency_max << "," << r.effort << "," << ref << "," << r.accounted << "\n";
         }
       }
