@@ -1257,12 +1257,38 @@ Branch Engine::put_down(const State& s) {
   const double mass = so->mass;
   std::uniform_real_distribution<double> ur(0.35, 0.95), uang(-M_PI / 2, M_PI / 2), uyaw(-M_PI, M_PI);
   const double heading = s.q[2];
+  // First the arm postures of the replaced plan's releases of this object
+  // (SolverOptions::placement_hints), here where the robot stands: in the same
+  // grasp they hold it at the floor beside the robot, where sampled places
+  // with any yaw are mostly out of the arm's reach.
+  std::vector<std::pair<Isometry, Eigen::VectorXd>> postures;
+  if (auto h = opt_.placement_hints.find(obj); h != opt_.placement_hints.end()) {
+    const std::vector<int> arm = robot::arm_q_indices(*sc_.model, sc_.groups);
+    const robot::Joint& first = sc_.model->joints()[sc_.groups.arm_joints.front()];
+    for (const PlacementHint& ph : h->second) {
+      if (ph.robot.size() != s.q.size() || arm.empty()) continue;
+      // The same posture swung round the first arm joint (a vertical axis
+      // keeps the object upright, the check below says whether it is): spots
+      // all round the robot at the same reach.
+      for (int k = 0; k < 8; ++k) {
+        Eigen::VectorXd q = s.q;
+        for (int i : arm) q[i] = ph.robot[i];
+        q[arm.front()] = std::remainder(ph.robot[arm.front()] + k * M_PI / 4, 2.0 * M_PI);
+        if (q[arm.front()] < first.lower[0] || q[arm.front()] > first.upper[0]) continue;
+        robot::forward_kinematics(*sc_.model, q, data);
+        const Isometry at = data.link_poses[sc_.groups.tool_link] * obj_in_tool;
+        if (at.linear()(2, 2) > 0.999 && std::abs(at.translation().z() - half_z) < 0.02) postures.emplace_back(at, q);
+      }
+    }
+    robot::forward_kinematics(*sc_.model, s.q, data);
+  }
   int tried = 0, no_ik = 0, in_collision = 0, no_motion = 0, found = 0;
   std::string last_motion;
   for (int attempt = 0; attempt < 300 && found < opt_.placements_per_object && tried < 3 * opt_.placements_per_object;
        ++attempt) {
     std::string why;
     if (out_of_budget(why)) break;
+    const bool posed = attempt < static_cast<int>(postures.size());
     const double r = ur(rng_), a = heading + uang(rng_);
     Isometry place = Isometry::Identity();
     // Upright (objects stand on their z axis), any yaw; the grasp stays as it is.
@@ -1277,11 +1303,13 @@ Branch Engine::put_down(const State& s) {
         place.translation().z() = std::max(place.translation().z(), sf.z + half_z + 1e-3);
       }
     }
+    if (posed) place = postures[static_cast<std::size_t>(attempt)].first;
     if (place.translation().x() < sc_.scene.x_min || place.translation().x() > sc_.scene.x_max ||
         place.translation().y() < sc_.scene.y_min || place.translation().y() > sc_.scene.y_max) {
       continue;
     }
-    const auto ik = robot::solve_ik(*sc_.model, sc_.groups, place * obj_in_tool.inverse(), s.q, rng_);
+    const auto ik = posed ? std::optional<Eigen::VectorXd>(postures[static_cast<std::size_t>(attempt)].second)
+                          : robot::solve_ik(*sc_.model, sc_.groups, place * obj_in_tool.inverse(), s.q, rng_);
     if (!ik) {
       ++no_ik;
       continue;
