@@ -106,6 +106,23 @@ TEST(Execution, NewMovableObstacleIsReplannedOnce) {
   EXPECT_TRUE(r.accounting.ok) << describe(r);
 }
 
+// An obstacle appears halfway while the board is carried (seed 7): the replan
+// must put the board down first. Sampled spots beside the robot, with any yaw,
+// were all out of the arm's reach there; the replaced plan's release posture,
+// swung round the first arm joint, puts it on the floor beside the robot.
+TEST(Execution, HeldBoardIsPutDownInTheReleasePosture) {
+  ExecutionOptions opt;
+  opt.solver.seed = 7;
+  SimulationOptions so;
+  so.seed = 7;
+  const Outcome r = run(kLong, "faults:\n  - {type: new_static, at: 0.5, size: [0.4, 0.4, 0.8]}\n", opt, so);
+  ASSERT_EQ(r.log.size(), 1u);
+  ASSERT_TRUE(r.log[0].injected) << r.log[0].what;
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_EQ(r.report.replans, 1) << describe(r);
+  EXPECT_TRUE(r.accounting.ok) << describe(r);
+}
+
 TEST(Execution, GraspFailingTwiceNeedsTwoReplans) {
   const Outcome r = run(kLong, "faults:\n  - {type: grasp_fail, object: board, count: 2}\n");
   ASSERT_TRUE(r.report.succeeded) << describe(r);
