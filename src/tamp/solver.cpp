@@ -396,19 +396,17 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   // are tried first, each under the same checks as a fresh sample; upright ones only.
   // Each gets three tries: the drop base is sampled, and one on the far side
   // of the object would find it in its own way on.
+  auto yaw_of = [](const Isometry& p) { return std::atan2(p.linear()(1, 0), p.linear()(0, 0)); };
   std::vector<PlacementHint> hints;
   if (auto h = opt_.placement_hints.find(object); h != opt_.placement_hints.end()) {
     for (const PlacementHint& ph : h->second) {
-      const Eigen::Matrix3d r = ph.pose.linear();
-      if (r(2, 2) < 0.999) continue;
+      if (ph.pose.linear()(2, 2) < 0.999) continue;
       PlacementHint upright{Isometry::Identity(), ph.robot};
       upright.pose.translation() = ph.pose.translation();
-      upright.pose.linear() =
-          Eigen::AngleAxisd(std::atan2(r(1, 0), r(0, 0)), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      upright.pose.linear() = Eigen::AngleAxisd(yaw_of(ph.pose), Eigen::Vector3d::UnitZ()).toRotationMatrix();
       hints.push_back(std::move(upright));
     }
   }
-  auto yaw_of = [](const Isometry& p) { return std::atan2(p.linear()(1, 0), p.linear()(0, 0)); };
   const bool object_upright = pose.linear()(2, 2) > 0.999;
   constexpr int kTriesPerHint = 3;
   std::vector<char> hint_taken(hints.size(), 0);
@@ -1280,7 +1278,6 @@ Branch Engine::put_down(const State& s) {
         if (at.linear()(2, 2) > 0.999 && std::abs(at.translation().z() - half_z) < 0.02) postures.emplace_back(at, q);
       }
     }
-    robot::forward_kinematics(*sc_.model, s.q, data);
   }
   int tried = 0, no_ik = 0, in_collision = 0, no_motion = 0, found = 0;
   std::string last_motion;
