@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <list>
+#include <mutex>
 #include <queue>
 #include <stdexcept>
 
@@ -102,6 +104,61 @@ Footprint footprint_of(const geometry::Shape& shape, const geometry::Isometry& p
   }
   f.hull = convex_hull(std::move(pts));
   return f;
+}
+
+namespace {
+
+// What a grid depends on, compared exactly: a hit is the same grid.
+struct GridKey {
+  std::vector<double> numbers;  // rectangle, options, then per object its shape and pose
+  std::vector<std::shared_ptr<const geometry::Mesh>> meshes;  // held: their addresses cannot be reused
+  bool operator==(const GridKey& o) const { return numbers == o.numbers && meshes == o.meshes; }
+};
+
+GridKey grid_key(const geometry::CollisionWorld& world, geometry::CheckMode mode, double x_min, double x_max,
+                 double y_min, double y_max, const BaseGrid::Options& o) {
+  GridKey k;
+  k.numbers = {x_min, x_max, y_min, y_max, o.resolution, o.radius, o.z_min, o.z_max,
+               o.upright_primitives_only ? 1.0 : 0.0};
+  const std::vector<std::string> attached = world.attached();
+  for (const auto& name : world.object_names()) {
+    if (mode == geometry::CheckMode::kStaticOnly && world.is_movable(name)) continue;
+    if (std::find(attached.begin(), attached.end(), name) != attached.end()) continue;
+    const geometry::Shape& shape = world.shape(name);
+    const geometry::Isometry pose = world.pose(name);
+    k.numbers.push_back(static_cast<double>(shape.type));
+    k.numbers.insert(k.numbers.end(), {shape.box_size.x(), shape.box_size.y(), shape.box_size.z(), shape.radius,
+                                       shape.length});
+    k.numbers.insert(k.numbers.end(), pose.matrix().data(), pose.matrix().data() + 16);
+    if (shape.mesh) k.meshes.push_back(shape.mesh);
+  }
+  return k;
+}
+
+}  // namespace
+
+std::shared_ptr<const BaseGrid> BaseGrid::shared(const geometry::CollisionWorld& world, geometry::CheckMode mode,
+                                                 double x_min, double x_max, double y_min, double y_max,
+                                                 const Options& options) {
+  static std::mutex mutex;
+  static std::list<std::pair<GridKey, std::shared_ptr<const BaseGrid>>> cache;  // most recent first
+  constexpr std::size_t kKept = 32;
+  GridKey key = grid_key(world, mode, x_min, x_max, y_min, y_max, options);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (auto it = cache.begin(); it != cache.end(); ++it) {
+      if (it->first == key) {
+        cache.splice(cache.begin(), cache, it);
+        return cache.front().second;
+      }
+    }
+  }
+  // Built outside the lock: another thread may build the same one meanwhile (harmless).
+  auto grid = std::make_shared<const BaseGrid>(world, mode, x_min, x_max, y_min, y_max, options);
+  std::lock_guard<std::mutex> lock(mutex);
+  cache.emplace_front(std::move(key), grid);
+  if (cache.size() > kKept) cache.pop_back();
+  return grid;
 }
 
 BaseGrid::BaseGrid(const geometry::CollisionWorld& world, geometry::CheckMode mode, double x_min, double x_max,

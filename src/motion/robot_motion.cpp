@@ -182,8 +182,8 @@ void RobotMotion::base_grid_plan(const Eigen::VectorXd& q_start, const MotionQue
     o.z_min = e.base_z_min;
     o.z_max = e.base_z_max;
     o.upright_primitives_only = true;
-    const BaseGrid proof(world_, mode, x_min_, x_max_, y_min_, y_max_, o);
-    if (proof.free(from) && proof.free(to) && !proof.connected(from, to)) {
+    const auto proof = BaseGrid::shared(world_, mode, x_min_, x_max_, y_min_, y_max_, o);
+    if (proof->free(from) && proof->free(to) && !proof->connected(from, to)) {
       mr.status = MotionStatus::kNoPath;
       return;
     }
@@ -201,8 +201,8 @@ void RobotMotion::base_grid_plan(const Eigen::VectorXd& q_start, const MotionQue
     o.radius = radius;
     o.z_min = e.z_min;
     o.z_max = e.z_max;
-    const BaseGrid guide(world_, mode, x_min_, x_max_, y_min_, y_max_, o);
-    std::vector<Eigen::Vector2d> corners = guide.shortest_path(from, to, radius + res);
+    const auto guide = BaseGrid::shared(world_, mode, x_min_, x_max_, y_min_, y_max_, o);
+    std::vector<Eigen::Vector2d> corners = guide->shortest_path(from, to, radius + res);
     if (corners.size() < 2) continue;
     double length = 0.0;
     for (std::size_t i = 0; i + 1 < corners.size(); ++i) length += (corners[i + 1] - corners[i]).norm();

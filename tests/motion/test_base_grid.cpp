@@ -127,3 +127,32 @@ TEST(BaseGrid, RobotBaseQueryProvesThatNoPathExists) {
   for (std::size_t i = 0; i + 1 < r2.path.size(); ++i) len += (r2.path[i + 1] - r2.path[i]).head<2>().norm();
   EXPECT_LT(len, 2.0 * std::hypot(2.5, 1.25) + 0.5);  // near the shortest way through the opening
 }
+
+// Shared grids: the same objects give the same grid; a moved movable object
+// gives a fresh one in full mode but not in static-only mode, where it does
+// not count.
+TEST(BaseGrid, SharedGridsFollowTheObjectsTheyDependOn) {
+  geometry::CollisionWorld w;
+  w.add_object("south", Shape::box(0.2, 4.0, 1.0), at(0, -1.0, 0.5), false);
+  w.add_object("north", Shape::box(0.2, 1.0, 1.0), at(0, 2.5, 0.5), false);
+  w.add_object("door", Shape::box(0.2, 1.0, 1.0), at(0, 1.5, 0.5), true);
+  BaseGrid::Options o;
+  o.radius = 0.2;
+  const auto full = BaseGrid::shared(w, CheckMode::kAll, -3, 3, -3, 3, o);
+  const auto stat = BaseGrid::shared(w, CheckMode::kStaticOnly, -3, 3, -3, 3, o);
+  EXPECT_FALSE(full->connected({-2, 0}, {2, 0}));
+  EXPECT_TRUE(stat->connected({-2, 0}, {2, 0}));
+  EXPECT_EQ(BaseGrid::shared(w, CheckMode::kAll, -3, 3, -3, 3, o).get(), full.get());
+  geometry::CollisionWorld copy = w;  // another world, the same objects
+  EXPECT_EQ(BaseGrid::shared(copy, CheckMode::kAll, -3, 3, -3, 3, o).get(), full.get());
+  // Other options: another grid.
+  BaseGrid::Options wider = o;
+  wider.radius = 0.3;
+  EXPECT_NE(BaseGrid::shared(w, CheckMode::kAll, -3, 3, -3, 3, wider).get(), full.get());
+  // The door moved out of the opening.
+  w.set_pose("door", at(1.5, 2.5, 0.5));
+  const auto moved = BaseGrid::shared(w, CheckMode::kAll, -3, 3, -3, 3, o);
+  EXPECT_NE(moved.get(), full.get());
+  EXPECT_TRUE(moved->connected({-2, 0}, {2, 0}));
+  EXPECT_EQ(BaseGrid::shared(w, CheckMode::kStaticOnly, -3, 3, -3, 3, o).get(), stat.get());
+}

@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -54,6 +55,14 @@ class BaseGrid {
   /// rectangle [x_min, x_max] x [y_min, y_max].
   BaseGrid(const geometry::CollisionWorld& world, geometry::CheckMode mode, double x_min, double x_max, double y_min,
            double y_max, const Options& options);
+
+  /// The grid the constructor would build, shared with an earlier call whose
+  /// objects (shapes and poses, of `mode`, attached ones excluded), rectangle
+  /// and options were the same: the engine asks for the same static-only grids
+  /// at every lazy base query. A few dozen grids are kept, the oldest dropped.
+  static std::shared_ptr<const BaseGrid> shared(const geometry::CollisionWorld& world, geometry::CheckMode mode,
+                                                double x_min, double x_max, double y_min, double y_max,
+                                                const Options& options);
 
   int width() const { return nx_; }
   int height() const { return ny_; }
