@@ -1,6 +1,7 @@
 // Jacobian, damped least squares IK, grasp generation and base-pose sampling.
 
 #include "ctamp/robot/kinematics.hpp"
+#include "ctamp/robot/reachability.hpp"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
@@ -99,15 +100,29 @@ std::optional<Eigen::VectorXd> solve_ik(const RobotModel& model, const PlanningG
     os << "solve_ik: seed has size " << seed.size() << " but robot '" << model.name() << "' has nq = " << model.nq();
     throw std::invalid_argument(os.str());
   }
-  const std::vector<int> qi = arm_q_indices(model, groups);
+  if (options.move_base && groups.base_joint < 0) {
+    throw std::invalid_argument("solve_ik: move_base needs a planar base joint in the groups");
+  }
+  std::vector<int> qi = arm_q_indices(model, groups);
+  const int n_arm = static_cast<int>(qi.size());
+  const Joint* base = options.move_base ? &model.joints()[groups.base_joint] : nullptr;
+  if (base) {
+    for (int k = 0; k < 3; ++k) qi.push_back(base->q_index + k);
+  }
   const int n = static_cast<int>(qi.size());
   std::vector<double> lo(n), hi(n);
   std::vector<bool> wraps(n);
-  for (int c = 0; c < n; ++c) {
+  for (int c = 0; c < n_arm; ++c) {
     const Joint& j = model.joints()[groups.arm_joints[c]];
     lo[c] = j.lower[0];
     hi[c] = j.upper[0];
     wraps[c] = j.type == Joint::Type::kContinuous;
+  }
+  for (int c = n_arm; c < n; ++c) {
+    const double slack = c == n_arm + 2 ? options.yaw_slack : options.base_slack;
+    lo[c] = seed[qi[c]] - slack;
+    hi[c] = seed[qi[c]] + slack;
+    wraps[c] = false;  // the yaw too: bounded round the seed's
   }
   KinematicsData data = model.make_data();
   Eigen::VectorXd q = seed;
@@ -126,7 +141,8 @@ std::optional<Eigen::VectorXd> solve_ik(const RobotModel& model, const PlanningG
       const int src = j.mimic_of >= 0 ? j.mimic_of : ji;
       return std::find(groups.arm_joints.begin(), groups.arm_joints.end(), src) != groups.arm_joints.end();
     };
-    const auto first = std::find_if(chain.begin(), chain.end(), moves);
+    const auto first = base ? std::find(chain.begin(), chain.end(), groups.base_joint)
+                            : std::find_if(chain.begin(), chain.end(), moves);
     chain.erase(chain.begin(), first);
   }
   forward_kinematics(model, seed, data);
@@ -161,7 +177,18 @@ std::optional<Eigen::VectorXd> solve_ik(const RobotModel& model, const PlanningG
         if (e.squaredNorm() > 0.5 * checkpoint) break;
         checkpoint = e.squaredNorm();
       }
-      const Eigen::MatrixXd jac = tool_jacobian(model, groups, data);
+      Eigen::MatrixXd jac(6, n);
+      jac.leftCols(n_arm) = tool_jacobian(model, groups, data);
+      if (base) {
+        // x and y move the tool along the joint frame's axes; the yaw turns it
+        // about the vertical through the base.
+        const Eigen::Matrix3d r = (data.link_poses[base->parent_link] * base->origin).linear();
+        const Eigen::Vector3d lever =
+            data.link_poses[groups.tool_link].translation() - data.link_poses[base->child_link].translation();
+        jac.col(n_arm) << r.col(0), Eigen::Vector3d::Zero();
+        jac.col(n_arm + 1) << r.col(1), Eigen::Vector3d::Zero();
+        jac.col(n_arm + 2) << r.col(2).cross(lever), r.col(2);
+      }
       Eigen::Matrix<double, 6, 6> a = jac * jac.transpose();
       a.diagonal().array() += lambda * lambda;
       Eigen::VectorXd dq = jac.transpose() * a.ldlt().solve(e);
@@ -185,16 +212,21 @@ std::optional<Eigen::VectorXd> solve_ik(const RobotModel& model, const PlanningG
     return converged(e);
   };
 
-  if (attempt()) return q;
+  // The yaw was bounded round the seed's, not wrapped: wrapped on the way out.
+  auto done = [&]() {
+    if (base) q[base->q_index + 2] = wrap_angle(q[base->q_index + 2]);
+    return q;
+  };
+  if (attempt()) return done();
   for (int r = 0; r < options.restarts; ++r) {
     q = seed;
-    for (int c = 0; c < n; ++c) {
+    for (int c = 0; c < n_arm; ++c) {
       // Unbounded joints are drawn over one turn.
       const double a = std::isfinite(lo[c]) ? lo[c] : -kPi;
       const double b = std::isfinite(hi[c]) ? hi[c] : kPi;
       q[qi[c]] = std::uniform_real_distribution<double>(a, b)(rng);
     }
-    if (attempt()) return q;
+    if (attempt()) return done();
   }
   return std::nullopt;
 }
@@ -328,12 +360,81 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
   const double shoulder_z = (joint_frame.inverse() * data.link_poses[arm_root_link].translation()).z();
 
   IkOptions ik;
-  ik.restarts = 4;  // many bases are tried: a failed base is cheaper to replace than to retry
+  ik.restarts = 2;  // many bases are tried: a failed base is cheaper to replace than to retry
+  // The base moves too: from a base a little out of reach (most random ones
+  // near the edge of the arm's workspace) IK still converges.
+  ik.move_base = true;
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::normal_distribution<double> yaw_noise(0.0, 0.25);
   const int ng = static_cast<int>(grasps.size());
+
+  // Bases the reachability map proposes: each puts a sampled tool pose on a
+  // grasp, with the arm configuration that does as the IK seed, so IK only
+  // corrects the map's tolerances. Drawn without replacement, in random
+  // order; three attempts in four while they last, the fourth (and all once
+  // they run out) from the annulus below, which needs no map.
+  struct Proposed {
+    ReachabilityMap::Proposal p;
+    int grasp;
+  };
+  std::vector<Proposed> proposed;
+  const std::vector<int> arm_qi = arm_q_indices(model, groups);
+  const auto map = reachability_map(model, groups, seed);
+  // Grasps with no sample even near them (a side grasp below the arm's lowest
+  // reach) are left out of the annulus samples' IK too, unless no grasp has
+  // any: most of the IK calls there failed on them, each after all its restarts.
+  std::vector<char> supported(ng, 0);
+  for (int g = 0; g < ng; ++g) {
+    const Isometry target = joint_frame.inverse() * (object_pose * grasps[g]);
+    supported[g] = !map->propose(target, 0.1, 0.6).empty();
+    for (const auto& p : map->propose(target)) {
+      const double r = std::hypot(p.x - obj.x(), p.y - obj.y());
+      if (r >= min_radius && r <= max_radius) proposed.push_back({p, g});
+    }
+  }
+  if (std::none_of(supported.begin(), supported.end(), [](char c) { return c != 0; })) {
+    std::fill(supported.begin(), supported.end(), 1);
+  }
+  std::size_t next_proposed = 0;
+  IkOptions ik_near;
+  ik_near.restarts = 0;  // a seed near the answer either converges or the base is not worth retrying
   for (int attempt = 0; attempt < max_tries && static_cast<int>(out.size()) < count; ++attempt) {
     if (stop && stop->should_stop()) break;  // the caller's budget or a cancellation
+    if (attempt % 4 != 3 && next_proposed < proposed.size()) {
+      // The next proposal whose base is clear with the seed's arm (a few
+      // microseconds each, not an attempt: most stand in whatever holds the
+      // object), drawn by a partial Fisher-Yates shuffle.
+      Eigen::VectorXd q = seed;
+      bool clear = false;
+      while (!clear && next_proposed < proposed.size()) {
+        const std::size_t pick =
+            std::uniform_int_distribution<std::size_t>(next_proposed, proposed.size() - 1)(rng);
+        std::swap(proposed[next_proposed], proposed[pick]);
+        const ReachabilityMap::Proposal& p = proposed[next_proposed++].p;
+        q[bq] = p.x;
+        q[bq + 1] = p.y;
+        q[bq + 2] = wrap_angle(p.yaw);
+        forward_kinematics(model, q, data);
+        clear = !around.robot_in_collision(data.link_poses, geometry::CheckMode::kAll);
+      }
+      if (!clear) continue;
+      const Proposed& pr = proposed[next_proposed - 1];
+      const Eigen::VectorXd a = map->arm(pr.p.entry);
+      for (std::size_t c = 0; c < arm_qi.size(); ++c) q[arm_qi[c]] = a[static_cast<Eigen::Index>(c)];
+      std::optional<Eigen::VectorXd> sol = solve_ik(model, groups, object_pose * grasps[pr.grasp], q, rng, ik_near);
+      if (!sol) continue;
+      forward_kinematics(model, *sol, data);
+      if (w.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) continue;
+      if (w.robot_self_collision(data.link_poses)) continue;
+      BaseSample s;
+      s.x = q[bq];
+      s.y = q[bq + 1];
+      s.yaw = q[bq + 2];
+      s.q = *sol;
+      s.grasp = pr.grasp;
+      out.push_back(std::move(s));
+      continue;
+    }
     // Uniform over the annulus' area, not its radius.
     const double r = std::sqrt(min_radius * min_radius + unit(rng) * (max_radius * max_radius - min_radius * min_radius));
     const double theta = 2.0 * kPi * unit(rng);
@@ -392,16 +493,24 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
     for (int k = 0; k < ng; ++k) {
       const int gi = (start + k) % ng;
       const Isometry target = object_pose * grasps[gi];
-      if ((target.translation() - shoulder).norm() > reach) continue;
+      if (!supported[gi] || (target.translation() - shoulder).norm() > reach) continue;
       std::optional<Eigen::VectorXd> sol = solve_ik(model, groups, target, q, rng, ik);
       if (!sol) continue;
+      // The base moved with the arm: still in the annulus, and clear there
+      // with the seed's arm?
+      const double r_sol = std::hypot((*sol)[bq] - obj.x(), (*sol)[bq + 1] - obj.y());
+      if (r_sol < min_radius || r_sol > max_radius) continue;
+      Eigen::VectorXd tucked = seed;
+      tucked.segment<3>(bq) = sol->segment<3>(bq);
+      forward_kinematics(model, tucked, data);
+      if (around.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) continue;
       forward_kinematics(model, *sol, data);
       if (w.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) continue;
       if (w.robot_self_collision(data.link_poses)) continue;
       BaseSample s;
-      s.x = x;
-      s.y = y;
-      s.yaw = yaw;
+      s.x = (*sol)[bq];
+      s.y = (*sol)[bq + 1];
+      s.yaw = (*sol)[bq + 2];
       s.q = *sol;
       s.grasp = gi;
       out.push_back(std::move(s));

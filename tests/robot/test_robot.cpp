@@ -17,6 +17,7 @@
 
 #include "ctamp/geometry/collision_world.hpp"
 #include "ctamp/robot/kinematics.hpp"
+#include "ctamp/robot/reachability.hpp"
 #include "ctamp/robot/robot_model.hpp"
 
 namespace fs = std::filesystem;
@@ -513,6 +514,54 @@ TEST(Kinematics, IkFailsCleanlyOnUnreachableTargets) {
   EXPECT_THROW(solve_ik(*m, g, far, Eigen::VectorXd::Zero(4), rng), std::invalid_argument);
 }
 
+// Whole-body IK: a target a little beyond the arm's reach from the seed's base
+// is reached by moving the base too, never further than the slack allows.
+TEST(Kinematics, WholeBodyIkMovesTheBaseWithinItsSlack) {
+  auto m = shipped();
+  const PlanningGroups g = shipped_groups(*m);
+  const std::vector<int> qi = arm_q_indices(*m, g);
+  const Eigen::VectorXd lo = m->lower_limits(), hi = m->upper_limits();
+  std::mt19937_64 rng(8);
+  KinematicsData d = m->make_data();
+  int tried = 0, plain = 0, whole = 0;
+  for (int t = 0; t < 100; ++t) {
+    Eigen::VectorXd q_true = m->neutral();
+    for (int i : qi) q_true[i] = std::uniform_real_distribution<double>(lo[i], hi[i])(rng);
+    forward_kinematics(*m, q_true, d);
+    const Isometry target = d.link_poses[g.tool_link];
+    // The seed's base 15 cm and 0.3 rad off the true one, away from the target.
+    Eigen::VectorXd seed = m->neutral();
+    const Eigen::Vector2d away = -target.translation().head<2>().normalized();
+    seed.head<2>() = 0.15 * away;
+    seed[2] = 0.3;
+    ++tried;
+    IkOptions o;
+    o.restarts = 4;
+    if (solve_ik(*m, g, target, seed, rng, o)) ++plain;
+    o.move_base = true;
+    const auto sol = solve_ik(*m, g, target, seed, rng, o);
+    if (!sol) continue;
+    ++whole;
+    forward_kinematics(*m, *sol, d);
+    EXPECT_LT((d.link_poses[g.tool_link].translation() - target.translation()).norm(), 1e-3);
+    EXPECT_LT(rot_error(d.link_poses[g.tool_link].linear(), target.linear()), 0.01);
+    EXPECT_LE(std::abs((*sol)[0] - seed[0]), o.base_slack + 1e-9);
+    EXPECT_LE(std::abs((*sol)[1] - seed[1]), o.base_slack + 1e-9);
+    EXPECT_LE(std::abs(std::remainder((*sol)[2] - seed[2], 2 * kPi)), o.yaw_slack + 1e-9);
+    EXPECT_LE(std::abs((*sol)[2]), kPi + 1e-9);  // wrapped
+    EXPECT_TRUE(m->within_limits(*sol));
+  }
+  std::printf("  whole-body IK: %d of %d (arm only: %d)\n", whole, tried, plain);
+  EXPECT_GT(whole, plain + 10);
+  EXPECT_GE(whole, tried / 2);
+  // Without a base joint in the groups, moving it is refused.
+  PlanningGroups no_base = g;
+  no_base.base_joint = -1;
+  IkOptions o;
+  o.move_base = true;
+  EXPECT_THROW(solve_ik(*m, no_base, Isometry::Identity(), m->neutral(), rng, o), std::invalid_argument);
+}
+
 // ---------------------------------------------------------------- grasps
 
 namespace {
@@ -899,4 +948,61 @@ TEST(SelfCollision, ProvenPairsNeverCollideOnTheMobileManipulator) {
       ASSERT_GT(w.link_distance(data.link_poses, a, b), 0.0) << m->links()[a].name << " - " << m->links()[b].name;
     }
   }
+}
+
+// The reachability map's proposals put its samples' tools on the target: a
+// sample's own tool pose, moved and turned about the vertical, proposes the
+// base that undoes the move, with the sample's arm.
+TEST(Reachability, ProposalsPutTheSampledToolOnTheTarget) {
+  auto m = shipped();
+  const PlanningGroups g = shipped_groups(*m);
+  const Eigen::VectorXd seed = m->neutral();
+  ReachabilityMap::Options o;
+  o.samples = 3000;
+  const ReachabilityMap map(*m, g, seed, o);
+  ASSERT_EQ(map.size(), 3000);
+  const std::vector<int> qi = arm_q_indices(*m, g);
+  KinematicsData d = m->make_data();
+  std::mt19937_64 rng(5);
+  int checked = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    // A target from an arm configuration at a known base.
+    Eigen::VectorXd q = seed;
+    q[0] = std::uniform_real_distribution<double>(-2, 2)(rng);
+    q[1] = std::uniform_real_distribution<double>(-2, 2)(rng);
+    q[2] = std::uniform_real_distribution<double>(-kPi, kPi)(rng);
+    const int e = std::uniform_int_distribution<int>(0, map.size() - 1)(rng);
+    const Eigen::VectorXd a = map.arm(e);
+    for (std::size_t c = 0; c < qi.size(); ++c) q[qi[c]] = a[static_cast<Eigen::Index>(c)];
+    // The shipped robot's planar joint hangs from the world link at the origin.
+    const Isometry target = pose(*m, d, q, "tool_link");
+    bool found = false;
+    for (const auto& p : map.propose(target, 0.01, 0.05)) {
+      Eigen::VectorXd qp = seed;
+      qp[0] = p.x;
+      qp[1] = p.y;
+      qp[2] = p.yaw;
+      const Eigen::VectorXd ap = map.arm(p.entry);
+      for (std::size_t c = 0; c < qi.size(); ++c) qp[qi[c]] = ap[static_cast<Eigen::Index>(c)];
+      const Isometry got = pose(*m, d, qp, "tool_link");
+      // Within the tolerances asked for, give or take the turn they allow.
+      EXPECT_LT(std::abs(got.translation().z() - target.translation().z()), 0.01 + 1e-9);
+      EXPECT_LT(rot_error(got.linear(), target.linear()), 0.2);
+      if (p.entry == e) {
+        found = true;
+        EXPECT_LT((got.translation() - target.translation()).norm(), 1e-5);
+        EXPECT_LT(rot_error(got.linear(), target.linear()), 1e-5);
+        EXPECT_NEAR(std::remainder(p.yaw - q[2], 2 * kPi), 0.0, 1e-5);
+      }
+      ++checked;
+    }
+    EXPECT_TRUE(found) << "sample " << e << " did not propose its own base";
+  }
+  EXPECT_GT(checked, 20);
+  // Out of every sample's height: nothing.
+  Isometry sky = Isometry::Identity();
+  sky.translation() = Eigen::Vector3d(0, 0, 5);
+  EXPECT_TRUE(map.propose(sky).empty());
+  // The map is kept with the model: the same one twice.
+  EXPECT_EQ(reachability_map(*m, g, seed).get(), reachability_map(*m, g, seed).get());
 }

@@ -23,10 +23,18 @@ struct IkOptions {
   int max_iterations = 200;            ///< per attempt
   int restarts = 20;                   ///< random restarts after the seeded attempt
   double damping = 0.05;
+  /// Whole-body IK: the planar base joint moves too, within `base_slack` (m)
+  /// and `yaw_slack` (rad) of the seed's base, so a base that stands a little
+  /// off reach still converges; restarts keep the seed's base. Needs
+  /// groups.base_joint.
+  bool move_base = false;
+  double base_slack = 0.2;
+  double yaw_slack = 0.5;
 };
 
-/// Moves only the arm joints of `seed` so that the tool link reaches `target`
-/// (world frame), within joint limits. The first attempt starts at the seed,
+/// Moves only the arm joints of `seed` (and the base, with
+/// IkOptions::move_base) so that the tool link reaches `target` (world frame),
+/// within joint limits. The first attempt starts at the seed,
 /// restarts from random arm configurations drawn from `rng`. Returns the full
 /// configuration, or nothing when no attempt converged: never a wrong answer.
 std::optional<Eigen::VectorXd> solve_ik(const RobotModel& model, const PlanningGroups& groups,

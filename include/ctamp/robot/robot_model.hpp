@@ -19,6 +19,9 @@ namespace ctamp::robot {
 
 using geometry::Isometry;
 
+class ReachabilityMap;  // reachability.hpp
+struct PlanningGroups;
+
 /// Thrown when a URDF cannot be loaded: the message names the file and the
 /// element (link, joint, mesh) that is wrong.
 class RobotModelError : public std::runtime_error {
@@ -137,6 +140,11 @@ class RobotModel {
   // Shared by copies (they are the same model); filled on first use.
   std::shared_ptr<SelfCollisionCache> self_collision_ = make_self_collision_cache();
   static std::shared_ptr<SelfCollisionCache> make_self_collision_cache();
+  struct ReachabilityCache;  // reachability.cpp
+  std::shared_ptr<ReachabilityCache> reachability_ = make_reachability_cache();
+  static std::shared_ptr<ReachabilityCache> make_reachability_cache();
+  friend std::shared_ptr<const ReachabilityMap> reachability_map(const RobotModel&, const PlanningGroups&,
+                                                                  const Eigen::VectorXd&);
 };
 
 /// World pose of every link for configuration `q` (size model.nq()), into data.link_poses.
