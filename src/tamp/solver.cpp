@@ -54,6 +54,20 @@ struct Branch {
 };
 
 // Distance (m) in the plane from p to the polyline of the base path's (x, y).
+// The turn about the vertical (rad) that maps an upright shape onto itself; 0
+// for any turn (a cylinder), 2 pi for none known (a mesh).
+double symmetry_period(const geometry::Shape& shape) {
+  switch (shape.type) {
+    case geometry::Shape::Type::kBox:
+      return std::abs(shape.box_size.x() - shape.box_size.y()) < 1e-9 ? M_PI / 2 : M_PI;
+    case geometry::Shape::Type::kCylinder:
+    case geometry::Shape::Type::kSphere:
+      return 0.0;
+    default:
+      return 2.0 * M_PI;
+  }
+}
+
 double distance_to_path(const std::vector<Eigen::VectorXd>& path, const Eigen::Vector2d& p) {
   double best = kInf;
   for (std::size_t i = 0; i < path.size(); ++i) {
@@ -478,10 +492,15 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
       robot::KinematicsData data = sc_.model->make_data();
       robot::forward_kinematics(*sc_.model, q, data);
       const Isometry held = data.link_poses[sc_.groups.tool_link] * grasps[pick.grasp].inverse();
-      if ((held.translation() - place.translation()).norm() >= 1e-3 ||
-          Eigen::AngleAxisd(held.linear().transpose() * place.linear()).angle() >= 1e-2) {
-        return false;
-      }
+      // Held the other way round by a symmetric grasp (a box turned half a
+      // turn fills the same space): the placement is taken as held.
+      if ((held.translation() - place.translation()).norm() >= 1e-3) return false;
+      const bool upright = held.linear()(2, 2) > 0.9999 && place.linear()(2, 2) > 0.9999;
+      const double period = upright ? symmetry_period(so->shape) : 2.0 * M_PI;
+      const double turn = upright ? std::remainder(yaw_of(held) - yaw_of(place), period > 0 ? period : 1.0)
+                                  : Eigen::AngleAxisd(held.linear().transpose() * place.linear()).angle();
+      if (period > 0 && std::abs(turn) >= 1e-2) return false;
+      place.linear() = held.linear();
       motion::RobotMotion without(sc_.model, sc_.groups, m2->world(), limits_);
       without.world().remove_object(object);
       if (!without.valid(q, CheckMode::kAll)) return false;
