@@ -186,6 +186,10 @@ class Engine {
           mode == CheckMode::kAll ? "full" : "lazy", motion::to_string(r.status).c_str(), r.effort,
           std::chrono::duration<double>(Clock::now() - t0).count());
     sol_.stats.collision_checks += r.validity_checks;
+    // Refused before any planning (a start or goal in collision, found by two
+    // checks): not an attempt. In clutter most grasps are first tried this
+    // way, and 20 cups round a can spent an eighth of the attempts on them.
+    if (r.status == motion::MotionStatus::kInvalidStart || r.status == motion::MotionStatus::kInvalidGoal) --queries_;
     return r;
   }
 
@@ -881,8 +885,26 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
   // no collision-free approach, and every placement would then fail alike.
   std::optional<Eigen::VectorXd> first_ik;
   std::optional<std::pair<Eigen::VectorXd, int>> fallback;
-  for (std::size_t g = 0; g < grasps.size() && grasp < 0; ++g) {
-    auto ik = robot::solve_ik(*sc_.model, sc_.groups, pose * grasps[g], s.q, rng_);
+  // Each grasp gets a few IK answers: the first from the current arm, the
+  // others from random ones, which end in other postures (elbow up or down,
+  // wrist flipped). In clutter the first posture often sweeps through a
+  // neighbour while another clears it.
+  constexpr int kPosturesPerGrasp = 3;
+  robot::IkOptions again;
+  again.restarts = 3;
+  const std::vector<int> arm_qi = robot::arm_q_indices(*sc_.model, sc_.groups);
+  const Eigen::VectorXd lo = sc_.model->lower_limits(), hi = sc_.model->upper_limits();
+  for (std::size_t gk = 0; gk < kPosturesPerGrasp * grasps.size() && grasp < 0; ++gk) {
+    const std::size_t g = gk % grasps.size();
+    Eigen::VectorXd seed = s.q;
+    if (gk >= grasps.size()) {
+      for (int i : arm_qi) {
+        seed[i] = std::uniform_real_distribution<double>(std::isfinite(lo[i]) ? lo[i] : -M_PI,
+                                                         std::isfinite(hi[i]) ? hi[i] : M_PI)(rng_);
+      }
+    }
+    auto ik = robot::solve_ik(*sc_.model, sc_.groups, pose * grasps[g], seed, rng_,
+                              gk < grasps.size() ? robot::IkOptions{} : again);
     if (!ik || !without.valid(*ik, CheckMode::kStaticOnly)) continue;
     if (!first_ik) first_ik = ik;
     if (!without.valid(*ik, CheckMode::kAll)) {
@@ -1025,19 +1047,28 @@ Solution Engine::run_fetch(const std::string& target, Clock::time_point t0) {
   for (const auto& [name, pose] : start_.poses) {
     if (name != target) statics.remove_object(name);
   }
+  const int root = add_node("start", 0.0, -1, "");
+  Branch best;
+  // Rounds of four base poses each, until one of them leads to a grasp: in
+  // clutter whether the occluders can be cleared from a base depends on it
+  // (which grasps and postures reach them, which free places are in reach),
+  // and a budget left unused proves nothing.
+  constexpr int kFetchRounds = 4;
+  for (int round = 0; round < kFetchRounds && best.cost == kInf; ++round) {
+  std::string budget_why;
+  if (out_of_budget(budget_why)) break;
   auto bases = robot::sample_base_poses(*sc_.model, sc_.groups, statics, target, start_.poses.at(target), grasps,
                                         start_.q, rng_, 4, 2400, 0.45, kPickRadius, &deadline_);
-  if (bases.empty()) {
+  if (bases.empty() && round == 0) {
     // The sampler stops with the budget: then nothing was proven.
     std::string why;
     if (out_of_budget(why)) return finish(Status::kLimitReached, "no base pose reaches a grasp of " + target + " yet: " + why);
     return finish(Status::kUnsolvable, "no base pose reaches a grasp of " + target);
   }
+  if (round > 0) trace("fetch round %d: %zu more base poses for %s", round + 1, bases.size(), target.c_str());
   std::sort(bases.begin(), bases.end(), [&](const robot::BaseSample& a, const robot::BaseSample& b) {
     return base_bound(start_.q, a.q) < base_bound(start_.q, b.q);
   });
-  const int root = add_node("start", 0.0, -1, "");
-  Branch best;
   for (const auto& cand : bases) {
     std::string why;
     if (out_of_budget(why)) break;
@@ -1113,6 +1144,7 @@ Solution Engine::run_fetch(const std::string& target, Clock::time_point t0) {
       node = cleared.node;
     }
     if (ok && total.cost < best.cost) best = std::move(total);
+  }
   }
   if (best.cost == kInf) {
     std::string why;

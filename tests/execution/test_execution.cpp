@@ -116,7 +116,7 @@ TEST(Execution, HeldBoardIsPutDownInTheReleasePosture) {
   SimulationOptions so;
   so.seed = 7;
   const Outcome r = run(kLong, "faults:\n  - {type: new_static, at: 0.5, size: [0.4, 0.4, 0.8]}\n", opt, so);
-  ASSERT_EQ(r.log.size(), 1u);
+  ASSERT_EQ(r.log.size(), 1u) << describe(r);
   ASSERT_TRUE(r.log[0].injected) << r.log[0].what;
   ASSERT_TRUE(r.report.succeeded) << describe(r);
   EXPECT_EQ(r.report.replans, 1) << describe(r);
