@@ -79,6 +79,11 @@ struct CollisionWorld::Impl {
     GeomPtr geom;
     std::unique_ptr<fcl::CollisionObjectd> fcl;
     Tag tag;
+    // A capsule that contains the body (radius < 0: none, a mesh): segment
+    // ends in the body's frame, and in the world as last posed.
+    Eigen::Vector3d cap_a = Eigen::Vector3d::Zero(), cap_b = Eigen::Vector3d::Zero();
+    double cap_r = -1.0;
+    mutable Eigen::Vector3d world_a = Eigen::Vector3d::Zero(), world_b = Eigen::Vector3d::Zero();
   };
 
   std::vector<std::unique_ptr<Object>> objects;  // null slots after removal
@@ -130,7 +135,12 @@ struct CollisionWorld::Impl {
   // Puts every robot body and carried object where the link poses say.
   void pose_robot(const std::vector<Isometry>& link_poses) const {
     check_poses(link_poses);
-    for (const Body& b : bodies) place(*b.fcl, link_poses[b.spec.link] * b.spec.origin);
+    for (const Body& b : bodies) {
+      const Isometry pose = link_poses[b.spec.link] * b.spec.origin;
+      place(*b.fcl, pose);
+      b.world_a = pose * b.cap_a;
+      b.world_b = pose * b.cap_b;
+    }
     for (int slot : attached_slots) {
       const Object& o = *objects[slot];
       place(*o.fcl, link_poses[o.attached_link] * o.attach_offset);
@@ -204,6 +214,71 @@ CollisionWorld::CollisionWorld() : impl_(std::make_unique<Impl>()) {}
 CollisionWorld::~CollisionWorld() = default;
 CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
 CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
+
+namespace {
+
+// A capsule (segment a-b, radius r) that contains the shape, in its frame;
+// r < 0 for a mesh (no capsule: the narrow phase alone decides).
+void bounding_capsule(const Shape& shape, Eigen::Vector3d& a, Eigen::Vector3d& b, double& r) {
+  a.setZero();
+  b.setZero();
+  r = -1.0;
+  switch (shape.type) {
+    case Shape::Type::kCylinder:
+      a.z() = -0.5 * shape.length;
+      b.z() = 0.5 * shape.length;
+      r = shape.radius;
+      break;
+    case Shape::Type::kSphere:
+      r = shape.radius;
+      break;
+    case Shape::Type::kBox: {
+      // Along the longest side, as wide as the cross-section's half diagonal.
+      int k = 0;
+      shape.box_size.maxCoeff(&k);
+      const Eigen::Vector3d h = 0.5 * shape.box_size;
+      a[k] = -h[k];
+      b[k] = h[k];
+      r = std::sqrt(h.squaredNorm() - h[k] * h[k]);
+      break;
+    }
+    default:
+      break;
+  }
+}
+
+// The distance between segments p0-p1 and q0-q1 (either may be a point).
+double segment_distance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,
+                        const Eigen::Vector3d& q1) {
+  const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  constexpr double kTiny = 1e-18;
+  double s = 0.0, t = 0.0;
+  if (a <= kTiny && e <= kTiny) return r.norm();
+  if (a <= kTiny) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= kTiny) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      // Parallel segments (denom 0): any s; 0 is as good as another.
+      s = denom > kTiny ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return (p0 + d1 * s - (q0 + d2 * t)).norm();
+}
+
+}  // namespace
 
 CollisionWorld::CollisionWorld(const CollisionWorld& other) : impl_(std::make_unique<Impl>()) {
   // Rebuild rather than copy FCL state: managers hold raw pointers.
@@ -299,6 +374,7 @@ void CollisionWorld::set_robot(std::vector<RobotBody> bodies, int num_links) {
     }
     Impl::Body b;
     b.spec = std::move(bodies[i]);
+    bounding_capsule(b.spec.shape, b.cap_a, b.cap_b, b.cap_r);
     b.geom = impl_->geometry_for(b.spec.shape);
     b.fcl = std::make_unique<fcl::CollisionObjectd>(b.geom);
     b.tag = {Tag::Kind::kBody, static_cast<int>(i)};
@@ -369,8 +445,19 @@ bool CollisionWorld::robot_in_collision(const std::vector<Isometry>& link_poses,
   });
 }
 
+bool CollisionWorld::robot_collides(const std::vector<Isometry>& link_poses, CheckMode mode, bool check_self) const {
+  // Posed once for both tests: placing every body (and its box) was a fifth
+  // of a validity check in clutter when each test posed the robot itself.
+  if (robot_in_collision(link_poses, mode)) return true;
+  return check_self && self_collision_posed();
+}
+
 bool CollisionWorld::robot_self_collision(const std::vector<Isometry>& link_poses) const {
   impl_->pose_robot(link_poses);
+  return self_collision_posed();
+}
+
+bool CollisionWorld::self_collision_posed() const {
   auto& bodies = impl_->bodies;
   if (!impl_->body_pairs_valid) {
     impl_->body_pairs.clear();
@@ -392,8 +479,19 @@ bool CollisionWorld::robot_self_collision(const std::vector<Isometry>& link_pose
     fcl::CollisionResultd res;
     return fcl::collide(x, y, req, res) > 0;
   };
+  // Between bodies, first their capsules: neighbours along an arm have boxes
+  // that overlap in nearly every posture (a rotated cylinder's box is loose)
+  // and meet in few; 3.4 narrow-phase tests per check, 1 hit in 8000, were
+  // half the time of an arm query in clutter.
   for (const auto& [i, j] : impl_->body_pairs) {
-    if (collide(bodies[i].fcl.get(), bodies[j].fcl.get())) return true;
+    const Impl::Body& x = bodies[i];
+    const Impl::Body& y = bodies[j];
+    if (!x.fcl->getAABB().overlap(y.fcl->getAABB())) continue;
+    if (x.cap_r >= 0 && y.cap_r >= 0 &&
+        segment_distance(x.world_a, x.world_b, y.world_a, y.world_b) > x.cap_r + y.cap_r) {
+      continue;
+    }
+    if (collide(x.fcl.get(), y.fcl.get())) return true;
   }
   // A carried object belongs to its link and may touch its touch links.
   const auto& slots = impl_->attached_slots;

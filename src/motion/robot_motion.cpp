@@ -137,7 +137,7 @@ bool RobotMotion::valid(const Eigen::VectorXd& q, geometry::CheckMode mode, bool
   thread_local robot::KinematicsData data;
   if (static_cast<int>(data.link_poses.size()) != model_->num_links()) data = model_->make_data();
   robot::forward_kinematics(*model_, q, data);
-  return !world_.robot_in_collision(data.link_poses, mode) && (!check_self || !world_.robot_self_collision(data.link_poses));
+  return !world_.robot_collides(data.link_poses, mode, check_self);
 }
 
 TimingModel RobotMotion::timing(Group g) const {
@@ -340,36 +340,41 @@ RobotMotionResult RobotMotion::plan(Group group, const Eigen::VectorXd& q_start,
   for (const Eigen::VectorXd& s : mr.path) r.path.push_back(insert(group, s, q_start));
   r.trajectory = time_parameterize(mr.path, timing(group));
   r.effort = effort.motion(r.trajectory, context);
-  if (mode == geometry::CheckMode::kStaticOnly) {
-    // Sample the path by length so that thin objects are not stepped over.
-    double length = 0.0;
-    // Steps between waypoints the short way round in yaw, as the trajectory and
-    // the validity checks take them (waypoints may differ by whole turns).
-    auto step = [&](std::size_t i) {
-      Eigen::VectorXd d = mr.path[i + 1] - mr.path[i];
-      if (sp.has_base) d[2] = std::remainder(d[2], 2.0 * M_PI);
-      return d;
-    };
-    for (std::size_t i = 0; i + 1 < mr.path.size(); ++i) length += step(i).norm();
-    const int steps = std::max(1, static_cast<int>(std::ceil(length / contact_step)));
-    // Cumulative lengths map s in [0, 1] onto the waypoints.
-    std::vector<double> cum{0.0};
-    for (std::size_t i = 0; i + 1 < mr.path.size(); ++i) cum.push_back(cum.back() + step(i).norm());
-    robot::KinematicsData data = model_->make_data();
-    auto at = [&](double s, std::vector<geometry::Isometry>& poses) {
-      const double target = s * length;
-      std::size_t i = 0;
-      while (i + 2 < cum.size() && cum[i + 1] < target) ++i;
-      const double seg = cum[i + 1] - cum[i];
-      const double u = seg > 0 ? (target - cum[i]) / seg : 0.0;
-      Eigen::VectorXd sub = mr.path[i];
-      if (mr.path.size() > 1) sub += step(i) * u;
-      robot::forward_kinematics(*model_, insert(group, sub, q_start), data);
-      poses = data.link_poses;
-    };
-    r.blocking = world_.movables_along_path(at, steps);
-  }
+  if (mode == geometry::CheckMode::kStaticOnly) r.blocking = movables_along(r.path, contact_step);
   return r;
+}
+
+std::vector<geometry::PathContact> RobotMotion::movables_along(const std::vector<Eigen::VectorXd>& path,
+                                                               double contact_step) const {
+  if (path.empty()) return {};
+  const int yaw = groups_.base_joint >= 0 ? model_->joints()[groups_.base_joint].q_index + 2 : -1;
+  // Steps between waypoints the short way round in yaw, as the trajectory and
+  // the validity checks take them (waypoints may differ by whole turns).
+  auto step = [&](std::size_t i) {
+    Eigen::VectorXd d = path[i + 1] - path[i];
+    if (yaw >= 0) d[yaw] = std::remainder(d[yaw], 2.0 * M_PI);
+    return d;
+  };
+  // Sampled by length so that thin objects are not stepped over; cumulative
+  // lengths map s in [0, 1] onto the waypoints.
+  std::vector<double> cum{0.0};
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) cum.push_back(cum.back() + step(i).norm());
+  const double length = cum.back();
+  const int steps = std::max(1, static_cast<int>(std::ceil(length / contact_step)));
+  robot::KinematicsData data = model_->make_data();
+  auto at = [&](double s, std::vector<geometry::Isometry>& poses) {
+    const double target = s * length;
+    std::size_t i = 0;
+    while (i + 2 < cum.size() && cum[i + 1] < target) ++i;
+    Eigen::VectorXd q = path[i];
+    if (path.size() > 1) {
+      const double seg = cum[i + 1] - cum[i];
+      q += step(i) * (seg > 0 ? (target - cum[i]) / seg : 0.0);
+    }
+    robot::forward_kinematics(*model_, q, data);
+    poses = data.link_poses;
+  };
+  return world_.movables_along_path(at, steps);
 }
 
 }  // namespace ctamp::motion

@@ -370,12 +370,15 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
 
   // Bases the reachability map proposes: each puts a sampled tool pose on a
   // grasp, with the arm configuration that does as the IK seed, so IK only
-  // corrects the map's tolerances. Drawn without replacement, in random
-  // order; three attempts in four while they last, the fourth (and all once
-  // they run out) from the annulus below, which needs no map.
+  // corrects the map's tolerances. Postures nearest the seed's arm first (the
+  // arm goes out to the grasp and back from it: a random posture cost up to
+  // 2 s more each way than one near tucked); three attempts in four while
+  // they last, the fourth (and all once they run out) from the annulus below,
+  // which needs no map.
   struct Proposed {
     ReachabilityMap::Proposal p;
     int grasp;
+    double change;  // largest arm joint change from the seed (rad or m)
   };
   std::vector<Proposed> proposed;
   const std::vector<int> arm_qi = arm_q_indices(model, groups);
@@ -389,9 +392,17 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
     supported[g] = !map->propose(target, 0.1, 0.6).empty();
     for (const auto& p : map->propose(target)) {
       const double r = std::hypot(p.x - obj.x(), p.y - obj.y());
-      if (r >= min_radius && r <= max_radius) proposed.push_back({p, g});
+      if (r < min_radius || r > max_radius) continue;
+      const Eigen::VectorXd a = map->arm(p.entry);
+      double change = 0.0;
+      for (std::size_t c = 0; c < arm_qi.size(); ++c) {
+        change = std::max(change, std::abs(a[static_cast<Eigen::Index>(c)] - seed[arm_qi[c]]));
+      }
+      proposed.push_back({p, g, change});
     }
   }
+  std::stable_sort(proposed.begin(), proposed.end(),
+                   [](const Proposed& a, const Proposed& b) { return a.change < b.change; });
   if (std::none_of(supported.begin(), supported.end(), [](char c) { return c != 0; })) {
     std::fill(supported.begin(), supported.end(), 1);
   }
@@ -403,13 +414,10 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
     if (attempt % 4 != 3 && next_proposed < proposed.size()) {
       // The next proposal whose base is clear with the seed's arm (a few
       // microseconds each, not an attempt: most stand in whatever holds the
-      // object), drawn by a partial Fisher-Yates shuffle.
+      // object).
       Eigen::VectorXd q = seed;
       bool clear = false;
       while (!clear && next_proposed < proposed.size()) {
-        const std::size_t pick =
-            std::uniform_int_distribution<std::size_t>(next_proposed, proposed.size() - 1)(rng);
-        std::swap(proposed[next_proposed], proposed[pick]);
         const ReachabilityMap::Proposal& p = proposed[next_proposed++].p;
         q[bq] = p.x;
         q[bq + 1] = p.y;
@@ -423,6 +431,25 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
       for (std::size_t c = 0; c < arm_qi.size(); ++c) q[arm_qi[c]] = a[static_cast<Eigen::Index>(c)];
       std::optional<Eigen::VectorXd> sol = solve_ik(model, groups, object_pose * grasps[pr.grasp], q, rng, ik_near);
       if (!sol) continue;
+      // The map's posture is a random one; from the seed's arm, at the base now
+      // known to reach, IK often lands nearer the seed (a shorter arm motion
+      // there and back). The nearer of the two, by the largest joint change.
+      {
+        Eigen::VectorXd from_seed = seed;
+        from_seed.segment<3>(bq) = q.segment<3>(bq);
+        const auto alt = solve_ik(model, groups, object_pose * grasps[pr.grasp], from_seed, rng, ik_near);
+        auto change = [&](const Eigen::VectorXd& v) {
+          double m = 0.0;
+          for (int i : arm_qi) m = std::max(m, std::abs(v[i] - seed[i]));
+          return m;
+        };
+        if (alt && change(*alt) < change(*sol)) {
+          forward_kinematics(model, *alt, data);
+          if (!w.robot_in_collision(data.link_poses, geometry::CheckMode::kAll) && !w.robot_self_collision(data.link_poses)) {
+            sol = alt;
+          }
+        }
+      }
       forward_kinematics(model, *sol, data);
       if (w.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) continue;
       if (w.robot_self_collision(data.link_poses)) continue;

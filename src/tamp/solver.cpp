@@ -362,10 +362,10 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   // cannot beat the best so far).
   robot::BaseSample pick;
   bool reachable = false;
-  double pick_effort = kInf;
+  double pick_effort = kInf, pick_rank = kInf;
   int tried = 0;
   for (const auto& cand : picks) {
-    if (tried >= 4 || base_bound(s.q, cand.q) >= pick_effort) break;
+    if (tried >= 4 || base_bound(s.q, cand.q) >= pick_rank) break;
     // The sampler ignores the target itself; the base must not stand on it.
     Eigen::VectorXd tucked_here = s.q;
     tucked_here.head<3>() = cand.q.head<3>();
@@ -374,9 +374,13 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     // A short look each: the grid answers a reachable pick at once, and a pick
     // boxed in by other objects is not worth the planner's whole budget.
     auto r = query(*m, motion::Group::kBase, s.q, cand.q.head<3>(), CheckMode::kAll, 0.0, kShortLook * opt_.query_time);
-    if (r.exact() && r.effort < pick_effort) {
+    // Ranked with the arm's way out to the grasp and back: a posture far from
+    // tucked costs seconds each way, more than a few metres of driving.
+    const double arm_there = arm_bound(*m, s.q, cand.q) + arm_bound(*m, cand.q, tucked_);
+    if (r.exact() && r.effort + arm_there < pick_rank) {
       pick = cand;
       pick_effort = r.effort;
+      pick_rank = r.effort + arm_there;
       reachable = true;
     }
   }
@@ -981,6 +985,13 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
     State s2 = s;
     s2.poses[blocker] = place;
     auto m2 = motion_for(s2);
+    {
+      // Nor where the whole arm passes on that path, not just the tool: the
+      // elbow sweeps wider, and an occluder put there blocks it again.
+      bool in_way = false;
+      for (const auto& contact : m2->movables_along(arm_path)) in_way = in_way || contact.object == blocker;
+      if (in_way) continue;
+    }
     if (!m2->world().objects_touching(blocker).empty()) {
       // Resting on the surface touches it; only other movables and walls count.
       bool bad = false;
@@ -1083,14 +1094,25 @@ Solution Engine::run_fetch(const std::string& target, Clock::time_point t0) {
     Branch total = drive;
     int node = drive.node;
     bool ok = true;
+    std::vector<Eigen::VectorXd> kept;  // the lazy arm path that the clearing so far made room along
     for (int depth = 0; ok; ++depth) {
       Eigen::VectorXd grasp_q = cand.q;
       grasp_q.head<3>() = s.q.head<3>();
       auto m = motion_for(s);
       motion::RobotMotion without(sc_.model, sc_.groups, m->world(), limits_);
       without.world().remove_object(target);
-      auto lazy = query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, grasp_q),
-                        CheckMode::kStaticOnly);
+      // After a clearing, the same lazy path: its placements kept clear of
+      // it, and a fresh one (another random tree) may run through them.
+      motion::RobotMotionResult lazy;
+      if (!kept.empty() && (kept.front() - s.q).norm() < 1e-9) {
+        lazy.status = motion::MotionStatus::kExact;
+        lazy.path = kept;
+        lazy.blocking = without.movables_along(kept);
+      } else {
+        lazy = query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, grasp_q),
+                     CheckMode::kStaticOnly);
+      }
+      if (lazy.exact()) kept = lazy.path;
       if (!lazy.exact()) {
         failures_.push_back("no arm path to the grasp of " + target + " even ignoring movables");
         ok = false;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <random>
 
 #include "ctamp/geometry/collision_world.hpp"
 
@@ -182,6 +183,51 @@ TEST(CollisionWorld, SkippedBodyPairStillChecksWhatTheLinkCarries) {
   EXPECT_FALSE(copy.robot_self_collision({at(0, 0, 0), at(3, 0, 0)}));
   w.disable_self_collision(0, 1);
   EXPECT_FALSE(w.robot_self_collision(apart));
+}
+
+// Self collision tests two bodies' bounding capsules before the narrow phase:
+// over random poses of every pair of primitive kinds, close enough that their
+// boxes overlap, it agrees with the exact distance between the same shapes.
+TEST(CollisionWorld, SelfCollisionCapsulesNeverHideAContact) {
+  const std::vector<Shape> shapes{Shape::box(0.4, 0.1, 0.05), Shape::cylinder(0.04, 0.3), Shape::sphere(0.06),
+                                  Shape::box(0.1, 0.1, 0.1)};
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> pos(-0.25, 0.25), ang(-M_PI, M_PI);
+  auto random_pose = [&]() {
+    Isometry p = Isometry::Identity();
+    p.linear() = (Eigen::AngleAxisd(ang(rng), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(ang(rng), Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(ang(rng), Eigen::Vector3d::UnitX()))
+                     .toRotationMatrix();
+    p.translation() << pos(rng), pos(rng), pos(rng);
+    return p;
+  };
+  int hits = 0, misses = 0;
+  for (const Shape& sa : shapes) {
+    for (const Shape& sb : shapes) {
+      CollisionWorld w;
+      // The bodies' own origins are not the identity: the capsule follows them.
+      const Isometry oa = at(0.01, 0.02, 0.0, 0.3), ob = at(0.0, -0.02, 0.01, -0.7);
+      w.set_robot({RobotBody{0, sa, oa, "a"}, RobotBody{1, sb, ob, "b"}}, 2);
+      for (int k = 0; k < 300; ++k) {
+        const std::vector<Isometry> links{random_pose(), random_pose()};
+        CollisionWorld exact;
+        exact.add_object("a", sa, links[0] * oa, false);
+        exact.add_object("b", sb, links[1] * ob, false);
+        // FCL's distance (GJK through libccd) and its collision test (box-box
+        // by separating axes) disagree near contact, by up to 4 mm between
+        // boxes here; within 5 mm either answer is taken as right.
+        const double d = exact.object_distance("a", "b");
+        if (d > 0.0 && d < 5e-3) continue;
+        const bool touching = d <= 0.0;
+        EXPECT_EQ(w.robot_self_collision(links), touching) << "shapes " << static_cast<int>(sa.type) << " and "
+                                                           << static_cast<int>(sb.type) << ", pose " << k << ", distance " << d;
+        (touching ? hits : misses) += 1;
+      }
+    }
+  }
+  // Both outcomes are exercised.
+  EXPECT_GT(hits, 200);
+  EXPECT_GT(misses, 200);
 }
 
 TEST(CollisionWorld, CopiesAreIndependentAndRemovalWorks) {

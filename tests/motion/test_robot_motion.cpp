@@ -76,6 +76,22 @@ TEST(RobotMotion, LazyQueryReportsTheBlockingBoxAndTheFullQueryGoesAround) {
   EXPECT_GE(lazy.effort, bound - 1e-9);
   EXPECT_GT(full.effort, lazy.effort);
   EXPECT_DOUBLE_EQ(full.effort, full.trajectory.duration());
+  // The lazy query's blocking list is movables_along of its own path; the
+  // full path crosses nothing; a straight path through the box meets it, with
+  // a parameter in the box's stretch of the way.
+  const auto again = f.motion->movables_along(lazy.path);
+  ASSERT_EQ(again.size(), lazy.blocking.size());
+  for (std::size_t i = 0; i < again.size(); ++i) EXPECT_EQ(again[i].object, lazy.blocking[i].object);
+  EXPECT_TRUE(f.motion->movables_along(full.path).empty());
+  Eigen::VectorXd through = f.q0;
+  through[0] = 2.5;
+  const auto hit = f.motion->movables_along({f.q0, through});
+  ASSERT_EQ(hit.size(), 1u);
+  EXPECT_EQ(hit[0].object, "box");
+  EXPECT_GT(hit[0].s, 0.25);  // met on the way in: the box's near face is 2.25 m along the 5 m
+  EXPECT_LT(hit[0].s, 0.5);
+  EXPECT_TRUE(f.motion->movables_along({f.q0}).empty());  // standing clear of it
+  EXPECT_TRUE(f.motion->movables_along({}).empty());
 }
 
 TEST(RobotMotion, ArmQueriesKeepTheBaseFixedAndRejectInvalidStarts) {

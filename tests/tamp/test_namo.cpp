@@ -2,6 +2,10 @@
 // moving pays, the baseline only where there is no detour.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
+#include <iterator>
+
 #include "../common/time_scale.hpp"
 #include "ctamp/tamp/solver.hpp"
 
@@ -102,6 +106,27 @@ TEST(ClutteredTable, TheCanIsPickedAfterTheCupsAreMovedAside) {
     for (const auto& a : s.actions) arm += a.name == "move-arm" ? a.effort : 0.0;
     EXPECT_GT(arm, 0.0);
     EXPECT_GT(s.total_effort, s.actions.front().effort + arm);
+  }
+}
+
+// Twenty cups round the can: every occluder cleared is cleared once, off the
+// lazy arm path it was cleared from (before, the next depth planned a fresh
+// path through the cup's new place, and cleared it again until the attempts
+// ran out).
+TEST(ClutteredTable, DenseTableClearsEachOccluderOnce) {
+  std::ifstream in(std::string(CTAMP_TEST_DATA_DIR) + "/scenes/dense_table.yaml");
+  ASSERT_TRUE(in) << "missing test scene";
+  const std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const io::LoadedScene ls = io::build_scene(io::load_scene_string(yaml, CTAMP_EXAMPLES_DIR, "dense_table.yaml"));
+  tamp::SolverOptions opt;
+  opt.time_limit = 120;
+  const tamp::Solution s = tamp::solve(ls, test_support::scaled(opt));
+  ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
+  EXPECT_EQ(s.actions.back().name, "pick");
+  EXPECT_EQ(s.actions.back().object, "can");
+  ASSERT_FALSE(s.moved_objects.empty());  // the can is occluded
+  for (const auto& o : s.moved_objects) {
+    EXPECT_EQ(std::count(s.moved_objects.begin(), s.moved_objects.end(), o), 1) << o << " moved more than once";
   }
 }
 

@@ -94,6 +94,9 @@ class CollisionWorld {
   bool robot_in_collision(const std::vector<Isometry>& link_poses, CheckMode mode) const;
   /// True if two robot bodies (or a body and a carried object) collide, except disabled pairs.
   bool robot_self_collision(const std::vector<Isometry>& link_poses) const;
+  /// robot_in_collision, then (with `check_self`) robot_self_collision, the
+  /// robot posed once for both: the validity check of the planners.
+  bool robot_collides(const std::vector<Isometry>& link_poses, CheckMode mode, bool check_self) const;
   /// Movable objects the robot touches in this configuration, by name, sorted.
   std::vector<std::string> touching_movables(const std::vector<Isometry>& link_poses) const;
   /// Smallest distance between the robot and the objects of `mode` (m); negative or 0 when in contact.
@@ -117,6 +120,7 @@ class CollisionWorld {
   void reset_stats();
 
  private:
+  bool self_collision_posed() const;  // robot_self_collision with the robot as last posed
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

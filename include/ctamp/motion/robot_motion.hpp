@@ -74,6 +74,13 @@ class RobotMotion {
   /// no path exists: kNoPath; or the shortest grid path, if the exact check
   /// accepts it); then the OMPL planner. kStaticOnly is the lazy query: its result lists the
   /// movable objects the path crosses, in order (path sampled every `contact_step` m or rad).
+  /// The movable objects that the robot, moving along `path` (full
+  /// configurations, straight between them, the yaw the short way round),
+  /// touches, in the order met, sampled every `contact_step` (m or rad): the
+  /// lazy query's `blocking`, for a path known from elsewhere.
+  std::vector<geometry::PathContact> movables_along(const std::vector<Eigen::VectorXd>& path,
+                                                    double contact_step = 0.02) const;
+
   RobotMotionResult plan(Group group, const Eigen::VectorXd& q_start, const Eigen::VectorXd& goal,
                          geometry::CheckMode mode, const MotionQuery& options, const EffortModel& effort,
                          const MotionContext& context = {}, double contact_step = 0.02) const;
