@@ -156,6 +156,9 @@ std::shared_ptr<const BaseGrid> BaseGrid::shared(const geometry::CollisionWorld&
   // Built outside the lock: another thread may build the same one meanwhile (harmless).
   auto grid = std::make_shared<const BaseGrid>(world, mode, x_min, x_max, y_min, y_max, options);
   std::lock_guard<std::mutex> lock(mutex);
+  for (const auto& entry : cache) {
+    if (entry.first == key) return entry.second;  // built by another thread meanwhile
+  }
   cache.emplace_front(std::move(key), grid);
   if (cache.size() > kKept) cache.pop_back();
   return grid;

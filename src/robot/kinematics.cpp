@@ -103,6 +103,9 @@ std::optional<Eigen::VectorXd> solve_ik(const RobotModel& model, const PlanningG
   if (options.move_base && groups.base_joint < 0) {
     throw std::invalid_argument("solve_ik: move_base needs a planar base joint in the groups");
   }
+  if (options.move_base && !(options.base_slack >= 0.0 && options.yaw_slack >= 0.0)) {
+    throw std::invalid_argument("solve_ik: base_slack and yaw_slack must be >= 0");
+  }
   std::vector<int> qi = arm_q_indices(model, groups);
   const int n_arm = static_cast<int>(qi.size());
   const Joint* base = options.move_base ? &model.joints()[groups.base_joint] : nullptr;
@@ -370,23 +373,39 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
 
   // Bases the reachability map proposes: each puts a sampled tool pose on a
   // grasp, with the arm configuration that does as the IK seed, so IK only
-  // corrects the map's tolerances. Postures nearest the seed's arm first (the
+  // corrects the map's tolerances. Postures near the seed's arm first (the
   // arm goes out to the grasp and back from it: a random posture cost up to
-  // 2 s more each way than one near tucked); three attempts in four while
-  // they last, the fourth (and all once they run out) from the annulus below,
-  // which needs no map.
+  // 2 s more each way than one near tucked), the order jittered by `rng` (a
+  // caller asking again gets other bases, not the same ones); three attempts
+  // in four while they last, the fourth (and all once they run out) from the
+  // annulus below, which needs no map.
   struct Proposed {
     ReachabilityMap::Proposal p;
     int grasp;
-    double change;  // largest arm joint change from the seed (rad or m)
+    double key;  // largest arm joint change from the seed (rad or m), plus the jitter
   };
   std::vector<Proposed> proposed;
   const std::vector<int> arm_qi = arm_q_indices(model, groups);
+  std::vector<char> wraps(arm_qi.size(), 0);
+  for (std::size_t c = 0; c < arm_qi.size(); ++c) {
+    wraps[c] = model.joints()[groups.arm_joints[c]].type == Joint::Type::kContinuous;
+  }
+  // The largest arm joint change from the seed, a continuous joint the short way round.
+  auto arm_change = [&](auto&& value_of) {
+    double m = 0.0;
+    for (std::size_t c = 0; c < arm_qi.size(); ++c) {
+      const double d = value_of(c) - seed[arm_qi[c]];
+      m = std::max(m, std::abs(wraps[c] ? std::remainder(d, 2.0 * kPi) : d));
+    }
+    return m;
+  };
   const auto map = reachability_map(model, groups, seed);
   // Grasps with no sample even near them (a side grasp below the arm's lowest
-  // reach) are left out of the annulus samples' IK too, unless no grasp has
-  // any: most of the IK calls there failed on them, each after all its restarts.
+  // reach) get the annulus samples' IK only one attempt in eight (always, if
+  // no grasp has any): most IK calls there failed on them, each after all its
+  // restarts, yet a sliver of the workspace the map's samples miss may hold them.
   std::vector<char> supported(ng, 0);
+  std::uniform_real_distribution<double> jitter(0.0, 0.3);
   for (int g = 0; g < ng; ++g) {
     const Isometry target = joint_frame.inverse() * (object_pose * grasps[g]);
     supported[g] = !map->propose(target, 0.1, 0.6).empty();
@@ -394,18 +413,12 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
       const double r = std::hypot(p.x - obj.x(), p.y - obj.y());
       if (r < min_radius || r > max_radius) continue;
       const Eigen::VectorXd a = map->arm(p.entry);
-      double change = 0.0;
-      for (std::size_t c = 0; c < arm_qi.size(); ++c) {
-        change = std::max(change, std::abs(a[static_cast<Eigen::Index>(c)] - seed[arm_qi[c]]));
-      }
-      proposed.push_back({p, g, change});
+      const double change = arm_change([&](std::size_t c) { return a[static_cast<Eigen::Index>(c)]; });
+      proposed.push_back({p, g, change + jitter(rng)});
     }
   }
-  std::stable_sort(proposed.begin(), proposed.end(),
-                   [](const Proposed& a, const Proposed& b) { return a.change < b.change; });
-  if (std::none_of(supported.begin(), supported.end(), [](char c) { return c != 0; })) {
-    std::fill(supported.begin(), supported.end(), 1);
-  }
+  std::sort(proposed.begin(), proposed.end(), [](const Proposed& a, const Proposed& b) { return a.key < b.key; });
+  const bool none_supported = std::none_of(supported.begin(), supported.end(), [](char c) { return c != 0; });
   std::size_t next_proposed = 0;
   IkOptions ik_near;
   ik_near.restarts = 0;  // a seed near the answer either converges or the base is not worth retrying
@@ -419,6 +432,11 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
       bool clear = false;
       while (!clear && next_proposed < proposed.size()) {
         const ReachabilityMap::Proposal& p = proposed[next_proposed++].p;
+        // Neighbouring samples propose near-copies of a base already taken.
+        const bool copy = std::any_of(out.begin(), out.end(), [&](const BaseSample& b) {
+          return std::hypot(b.x - p.x, b.y - p.y) < 0.05 && std::abs(std::remainder(b.yaw - p.yaw, 2.0 * kPi)) < 0.1;
+        });
+        if (copy) continue;
         q[bq] = p.x;
         q[bq + 1] = p.y;
         q[bq + 2] = wrap_angle(p.yaw);
@@ -438,11 +456,7 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
         Eigen::VectorXd from_seed = seed;
         from_seed.segment<3>(bq) = q.segment<3>(bq);
         const auto alt = solve_ik(model, groups, object_pose * grasps[pr.grasp], from_seed, rng, ik_near);
-        auto change = [&](const Eigen::VectorXd& v) {
-          double m = 0.0;
-          for (int i : arm_qi) m = std::max(m, std::abs(v[i] - seed[i]));
-          return m;
-        };
+        auto change = [&](const Eigen::VectorXd& v) { return arm_change([&](std::size_t c) { return v[arm_qi[c]]; }); };
         if (alt && change(*alt) < change(*sol)) {
           forward_kinematics(model, *alt, data);
           if (!w.robot_in_collision(data.link_poses, geometry::CheckMode::kAll) && !w.robot_self_collision(data.link_poses)) {
@@ -467,11 +481,13 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
     const double theta = 2.0 * kPi * unit(rng);
     double x = obj.x() + r * std::cos(theta);
     double y = obj.y() + r * std::sin(theta);
-    // Three samples in four stand behind a side grasp, along its approach, near
-    // the arm's reach: a grasp that reaches into a niche or between objects is
+    // Of these (one attempt in four while the map's proposals last, then all),
+    // three in four stand behind a side grasp, along its approach, near the
+    // arm's reach: a grasp that reaches into a niche or between objects is
     // met from a narrow window, which uniform samples over the annulus rarely hit.
     int directed = -1;
-    if (attempt % 4 != 0) {
+    const int annulus_attempt = next_proposed < proposed.size() ? attempt / 4 : attempt;
+    if (annulus_attempt % 4 != 0) {
       const int g = std::uniform_int_distribution<int>(0, ng - 1)(rng);
       const Isometry tool = joint_frame.inverse() * (object_pose * grasps[g]);
       const Eigen::Vector3d approach = tool.linear().col(2);
@@ -520,7 +536,9 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
     for (int k = 0; k < ng; ++k) {
       const int gi = (start + k) % ng;
       const Isometry target = object_pose * grasps[gi];
-      if (!supported[gi] || (target.translation() - shoulder).norm() > reach) continue;
+      if (!supported[gi] && !none_supported && attempt % 8 != 7) continue;
+      // The base may move by the IK's slack: so may the reach.
+      if ((target.translation() - shoulder).norm() > reach + std::hypot(ik.base_slack, ik.base_slack)) continue;
       std::optional<Eigen::VectorXd> sol = solve_ik(model, groups, target, q, rng, ik);
       if (!sol) continue;
       // The base moved with the arm: still in the annulus, and clear there

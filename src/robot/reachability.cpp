@@ -48,9 +48,12 @@ std::vector<double> other_chain_values(const RobotModel& model, const PlanningGr
     const int ji = model.links()[link].parent_joint;
     const Joint& j = model.joints()[ji];
     if (ji == groups.base_joint) break;
-    const bool arm = std::find(groups.arm_joints.begin(), groups.arm_joints.end(), ji) != groups.arm_joints.end();
-    if (!arm && j.mimic_of < 0) {
-      for (int k = 0; k < j.nq; ++k) v.push_back(seed[j.q_index + k]);
+    // A mimic joint follows its source, which may sit off the chain.
+    const int src = j.mimic_of >= 0 ? j.mimic_of : ji;
+    const bool arm = std::find(groups.arm_joints.begin(), groups.arm_joints.end(), src) != groups.arm_joints.end();
+    if (!arm) {
+      const Joint& sj = model.joints()[src];
+      for (int k = 0; k < sj.nq; ++k) v.push_back(seed[sj.q_index + k]);
     }
     link = j.parent_link;
   }

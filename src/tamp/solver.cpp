@@ -53,7 +53,6 @@ struct Branch {
   int node = -1;
 };
 
-// Distance (m) in the plane from p to the polyline of the base path's (x, y).
 // The turn about the vertical (rad) that maps an upright shape onto itself; 0
 // for any turn (a cylinder), 2 pi for none known (a mesh).
 double symmetry_period(const geometry::Shape& shape) {
@@ -68,6 +67,7 @@ double symmetry_period(const geometry::Shape& shape) {
   }
 }
 
+// Distance (m) in the plane from p to the polyline of the base path's (x, y).
 double distance_to_path(const std::vector<Eigen::VectorXd>& path, const Eigen::Vector2d& p) {
   double best = kInf;
   for (std::size_t i = 0; i < path.size(); ++i) {
@@ -985,13 +985,6 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
     State s2 = s;
     s2.poses[blocker] = place;
     auto m2 = motion_for(s2);
-    {
-      // Nor where the whole arm passes on that path, not just the tool: the
-      // elbow sweeps wider, and an occluder put there blocks it again.
-      bool in_way = false;
-      for (const auto& contact : m2->movables_along(arm_path)) in_way = in_way || contact.object == blocker;
-      if (in_way) continue;
-    }
     if (!m2->world().objects_touching(blocker).empty()) {
       // Resting on the surface touches it; only other movables and walls count.
       bool bad = false;
@@ -1008,6 +1001,14 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
     motion::RobotMotion w2(sc_.model, sc_.groups, m2->world(), limits_);
     w2.world().remove_object(blocker);
     if (!w2.valid(*ik, CheckMode::kAll)) continue;
+    {
+      // Nor where the whole arm passes on that path, not just the tool: the
+      // elbow sweeps wider, and an occluder put there blocks it again. Only
+      // the blocker counts here (the others were in the way already).
+      motion::RobotMotion only(sc_.model, sc_.groups, geometry::CollisionWorld{}, limits_);
+      only.world().add_object(blocker, so->shape, place, true);
+      if (!only.movables_along(arm_path).empty()) continue;
+    }
     ++found;
     const std::string problem = relocation_problem(blocker, {{"bp-cur", s.q}}, "bp-cur", "bp-cur");
     const auto plan = task_plan(problem);

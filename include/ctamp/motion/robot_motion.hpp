@@ -68,12 +68,6 @@ class RobotMotion {
   /// The same, optionally without the self-collision test (it does not change while only the base moves).
   bool valid(const Eigen::VectorXd& q, geometry::CheckMode mode, bool check_self) const;
 
-  /// Plans `group` from `q_start` to `goal` (group coordinates), the rest of the
-  /// robot fixed at q_start. The straight line is tried first (when free it is
-  /// the shortest path); base queries then consult the floor grid (a proof that
-  /// no path exists: kNoPath; or the shortest grid path, if the exact check
-  /// accepts it); then the OMPL planner. kStaticOnly is the lazy query: its result lists the
-  /// movable objects the path crosses, in order (path sampled every `contact_step` m or rad).
   /// The movable objects that the robot, moving along `path` (full
   /// configurations, straight between them, the yaw the short way round),
   /// touches, in the order met, sampled every `contact_step` (m or rad): the
@@ -81,6 +75,12 @@ class RobotMotion {
   std::vector<geometry::PathContact> movables_along(const std::vector<Eigen::VectorXd>& path,
                                                     double contact_step = 0.02) const;
 
+  /// Plans `group` from `q_start` to `goal` (group coordinates), the rest of the
+  /// robot fixed at q_start. The straight line is tried first (when free it is
+  /// the shortest path); base queries then consult the floor grid (a proof that
+  /// no path exists: kNoPath; or the shortest grid path, if the exact check
+  /// accepts it); then the OMPL planner. kStaticOnly is the lazy query: its result lists the
+  /// movable objects the path crosses, in order (path sampled every `contact_step` m or rad).
   RobotMotionResult plan(Group group, const Eigen::VectorXd& q_start, const Eigen::VectorXd& goal,
                          geometry::CheckMode mode, const MotionQuery& options, const EffortModel& effort,
                          const MotionContext& context = {}, double contact_step = 0.02) const;

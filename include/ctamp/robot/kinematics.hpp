@@ -23,13 +23,13 @@ struct IkOptions {
   int max_iterations = 200;            ///< per attempt
   int restarts = 20;                   ///< random restarts after the seeded attempt
   double damping = 0.05;
-  /// Whole-body IK: the planar base joint moves too, within `base_slack` (m)
-  /// and `yaw_slack` (rad) of the seed's base, so a base that stands a little
-  /// off reach still converges; restarts keep the seed's base. Needs
-  /// groups.base_joint.
+  /// Whole-body IK: the planar base joint moves too, within `base_slack` of
+  /// the seed's base along x and along y and within `yaw_slack` of its yaw, so
+  /// a base that stands a little off reach still converges; restarts keep the
+  /// seed's base. Needs groups.base_joint; negative slacks are refused.
   bool move_base = false;
-  double base_slack = 0.2;
-  double yaw_slack = 0.5;
+  double base_slack = 0.2;  ///< m, per axis
+  double yaw_slack = 0.5;   ///< rad
 };
 
 /// Moves only the arm joints of `seed` (and the base, with
@@ -66,7 +66,11 @@ double arm_reach(const RobotModel& model, const PlanningGroups& groups);
 /// `count` base poses with the arm configuration found for each. The robot
 /// drives to a base with its arm as in `seed`, so a base where that
 /// configuration collides with anything, `object_name` included, is skipped
-/// before any IK.
+/// before any IK. Bases come mostly from the arm's reachability map
+/// (reachability.hpp), postures near the seed's arm first; the others from
+/// the annulus [min_radius, max_radius] (m) round the object, where whole-body
+/// IK may move the base by up to 0.2 m per axis and 0.5 rad (the result stays
+/// in the annulus). Grasps no map sample comes near get few of those tries.
 struct BaseSample {
   double x = 0, y = 0, yaw = 0;
   Eigen::VectorXd q;     ///< full configuration (base and arm)

@@ -17,6 +17,8 @@
 
 namespace ctamp::robot {
 
+/// Tool poses of the arm sampled once, relative to the planar base joint, and
+/// the base poses that put one of them on a target (see the file comment).
 class ReachabilityMap {
  public:
   struct Options {
@@ -35,7 +37,7 @@ class ReachabilityMap {
   /// sample it comes from (arm joints in group order).
   struct Proposal {
     double x = 0, y = 0, yaw = 0;  ///< base joint values (m, m, rad)
-    int entry = -1;
+    int entry = -1;                ///< the sample it comes from, for arm()
   };
   /// Every sample whose tool height is within `dz` (m) of `target`'s and whose
   /// tilt (the up direction seen from the tool) is within `max_tilt` (rad),
@@ -43,8 +45,10 @@ class ReachabilityMap {
   /// position. `target` is in the frame of the planar joint (its parent link's
   /// frame times its origin), where the base pose (x, y, yaw) is expressed.
   std::vector<Proposal> propose(const Isometry& target, double dz = 0.04, double max_tilt = 0.3) const;
-  /// The arm joint values of a sample, in group order.
+  /// The arm joint values of a sample, in group order (rad or m); throws
+  /// std::out_of_range for an entry outside [0, size()).
   Eigen::VectorXd arm(int entry) const;
+  /// The number of samples.
   int size() const { return static_cast<int>(z_.size()); }
 
  private:
