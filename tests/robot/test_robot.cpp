@@ -554,6 +554,11 @@ TEST(Kinematics, WholeBodyIkMovesTheBaseWithinItsSlack) {
   std::printf("  whole-body IK: %d of %d (arm only: %d)\n", whole, tried, plain);
   EXPECT_GT(whole, plain + 10);
   EXPECT_GE(whole, tried / 2);
+  // Negative slacks are refused.
+  IkOptions negative;
+  negative.move_base = true;
+  negative.base_slack = -0.1;
+  EXPECT_THROW(solve_ik(*m, g, Isometry::Identity(), m->neutral(), rng, negative), std::invalid_argument);
   // Without a base joint in the groups, moving it is refused.
   PlanningGroups no_base = g;
   no_base.base_joint = -1;
@@ -677,6 +682,17 @@ TEST(BasePoses, SamplesReachTheGraspAndAreCollisionFree) {
   }
   // The caller's world is untouched.
   EXPECT_TRUE(world.has_object("cup"));
+  // Asked again (the generator moved on), other bases: a caller that found no
+  // use for the first ones gets new ones to try.
+  const auto again = sample_base_poses(*m, g, world, "cup", cup, grasps, seed, rng, 3, 400, 0.3, 1.2);
+  ASSERT_FALSE(again.empty());
+  bool differs = false;
+  for (const BaseSample& a : again) {
+    bool seen = false;
+    for (const BaseSample& s : samples) seen = seen || (std::hypot(a.x - s.x, a.y - s.y) < 1e-6 && std::abs(a.yaw - s.yaw) < 1e-6);
+    differs = differs || !seen;
+  }
+  EXPECT_TRUE(differs);
 
   // Nothing reachable: the object far above the robot.
   Isometry sky = Isometry::Identity();
