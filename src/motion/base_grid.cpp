@@ -108,6 +108,18 @@ Footprint footprint_of(const geometry::Shape& shape, const geometry::Isometry& p
 
 namespace {
 
+// Calls f(shape, pose) on every object a grid of `mode` counts: the movable
+// ones only in full mode, and never what the robot carries.
+template <class F>
+void for_each_floor_object(const geometry::CollisionWorld& world, geometry::CheckMode mode, F&& f) {
+  const std::vector<std::string> attached = world.attached();
+  for (const auto& name : world.object_names()) {
+    if (mode == geometry::CheckMode::kStaticOnly && world.is_movable(name)) continue;
+    if (std::find(attached.begin(), attached.end(), name) != attached.end()) continue;
+    f(world.shape(name), world.pose(name));
+  }
+}
+
 // What a grid depends on, compared exactly: a hit is the same grid.
 struct GridKey {
   std::vector<double> numbers;  // rectangle, options, then per object its shape and pose
@@ -120,18 +132,13 @@ GridKey grid_key(const geometry::CollisionWorld& world, geometry::CheckMode mode
   GridKey k;
   k.numbers = {x_min, x_max, y_min, y_max, o.resolution, o.radius, o.z_min, o.z_max,
                o.upright_primitives_only ? 1.0 : 0.0};
-  const std::vector<std::string> attached = world.attached();
-  for (const auto& name : world.object_names()) {
-    if (mode == geometry::CheckMode::kStaticOnly && world.is_movable(name)) continue;
-    if (std::find(attached.begin(), attached.end(), name) != attached.end()) continue;
-    const geometry::Shape& shape = world.shape(name);
-    const geometry::Isometry pose = world.pose(name);
+  for_each_floor_object(world, mode, [&](const geometry::Shape& shape, const geometry::Isometry& pose) {
     k.numbers.push_back(static_cast<double>(shape.type));
     k.numbers.insert(k.numbers.end(), {shape.box_size.x(), shape.box_size.y(), shape.box_size.z(), shape.radius,
                                        shape.length});
     k.numbers.insert(k.numbers.end(), pose.matrix().data(), pose.matrix().data() + 16);
     if (shape.mesh) k.meshes.push_back(shape.mesh);
-  }
+  });
   return k;
 }
 
@@ -175,18 +182,13 @@ BaseGrid::BaseGrid(const geometry::CollisionWorld& world, geometry::CheckMode mo
   // A guard on memory: 10 million cells (a 158 m square at 5 cm).
   if (static_cast<double>(nx_) * ny_ > 1e7) throw std::invalid_argument("BaseGrid: too many cells for the workspace");
   blocked_.assign(static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_), 0);
-  const std::vector<std::string> attached = world.attached();
-  for (const auto& name : world.object_names()) {
-    if (mode == geometry::CheckMode::kStaticOnly && world.is_movable(name)) continue;
-    if (std::find(attached.begin(), attached.end(), name) != attached.end()) continue;
-    const geometry::Shape& shape = world.shape(name);
-    const geometry::Isometry pose = world.pose(name);
+  for_each_floor_object(world, mode, [&](const geometry::Shape& shape, const geometry::Isometry& pose) {
     if (o.upright_primitives_only) {
       const bool prism = shape.type == geometry::Shape::Type::kBox || shape.type == geometry::Shape::Type::kCylinder;
-      if (!prism || std::abs(pose.linear()(2, 2)) < 1.0 - 1e-9) continue;
+      if (!prism || std::abs(pose.linear()(2, 2)) < 1.0 - 1e-9) return;
     }
     const Footprint f = footprint_of(shape, pose);
-    if (f.hull.empty() || f.z_max < o.z_min || f.z_min > o.z_max) continue;
+    if (f.hull.empty() || f.z_max < o.z_min || f.z_min > o.z_max) return;
     double bx0 = f.hull[0].x(), bx1 = bx0, by0 = f.hull[0].y(), by1 = by0;
     for (const auto& v : f.hull) {
       bx0 = std::min(bx0, v.x());
@@ -208,7 +210,7 @@ BaseGrid::BaseGrid(const geometry::CollisionWorld& world, geometry::CheckMode mo
         if (distance_to_polygon(f.hull, c) <= o.radius) blocked_[k] = 1;
       }
     }
-  }
+  });
 }
 
 int BaseGrid::index(const Eigen::Vector2d& p) const {
