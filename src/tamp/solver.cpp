@@ -1067,107 +1067,107 @@ Solution Engine::run_fetch(const std::string& target, Clock::time_point t0) {
   // and a budget left unused proves nothing.
   constexpr int kFetchRounds = 4;
   for (int round = 0; round < kFetchRounds && best.cost == kInf; ++round) {
-  std::string budget_why;
-  if (out_of_budget(budget_why)) break;
-  auto bases = robot::sample_base_poses(*sc_.model, sc_.groups, statics, target, start_.poses.at(target), grasps,
-                                        start_.q, rng_, 4, 2400, 0.45, kPickRadius, &deadline_);
-  if (bases.empty() && round == 0) {
-    // The sampler stops with the budget: then nothing was proven.
-    std::string why;
-    if (out_of_budget(why)) return finish(Status::kLimitReached, "no base pose reaches a grasp of " + target + " yet: " + why);
-    return finish(Status::kUnsolvable, "no base pose reaches a grasp of " + target);
-  }
-  if (round > 0) trace("fetch round %d: %zu more base poses for %s", round + 1, bases.size(), target.c_str());
-  std::sort(bases.begin(), bases.end(), [&](const robot::BaseSample& a, const robot::BaseSample& b) {
-    return base_bound(start_.q, a.q) < base_bound(start_.q, b.q);
-  });
-  for (const auto& cand : bases) {
-    std::string why;
-    if (out_of_budget(why)) break;
-    if (best.cost < kInf && effort_bound(start_.q, cand.q) >= best.cost) {
-      ++sol_.stats.branches_pruned;
-      continue;
+    std::string budget_why;
+    if (out_of_budget(budget_why)) break;
+    auto bases = robot::sample_base_poses(*sc_.model, sc_.groups, statics, target, start_.poses.at(target), grasps,
+                                          start_.q, rng_, 4, 2400, 0.45, kPickRadius, &deadline_);
+    if (bases.empty() && round == 0) {
+      // The sampler stops with the budget: then nothing was proven.
+      std::string why;
+      if (out_of_budget(why)) return finish(Status::kLimitReached, "no base pose reaches a grasp of " + target + " yet: " + why);
+      return finish(Status::kUnsolvable, "no base pose reaches a grasp of " + target);
     }
-    incumbent_ = best.cost;
-    Branch drive = refine_move(start_, cand.q.head<3>(), 0, 0.0, root, "grasp pose of " + target);
-    if (drive.cost == kInf) continue;
-    State s = drive.end;
-    Branch total = drive;
-    int node = drive.node;
-    bool ok = true;
-    std::vector<Eigen::VectorXd> kept;  // the lazy arm path that the clearing so far made room along
-    for (int depth = 0; ok; ++depth) {
-      Eigen::VectorXd grasp_q = cand.q;
-      grasp_q.head<3>() = s.q.head<3>();
-      auto m = motion_for(s);
-      motion::RobotMotion without(sc_.model, sc_.groups, m->world(), limits_);
-      without.world().remove_object(target);
-      // After a clearing, the same lazy path: its placements kept clear of
-      // it, and a fresh one (another random tree) may run through them.
-      motion::RobotMotionResult lazy;
-      if (!kept.empty() && (kept.front() - s.q).norm() < 1e-9) {
-        lazy.status = motion::MotionStatus::kExact;
-        lazy.path = kept;
-        lazy.blocking = without.movables_along(kept);
-      } else {
-        lazy = query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, grasp_q),
-                     CheckMode::kStaticOnly);
+    if (round > 0) trace("fetch round %d: %zu more base poses for %s", round + 1, bases.size(), target.c_str());
+    std::sort(bases.begin(), bases.end(), [&](const robot::BaseSample& a, const robot::BaseSample& b) {
+      return base_bound(start_.q, a.q) < base_bound(start_.q, b.q);
+    });
+    for (const auto& cand : bases) {
+      std::string why;
+      if (out_of_budget(why)) break;
+      if (best.cost < kInf && effort_bound(start_.q, cand.q) >= best.cost) {
+        ++sol_.stats.branches_pruned;
+        continue;
       }
-      if (lazy.exact()) kept = lazy.path;
-      if (!lazy.exact()) {
-        failures_.push_back("no arm path to the grasp of " + target + " even ignoring movables");
-        ok = false;
-        break;
-      }
-      auto full = query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, grasp_q), CheckMode::kAll);
-      double direct = full.exact() ? full.effort : kInf;
-      Branch cleared;
-      if (!lazy.blocking.empty() && depth < opt_.max_relocations &&
-          (opt_.mode == Mode::kEffort || !full.exact())) {
-        // The first occluder that can be moved: one deeper in may only be
-        // graspable once those in front of it are gone.
-        // An occluder whose own approach is blocked puts its blockers on the
-        // list: they are cleared first (objects deeper in are reached later).
-        std::vector<std::string> candidates;
-        for (const auto& contact : lazy.blocking) candidates.push_back(contact.object);
-        for (std::size_t c = 0; c < candidates.size() && c < 8; ++c) {
-          std::vector<std::string> behind;
-          cleared = clear_on_surface(s, candidates[c], target, lazy.path, node, &behind);
-          if (cleared.cost < kInf) break;
-          for (const auto& o : behind) {
-            if (o != target && std::find(candidates.begin(), candidates.end(), o) == candidates.end()) candidates.push_back(o);
-          }
+      incumbent_ = best.cost;
+      Branch drive = refine_move(start_, cand.q.head<3>(), 0, 0.0, root, "grasp pose of " + target);
+      if (drive.cost == kInf) continue;
+      State s = drive.end;
+      Branch total = drive;
+      int node = drive.node;
+      bool ok = true;
+      std::vector<Eigen::VectorXd> kept;  // the lazy arm path that the clearing so far made room along
+      for (int depth = 0; ok; ++depth) {
+        Eigen::VectorXd grasp_q = cand.q;
+        grasp_q.head<3>() = s.q.head<3>();
+        auto m = motion_for(s);
+        motion::RobotMotion without(sc_.model, sc_.groups, m->world(), limits_);
+        without.world().remove_object(target);
+        // After a clearing, the same lazy path: its placements kept clear of
+        // it, and a fresh one (another random tree) may run through them.
+        motion::RobotMotionResult lazy;
+        if (!kept.empty() && (kept.front() - s.q).norm() < 1e-9) {
+          lazy.status = motion::MotionStatus::kExact;
+          lazy.path = kept;
+          lazy.blocking = without.movables_along(kept);
+        } else {
+          lazy = query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, grasp_q),
+                       CheckMode::kStaticOnly);
         }
-      }
-      if (direct <= cleared.cost || cleared.cost == kInf) {
-        if (direct == kInf) {
-          failures_.push_back("the arm cannot reach " + target + " past " +
-                              (lazy.blocking.empty() ? std::string("the obstacles") : lazy.blocking.front().object));
+        if (lazy.exact()) kept = lazy.path;
+        if (!lazy.exact()) {
+          failures_.push_back("no arm path to the grasp of " + target + " even ignoring movables");
           ok = false;
           break;
         }
-        SolvedAction arm{"move-arm", {"tucked", "extended"}, full.trajectory.duration(), full.effort, full.path, full.trajectory, {}, Isometry::Identity()};
-        SolvedAction pick;
-        pick.name = "pick";
-        pick.args = {target};
-        pick.object = target;
-        pick.duration = sc_.scene.durations.grasp;
-        pick.effort = effort_->action(motion::DiscreteAction::kGrasp);
-        total.cost += arm.effort + pick.effort;
-        total.actions.push_back(std::move(arm));
-        total.actions.push_back(std::move(pick));
-        node = add_node("holding " + target, total.cost, node, "pick(" + target + ")");
-        total.node = node;
-        break;
+        auto full = query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, grasp_q), CheckMode::kAll);
+        double direct = full.exact() ? full.effort : kInf;
+        Branch cleared;
+        if (!lazy.blocking.empty() && depth < opt_.max_relocations &&
+            (opt_.mode == Mode::kEffort || !full.exact())) {
+          // The first occluder that can be moved: one deeper in may only be
+          // graspable once those in front of it are gone.
+          // An occluder whose own approach is blocked puts its blockers on the
+          // list: they are cleared first (objects deeper in are reached later).
+          std::vector<std::string> candidates;
+          for (const auto& contact : lazy.blocking) candidates.push_back(contact.object);
+          for (std::size_t c = 0; c < candidates.size() && c < 8; ++c) {
+            std::vector<std::string> behind;
+            cleared = clear_on_surface(s, candidates[c], target, lazy.path, node, &behind);
+            if (cleared.cost < kInf) break;
+            for (const auto& o : behind) {
+              if (o != target && std::find(candidates.begin(), candidates.end(), o) == candidates.end()) candidates.push_back(o);
+            }
+          }
+        }
+        if (direct <= cleared.cost || cleared.cost == kInf) {
+          if (direct == kInf) {
+            failures_.push_back("the arm cannot reach " + target + " past " +
+                                (lazy.blocking.empty() ? std::string("the obstacles") : lazy.blocking.front().object));
+            ok = false;
+            break;
+          }
+          SolvedAction arm{"move-arm", {"tucked", "extended"}, full.trajectory.duration(), full.effort, full.path, full.trajectory, {}, Isometry::Identity()};
+          SolvedAction pick;
+          pick.name = "pick";
+          pick.args = {target};
+          pick.object = target;
+          pick.duration = sc_.scene.durations.grasp;
+          pick.effort = effort_->action(motion::DiscreteAction::kGrasp);
+          total.cost += arm.effort + pick.effort;
+          total.actions.push_back(std::move(arm));
+          total.actions.push_back(std::move(pick));
+          node = add_node("holding " + target, total.cost, node, "pick(" + target + ")");
+          total.node = node;
+          break;
+        }
+        total.cost += cleared.cost;
+        total.actions.insert(total.actions.end(), cleared.actions.begin(), cleared.actions.end());
+        total.moved.insert(total.moved.end(), cleared.moved.begin(), cleared.moved.end());
+        s = cleared.end;
+        node = cleared.node;
       }
-      total.cost += cleared.cost;
-      total.actions.insert(total.actions.end(), cleared.actions.begin(), cleared.actions.end());
-      total.moved.insert(total.moved.end(), cleared.moved.begin(), cleared.moved.end());
-      s = cleared.end;
-      node = cleared.node;
+      if (ok && total.cost < best.cost) best = std::move(total);
     }
-    if (ok && total.cost < best.cost) best = std::move(total);
-  }
   }
   if (best.cost == kInf) {
     std::string why;
