@@ -451,22 +451,23 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
       if (!sol) continue;
       // The map's posture is a random one; from the seed's arm, at the base now
       // known to reach, IK often lands nearer the seed (a shorter arm motion
-      // there and back). The nearer of the two, by the largest joint change.
-      {
-        Eigen::VectorXd from_seed = seed;
-        from_seed.segment<3>(bq) = q.segment<3>(bq);
-        const auto alt = solve_ik(model, groups, object_pose * grasps[pr.grasp], from_seed, rng, ik_near);
-        auto change = [&](const Eigen::VectorXd& v) { return arm_change([&](std::size_t c) { return v[arm_qi[c]]; }); };
-        if (alt && change(*alt) < change(*sol)) {
-          forward_kinematics(model, *alt, data);
-          if (!w.robot_in_collision(data.link_poses, geometry::CheckMode::kAll) && !w.robot_self_collision(data.link_poses)) {
-            sol = alt;
-          }
-        }
+      // there and back). The nearer of the two that is collision free, by the
+      // largest joint change.
+      Eigen::VectorXd from_seed = seed;
+      from_seed.segment<3>(bq) = q.segment<3>(bq);
+      const auto alt = solve_ik(model, groups, object_pose * grasps[pr.grasp], from_seed, rng, ik_near);
+      auto change = [&](const Eigen::VectorXd& v) { return arm_change([&](std::size_t c) { return v[arm_qi[c]]; }); };
+      auto free = [&](const Eigen::VectorXd& v) {
+        forward_kinematics(model, v, data);
+        return !w.robot_collides(data.link_poses, geometry::CheckMode::kAll, true);
+      };
+      std::optional<Eigen::VectorXd> chosen;
+      const Eigen::VectorXd* answers[] = {&*sol, alt ? &*alt : nullptr};
+      for (const Eigen::VectorXd* c : answers) {
+        if (c && (!chosen || change(*c) < change(*chosen)) && free(*c)) chosen = *c;
       }
-      forward_kinematics(model, *sol, data);
-      if (w.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) continue;
-      if (w.robot_self_collision(data.link_poses)) continue;
+      if (!chosen) continue;
+      sol = chosen;
       BaseSample s;
       s.x = q[bq];
       s.y = q[bq + 1];
