@@ -248,6 +248,7 @@ class Engine {
   std::vector<Branch> relocate(const State& s, const std::string& object, const std::vector<Eigen::VectorXd>& lazy_path,
                                int parent, const Eigen::VectorXd& target, double cost_so_far);
   Solution run_fetch(const std::string& target, Clock::time_point t0);
+  bool grasp_from(const std::string& target, const robot::BaseSample& cand, Branch& total);
   std::string relocation_problem(const std::string& object,
                                  const std::vector<std::pair<std::string, Eigen::VectorXd>>& bases,
                                  const std::string& pick_base, const std::string& place_base) const;
@@ -1029,6 +1030,87 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
   return best;
 }
 
+// From the base pose the drive in `total` reached: clear what occludes the
+// arm's lazy path to `cand`'s grasp of the target, occluder after occluder,
+// then grasp it, all appended to `total`. False when the grasp is not reached.
+bool Engine::grasp_from(const std::string& target, const robot::BaseSample& cand, Branch& total) {
+  State s = total.end;
+  int node = total.node;
+  bool ok = true;
+  std::vector<Eigen::VectorXd> kept;  // the lazy arm path that the clearing so far made room along
+  for (int depth = 0; ok; ++depth) {
+    Eigen::VectorXd grasp_q = cand.q;
+    grasp_q.head<3>() = s.q.head<3>();
+    auto m = motion_for(s);
+    motion::RobotMotion without(sc_.model, sc_.groups, m->world(), limits_);
+    without.world().remove_object(target);
+    // After a clearing, the same lazy path: its placements kept clear of
+    // it, and a fresh one (another random tree) may run through them.
+    motion::RobotMotionResult lazy;
+    if (!kept.empty() && (kept.front() - s.q).norm() < 1e-9) {
+      lazy.status = motion::MotionStatus::kExact;
+      lazy.path = kept;
+      lazy.blocking = without.movables_along(kept);
+    } else {
+      lazy = query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, grasp_q),
+                   CheckMode::kStaticOnly);
+    }
+    if (lazy.exact()) kept = lazy.path;
+    if (!lazy.exact()) {
+      failures_.push_back("no arm path to the grasp of " + target + " even ignoring movables");
+      ok = false;
+      break;
+    }
+    auto full = query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, grasp_q), CheckMode::kAll);
+    double direct = full.exact() ? full.effort : kInf;
+    Branch cleared;
+    if (!lazy.blocking.empty() && depth < opt_.max_relocations &&
+        (opt_.mode == Mode::kEffort || !full.exact())) {
+      // The first occluder that can be moved: one deeper in may only be
+      // graspable once those in front of it are gone.
+      // An occluder whose own approach is blocked puts its blockers on the
+      // list: they are cleared first (objects deeper in are reached later).
+      std::vector<std::string> candidates;
+      for (const auto& contact : lazy.blocking) candidates.push_back(contact.object);
+      for (std::size_t c = 0; c < candidates.size() && c < 8; ++c) {
+        std::vector<std::string> behind;
+        cleared = clear_on_surface(s, candidates[c], target, lazy.path, node, &behind);
+        if (cleared.cost < kInf) break;
+        for (const auto& o : behind) {
+          if (o != target && std::find(candidates.begin(), candidates.end(), o) == candidates.end()) candidates.push_back(o);
+        }
+      }
+    }
+    if (direct <= cleared.cost || cleared.cost == kInf) {
+      if (direct == kInf) {
+        failures_.push_back("the arm cannot reach " + target + " past " +
+                            (lazy.blocking.empty() ? std::string("the obstacles") : lazy.blocking.front().object));
+        ok = false;
+        break;
+      }
+      SolvedAction arm{"move-arm", {"tucked", "extended"}, full.trajectory.duration(), full.effort, full.path, full.trajectory, {}, Isometry::Identity()};
+      SolvedAction pick;
+      pick.name = "pick";
+      pick.args = {target};
+      pick.object = target;
+      pick.duration = sc_.scene.durations.grasp;
+      pick.effort = effort_->action(motion::DiscreteAction::kGrasp);
+      total.cost += arm.effort + pick.effort;
+      total.actions.push_back(std::move(arm));
+      total.actions.push_back(std::move(pick));
+      node = add_node("holding " + target, total.cost, node, "pick(" + target + ")");
+      total.node = node;
+      break;
+    }
+    total.cost += cleared.cost;
+    total.actions.insert(total.actions.end(), cleared.actions.begin(), cleared.actions.end());
+    total.moved.insert(total.moved.end(), cleared.moved.begin(), cleared.moved.end());
+    s = cleared.end;
+    node = cleared.node;
+  }
+  return ok;
+}
+
 // Goal (holding TARGET): drive to a base pose from which a grasp of the target
 // is reachable (Traverse over the base motion), clear what occludes the arm's
 // lazy path to the grasp, then grasp.
@@ -1091,82 +1173,7 @@ Solution Engine::run_fetch(const std::string& target, Clock::time_point t0) {
       incumbent_ = best.cost;
       Branch drive = refine_move(start_, cand.q.head<3>(), 0, 0.0, root, "grasp pose of " + target);
       if (drive.cost == kInf) continue;
-      State s = drive.end;
-      Branch total = drive;
-      int node = drive.node;
-      bool ok = true;
-      std::vector<Eigen::VectorXd> kept;  // the lazy arm path that the clearing so far made room along
-      for (int depth = 0; ok; ++depth) {
-        Eigen::VectorXd grasp_q = cand.q;
-        grasp_q.head<3>() = s.q.head<3>();
-        auto m = motion_for(s);
-        motion::RobotMotion without(sc_.model, sc_.groups, m->world(), limits_);
-        without.world().remove_object(target);
-        // After a clearing, the same lazy path: its placements kept clear of
-        // it, and a fresh one (another random tree) may run through them.
-        motion::RobotMotionResult lazy;
-        if (!kept.empty() && (kept.front() - s.q).norm() < 1e-9) {
-          lazy.status = motion::MotionStatus::kExact;
-          lazy.path = kept;
-          lazy.blocking = without.movables_along(kept);
-        } else {
-          lazy = query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, grasp_q),
-                       CheckMode::kStaticOnly);
-        }
-        if (lazy.exact()) kept = lazy.path;
-        if (!lazy.exact()) {
-          failures_.push_back("no arm path to the grasp of " + target + " even ignoring movables");
-          ok = false;
-          break;
-        }
-        auto full = query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, grasp_q), CheckMode::kAll);
-        double direct = full.exact() ? full.effort : kInf;
-        Branch cleared;
-        if (!lazy.blocking.empty() && depth < opt_.max_relocations &&
-            (opt_.mode == Mode::kEffort || !full.exact())) {
-          // The first occluder that can be moved: one deeper in may only be
-          // graspable once those in front of it are gone.
-          // An occluder whose own approach is blocked puts its blockers on the
-          // list: they are cleared first (objects deeper in are reached later).
-          std::vector<std::string> candidates;
-          for (const auto& contact : lazy.blocking) candidates.push_back(contact.object);
-          for (std::size_t c = 0; c < candidates.size() && c < 8; ++c) {
-            std::vector<std::string> behind;
-            cleared = clear_on_surface(s, candidates[c], target, lazy.path, node, &behind);
-            if (cleared.cost < kInf) break;
-            for (const auto& o : behind) {
-              if (o != target && std::find(candidates.begin(), candidates.end(), o) == candidates.end()) candidates.push_back(o);
-            }
-          }
-        }
-        if (direct <= cleared.cost || cleared.cost == kInf) {
-          if (direct == kInf) {
-            failures_.push_back("the arm cannot reach " + target + " past " +
-                                (lazy.blocking.empty() ? std::string("the obstacles") : lazy.blocking.front().object));
-            ok = false;
-            break;
-          }
-          SolvedAction arm{"move-arm", {"tucked", "extended"}, full.trajectory.duration(), full.effort, full.path, full.trajectory, {}, Isometry::Identity()};
-          SolvedAction pick;
-          pick.name = "pick";
-          pick.args = {target};
-          pick.object = target;
-          pick.duration = sc_.scene.durations.grasp;
-          pick.effort = effort_->action(motion::DiscreteAction::kGrasp);
-          total.cost += arm.effort + pick.effort;
-          total.actions.push_back(std::move(arm));
-          total.actions.push_back(std::move(pick));
-          node = add_node("holding " + target, total.cost, node, "pick(" + target + ")");
-          total.node = node;
-          break;
-        }
-        total.cost += cleared.cost;
-        total.actions.insert(total.actions.end(), cleared.actions.begin(), cleared.actions.end());
-        total.moved.insert(total.moved.end(), cleared.moved.begin(), cleared.moved.end());
-        s = cleared.end;
-        node = cleared.node;
-      }
-      if (ok && total.cost < best.cost) best = std::move(total);
+      if (grasp_from(target, cand, drive) && drive.cost < best.cost) best = std::move(drive);
     }
   }
   if (best.cost == kInf) {
