@@ -525,7 +525,7 @@ class Searcher {
     return false;
   }
 
-  // kBudget: the round's own expansion budget (round_budget_end_) ran out.
+  // kBudget: the round's own evaluation budget (round_budget_end_) ran out.
   enum class Outcome { kFound, kExhausted, kLimit, kBudget };
   // Best-first search with f = wg * g + wh * h; nodes with g >= bound are pruned.
   // lm: also alternate with landmark-count queues (lazy search only), as lama-first.
@@ -556,7 +556,7 @@ class Searcher {
   const char* why_ = "";
   std::size_t peak_search_bytes_ = 0;
   std::size_t extra_bytes_ = 0;  // open lists and landmark bits of the running search
-  // best_first stops with kBudget once stats_.expansions reaches this (the anytime rounds).
+  // best_first stops with kBudget once stats_.evaluations reaches this (the anytime rounds).
   std::uint64_t round_budget_end_ = std::numeric_limits<std::uint64_t>::max();
 };
 
@@ -633,7 +633,7 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
   };
   while (any_open()) {
     if (limit(why_)) return Outcome::kLimit;
-    if (stats_.expansions >= round_budget_end_) return Outcome::kBudget;
+    if (stats_.evaluations >= round_budget_end_) return Outcome::kBudget;
     int q = -1;
     for (int c : order) {
       if (!open[c].empty() && (q < 0 || priority[c] < priority[q])) q = c;
@@ -1019,25 +1019,40 @@ SearchResult Searcher::run() {
           }
           greedy_done = true;
         };
-        int wi = 1;  // index into weights of the next weighted A* round
+        // A third sequence on tasks with costs: eager weighted A* guided by
+        // h_add with the costs, w = 5, 3, 2, 1. Eager search ranks each child by
+        // its own h, where lazy search ranks it by its parent's; with costs that
+        // finds the cheaper machine or vehicle where the lazy rounds follow the
+        // unit-cost plan's shape (woodworking: 1290 against 1655 after 60 s).
+        std::unique_ptr<Heuristic> h_eager;
+        if (use_costs_) h_eager = make_heuristic(task_, HeuristicKind::kAdd, true, opt_.helpful_actions);
+        const int num_turns = h_eager ? 3 : 2;
+        int wi = 1;  // index into weights of the next lazy weighted A* round
+        int ei = 1;  // the same for the eager rounds
+        // Budgets count evaluations, which is where the time goes: an eager
+        // expansion evaluates every child, a lazy one only itself.
         std::uint64_t budget = 2000;
         while (!(best_g <= 0.0) && last != Outcome::kLimit) {
           bool proven = false;
-          for (int turn = 0; turn < 2 && !proven && last != Outcome::kLimit && !(best_g <= 0.0); ++turn) {
+          for (int turn = 0; turn < num_turns && !proven && last != Outcome::kLimit && !(best_g <= 0.0); ++turn) {
             if (turn == 0 && greedy_done) continue;
             // A round that finishes leaves the rest of its turn's budget to the next round of its sequence.
-            const std::uint64_t turn_end = stats_.expansions + budget;
+            const std::uint64_t turn_end = stats_.evaluations + budget;
             while (!(best_g <= 0.0)) {
-              // Once the greedy rounds are over, the weighted A* rounds have the time to themselves.
-              round_budget_end_ = greedy_done ? std::numeric_limits<std::uint64_t>::max() : turn_end;
+              // Once the greedy rounds are over, a lone weighted A* sequence has the time to itself.
+              round_budget_end_ = greedy_done && num_turns == 2 ? std::numeric_limits<std::uint64_t>::max() : turn_end;
               std::vector<OpId> p;
               bool pr = false;
               const GreedyRound gr = turn == 0 ? greedy_rounds[greedy_round] : GreedyRound{false, true};
               lm_costs_ = use_costs_ && !gr.unit;
-              Heuristic& hr = gr.unit ? *h_unit : h_round;
+              Heuristic& hr = turn == 2 ? *h_eager : gr.unit ? *h_unit : h_round;
               Landmarks* lmr = gr.landmarks ? lm() : nullptr;
-              last = turn == 0 ? best_first(hr, 0.0, 1.0, opt_.helpful_actions, true, best_g, p, pr, lmr)
-                               : best_first(hr, 1.0, weights[wi], opt_.helpful_actions, true, best_g, p, pr, lmr);
+              int& w = turn == 2 ? ei : wi;
+              if (turn == 0) {
+                last = best_first(hr, 0.0, 1.0, opt_.helpful_actions, true, best_g, p, pr, lmr);
+              } else {
+                last = best_first(hr, 1.0, weights[w], opt_.helpful_actions, turn == 1, best_g, p, pr, lmr);
+              }
               if (last == Outcome::kBudget && turn == 0) next_greedy();
               if (last == Outcome::kLimit || last == Outcome::kBudget) break;
               if (last == Outcome::kFound && !improved(p)) {
@@ -1048,15 +1063,15 @@ SearchResult Searcher::run() {
                 // Greedy rounds do not reopen, so their exhaustion proves nothing.
                 greedy_finished[greedy_round] = 1;
                 next_greedy();
-                if (greedy_done || stats_.expansions >= turn_end) break;
+                if (greedy_done || stats_.evaluations >= turn_end) break;
                 continue;
               }
               if (last == Outcome::kExhausted) {
                 proven = true;  // exhausted with reopening: no cheaper plan exists
                 break;
               }
-              if (wi + 1 < kNumWeights) ++wi;
-              if (stats_.expansions >= turn_end) break;
+              if (w + 1 < kNumWeights) ++w;
+              if (stats_.evaluations >= turn_end) break;
             }
           }
           if (proven) break;
