@@ -314,6 +314,15 @@ double arm_reach(const RobotModel& model, const PlanningGroups& groups) {
   return reach + 0.05;  // slack for rounding in the bound
 }
 
+namespace {
+// The map's wider tolerance (m, rad): a grasp with no sample even this near is "unsupported".
+constexpr double kLooseDz = 0.1, kLooseTilt = 0.6;
+// Below this many strict proposals for a grasp, the loose ones join in, after
+// every strict one (their key is offset by more than any arm change, in rad).
+constexpr std::size_t kFewProposals = 8;
+constexpr double kLoosePenalty = 1000.0;
+}  // namespace
+
 std::vector<BaseSample> sample_base_poses(const RobotModel& model, const PlanningGroups& groups,
                                           const geometry::CollisionWorld& world, const std::string& object_name,
                                           const Isometry& object_pose, const std::vector<Isometry>& grasps,
@@ -383,6 +392,7 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
     ReachabilityMap::Proposal p;
     int grasp;
     double key;  // largest arm joint change from the seed (rad or m), plus the jitter
+    bool loose;  // from the wider tolerance: IK moves the base to make up the difference
   };
   std::vector<Proposed> proposed;
   const std::vector<int> arm_qi = arm_q_indices(model, groups);
@@ -408,13 +418,32 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
   std::uniform_real_distribution<double> jitter(0.0, 0.3);
   for (int g = 0; g < ng; ++g) {
     const Isometry target = joint_frame.inverse() * (object_pose * grasps[g]);
-    supported[g] = !map->propose(target, 0.1, 0.6).empty();
-    for (const auto& p : map->propose(target)) {
-      const double r = std::hypot(p.x - obj.x(), p.y - obj.y());
-      if (r < min_radius || r > max_radius) continue;
-      const Eigen::VectorXd a = map->arm(p.entry);
-      const double change = arm_change([&](std::size_t c) { return a[static_cast<Eigen::Index>(c)]; });
-      proposed.push_back({p, g, change + jitter(rng)});
+    const auto loose = map->propose(target, kLooseDz, kLooseTilt);
+    supported[g] = !loose.empty();
+    auto add = [&](const std::vector<ReachabilityMap::Proposal>& ps, bool is_loose) {
+      std::size_t added = 0;
+      for (const auto& p : ps) {
+        const double r = std::hypot(p.x - obj.x(), p.y - obj.y());
+        if (r < min_radius || r > max_radius) continue;
+        const Eigen::VectorXd a = map->arm(p.entry);
+        const double change = arm_change([&](std::size_t c) { return a[static_cast<Eigen::Index>(c)]; });
+        proposed.push_back({p, g, change + jitter(rng) + (is_loose ? kLoosePenalty : 0.0), is_loose});
+        ++added;
+      }
+      return added;
+    };
+    const auto strict = map->propose(target);
+    // Near the edge of the workspace (a board on the floor) few samples fall
+    // within the strict tolerance and the annulus; the wider tolerance's seeds
+    // are still far better than the annulus' random bases, and whole-body IK
+    // closes the gap.
+    if (add(strict, false) < kFewProposals) {
+      std::vector<ReachabilityMap::Proposal> extra;
+      for (const auto& p : loose) {
+        const bool dup = std::any_of(strict.begin(), strict.end(), [&](const auto& q) { return q.entry == p.entry; });
+        if (!dup) extra.push_back(p);
+      }
+      add(extra, true);
     }
   }
   std::sort(proposed.begin(), proposed.end(), [](const Proposed& a, const Proposed& b) { return a.key < b.key; });
@@ -422,6 +451,8 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
   std::size_t next_proposed = 0;
   IkOptions ik_near;
   ik_near.restarts = 0;  // a seed near the answer either converges or the base is not worth retrying
+  IkOptions ik_loose = ik_near;
+  ik_loose.move_base = true;
   for (int attempt = 0; attempt < max_tries && static_cast<int>(out.size()) < count; ++attempt) {
     if (stop && stop->should_stop()) break;  // the caller's budget or a cancellation
     if (attempt % 4 != 3 && next_proposed < proposed.size()) {
@@ -447,8 +478,19 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
       const Proposed& pr = proposed[next_proposed - 1];
       const Eigen::VectorXd a = map->arm(pr.p.entry);
       for (std::size_t c = 0; c < arm_qi.size(); ++c) q[arm_qi[c]] = a[static_cast<Eigen::Index>(c)];
-      std::optional<Eigen::VectorXd> sol = solve_ik(model, groups, object_pose * grasps[pr.grasp], q, rng, ik_near);
+      std::optional<Eigen::VectorXd> sol =
+          solve_ik(model, groups, object_pose * grasps[pr.grasp], q, rng, pr.loose ? ik_loose : ik_near);
       if (!sol) continue;
+      if (pr.loose) {
+        // The base moved with the arm: still in the annulus and clear with the seed's arm?
+        const double r_sol = std::hypot((*sol)[bq] - obj.x(), (*sol)[bq + 1] - obj.y());
+        if (r_sol < min_radius || r_sol > max_radius) continue;
+        q.segment<3>(bq) = sol->segment<3>(bq);
+        Eigen::VectorXd tucked = seed;
+        tucked.segment<3>(bq) = q.segment<3>(bq);
+        forward_kinematics(model, tucked, data);
+        if (around.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) continue;
+      }
       // The map's posture is a random one; from the seed's arm, at the base now
       // known to reach, IK often lands nearer the seed (a shorter arm motion
       // there and back). The nearer of the two that is collision free, by the

@@ -700,6 +700,48 @@ TEST(BasePoses, SamplesReachTheGraspAndAreCollisionFree) {
   EXPECT_TRUE(sample_base_poses(*m, g, world, "cup", sky, grasps, seed, rng, 3, 30).empty());
 }
 
+// A board standing on the floor: its side grasps lie below the arm's reach and
+// its top grasps at the bottom edge of the workspace, where few map samples
+// fall within the strict tolerance. The wider tolerance's seeds with
+// whole-body IK find bases in a few tries; random bases round the board
+// needed about 50 tries per base (296 for 6 in a corridor).
+TEST(BasePoses, FloorBoardIsReachedInAFewTries) {
+  auto m = shipped();
+  const PlanningGroups g = shipped_groups(*m);
+  geometry::CollisionWorld world;
+  world.set_robot(m->collision_bodies(), m->num_links());
+  for (const auto& [a, b] : m->adjacent_links()) world.disable_self_collision(a, b);
+  const geometry::Shape board_shape = geometry::Shape::box(0.08, 1.1, 0.5);
+  Isometry board = Isometry::Identity();
+  board.translation() = Eigen::Vector3d(1.5, 0.3, 0.251);
+  world.add_object("board", board_shape, board, true);
+  GraspOptions go;
+  go.standoff = 0.005;
+  const auto grasps = grasps_for(board_shape, go);
+  Eigen::VectorXd seed = m->neutral();
+  seed[9] = g.gripper_open[0];
+  geometry::CollisionWorld without = world;
+  without.remove_object("board");
+  KinematicsData d = m->make_data();
+  int total = 0;
+  for (std::uint64_t s = 1; s <= 5; ++s) {
+    std::mt19937_64 rng(s);
+    const auto samples = sample_base_poses(*m, g, world, "board", board, grasps, seed, rng, 3, 60, 0.45, 1.1);
+    total += static_cast<int>(samples.size());
+    for (const BaseSample& b : samples) {
+      forward_kinematics(*m, b.q, d);
+      const Isometry target = board * grasps[b.grasp];
+      EXPECT_LT((d.link_poses[g.tool_link].translation() - target.translation()).norm(), 1e-3);
+      EXPECT_FALSE(without.robot_in_collision(d.link_poses, geometry::CheckMode::kAll));
+      const double r = std::hypot(b.x - 1.5, b.y - 0.3);
+      EXPECT_GE(r, 0.45 - 1e-9);
+      EXPECT_LE(r, 1.1 + 1e-9);
+    }
+  }
+  // 60 tries per call: at least 12 of the 15 bases asked for.
+  EXPECT_GE(total, 12);
+}
+
 TEST(BasePoses, ShippedRobotRestsCollisionFree) {
   // Scene files start the robot at neutral: it must not touch itself there, open or closed.
   auto m = shipped();
