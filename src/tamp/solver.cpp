@@ -955,7 +955,6 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
       swept.push_back(data.link_poses[sc_.groups.tool_link].translation());
     }
   }
-  std::uniform_real_distribution<double> ux(surface->x_min, surface->x_max), uy(surface->y_min, surface->y_max);
   const double radius = so->shape.half_extents().head<2>().norm();
   const double reach = robot::arm_reach(*sc_.model, sc_.groups);
   Eigen::Vector3d shoulder;
@@ -964,6 +963,19 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
     robot::forward_kinematics(*sc_.model, s.q, data);
     shoulder = data.link_poses[sc_.model->joints()[sc_.groups.arm_joints.front()].parent_link].translation();
   }
+  // Places are drawn from the part of the surface the arm can reach from
+  // here (the box round the reach's circle at the grasp's height): on a long
+  // table most of a uniform draw over the whole top lies out of reach, and a
+  // crowded one then ran out of attempts before finding a free place.
+  const double grasp_dz = (pose * grasps[grasp]).translation().z() - shoulder.z();
+  const double horizontal = std::sqrt(std::max(0.0, reach * reach - grasp_dz * grasp_dz));
+  const double px_min = std::max(surface->x_min, shoulder.x() - horizontal), px_max = std::min(surface->x_max, shoulder.x() + horizontal);
+  const double py_min = std::max(surface->y_min, shoulder.y() - horizontal), py_max = std::min(surface->y_max, shoulder.y() + horizontal);
+  if (!(px_min < px_max && py_min < py_max)) {
+    failures_.push_back(blocker + ": no part of " + surface->name + " within the arm's reach from this base pose");
+    return best;
+  }
+  std::uniform_real_distribution<double> ux(px_min, px_max), uy(py_min, py_max);
   // Placements whose refinement fails (the arm finds no way there in time)
   // are replaced by others, up to three times as many as wanted.
   int found = 0, refined = 0;
