@@ -255,10 +255,21 @@ class Engine {
   Branch clear_on_surface(const State& s, const std::string& blocker, const std::string& target,
                           const std::vector<Eigen::VectorXd>& arm_path, int parent,
                           std::vector<std::string>* approach_blocked_by = nullptr);
+  // The motions a relocation's refinements share: every placement of one
+  // object from one pick stance starts with the same drive to the pick, arm
+  // motion out and retreat with the object; planned once, not per placement.
+  // Only motions before the place are kept (the world is the same up to it).
+  struct SharedMotion {
+    motion::Group group;
+    Eigen::VectorXd from, goal;
+    bool ignore_object;
+    bool held;  // after the pick: the object moves with the hand
+    motion::RobotMotionResult result;
+  };
   bool refine_plan(const std::vector<std::pair<std::string, std::vector<std::string>>>& plan,
                    const std::map<std::string, Eigen::VectorXd>& bases, const Eigen::VectorXd& pick_q,
                    const Eigen::VectorXd& place_q, const std::string& object, motion::RobotMotion& rm,
-                   Eigen::VectorXd& q, Branch& b);
+                   Eigen::VectorXd& q, Branch& b, std::vector<SharedMotion>* shared = nullptr);
 
   const io::LoadedScene& sc_;
   SolverOptions opt_;
@@ -364,6 +375,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   robot::BaseSample pick;
   bool reachable = false;
   double pick_effort = kInf, pick_rank = kInf;
+  motion::RobotMotionResult pick_drive;  // the refinements drive to the pick on it
   int tried = 0;
   for (const auto& cand : picks) {
     if (tried >= 4 || base_bound(s.q, cand.q) >= pick_rank) break;
@@ -381,6 +393,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     if (r.exact() && r.effort + arm_there < pick_rank) {
       pick = cand;
       pick_effort = r.effort;
+      pick_drive = r;
       pick_rank = r.effort + arm_there;
       reachable = true;
     }
@@ -614,6 +627,8 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   // be dear to carry the object to (a narrow passage with a wide load).
   double best_refined = kInf;
   int refined = 0;
+  // The drive to the pick, the arm out and back: the same for every placement.
+  std::vector<SharedMotion> shared{{motion::Group::kBase, s.q, pick.q.head<3>(), false, false, pick_drive}};
   for (const Candidate& cand : candidates) {
     // Sorted by bound: once one cannot beat the best refined, no later fresh one can.
     if (refined >= opt_.placements_per_object && cand.bound >= best_refined && !cand.hinted) continue;
@@ -636,7 +651,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     Branch b;
     Eigen::VectorXd q = s.q;
     const std::map<std::string, Eigen::VectorXd> bases{{"bp-cur", s.q}, {"bp-pick", pick.q}, {"bp-place", drop.q}};
-    const bool ok = refine_plan(plan, bases, pick.q, drop.q, object, *rm, q, b);
+    const bool ok = refine_plan(plan, bases, pick.q, drop.q, object, *rm, q, b, &shared);
     if (!ok) continue;
     b.end = s;
     b.end.q = q;
@@ -659,21 +674,38 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
 bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<std::string>>>& plan,
                          const std::map<std::string, Eigen::VectorXd>& bases, const Eigen::VectorXd& pick_q,
                          const Eigen::VectorXd& place_q, const std::string& object, motion::RobotMotion& rm,
-                         Eigen::VectorXd& q, Branch& b) {
+                         Eigen::VectorXd& q, Branch& b, std::vector<SharedMotion>* shared) {
   const io::SceneObject* so = sc_.scene.find_object(object);
   double carried = 0.0;
   b.cost = 0.0;
-  auto arm_to = [&](const Eigen::VectorXd& goal_q, bool ignore_object, const std::string& from,
-                    const std::string& to) -> bool {
-    if ((rm.extract(motion::Group::kArm, q) - rm.extract(motion::Group::kArm, goal_q)).norm() < 1e-9) return true;
+  bool placed = false, held = false;
+  // A full query, or the same one planned by an earlier refinement sharing `shared`.
+  auto planned = [&](motion::Group g, const Eigen::VectorXd& goal, bool ignore_object) {
+    const bool share = shared && !placed;
+    if (share) {
+      for (const SharedMotion& m : *shared) {
+        if (m.group == g && m.ignore_object == ignore_object && m.held == held && m.from.size() == q.size() &&
+            m.goal.size() == goal.size() &&
+            (m.from - q).norm() < 1e-12 && (m.goal - goal).norm() < 1e-12) {
+          return m.result;
+        }
+      }
+    }
     motion::RobotMotionResult r;
     if (ignore_object) {
       motion::RobotMotion without(sc_.model, sc_.groups, rm.world(), limits_);
       without.world().remove_object(object);
-      r = query(without, motion::Group::kArm, q, rm.extract(motion::Group::kArm, goal_q), CheckMode::kAll, carried);
+      r = query(without, g, q, goal, CheckMode::kAll, carried);
     } else {
-      r = query(rm, motion::Group::kArm, q, rm.extract(motion::Group::kArm, goal_q), CheckMode::kAll, carried);
+      r = query(rm, g, q, goal, CheckMode::kAll, carried);
     }
+    if (share && r.exact()) shared->push_back({g, q, goal, ignore_object, held, r});
+    return r;
+  };
+  auto arm_to = [&](const Eigen::VectorXd& goal_q, bool ignore_object, const std::string& from,
+                    const std::string& to) -> bool {
+    if ((rm.extract(motion::Group::kArm, q) - rm.extract(motion::Group::kArm, goal_q)).norm() < 1e-9) return true;
+    const motion::RobotMotionResult r = planned(motion::Group::kArm, rm.extract(motion::Group::kArm, goal_q), ignore_object);
     if (!r.exact()) {
       failures_.push_back(object + ": no arm motion to " + to + " (" + motion::to_string(r.status) + ")");
       return false;
@@ -691,7 +723,7 @@ bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<st
       if (it == bases.end()) return false;
       const Eigen::VectorXd target = it->second.head<3>();
       if ((q.head<3>() - target).norm() < 1e-9) continue;
-      auto r = query(rm, motion::Group::kBase, q, target, CheckMode::kAll, carried);
+      const motion::RobotMotionResult r = planned(motion::Group::kBase, target, false);
       if (!r.exact()) {
         failures_.push_back(object + ": no collision-free base motion to " + args[1]);
         return false;
@@ -729,12 +761,14 @@ bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<st
       act.object = object;
       if (pick) {
         rm.world().attach(object, sc_.groups.tool_link, data.link_poses, touch_links_);
+        held = true;
         carried = so ? so->mass : 0.0;
         act.duration = sc_.scene.durations.grasp;
         act.effort = effort_->action(motion::DiscreteAction::kGrasp);
       } else {
         rm.world().detach(object, data.link_poses);
         carried = 0.0;
+        placed = true;
         act.object_pose = rm.world().pose(object);
         act.duration = sc_.scene.durations.release;
         act.effort = effort_->action(motion::DiscreteAction::kRelease);
@@ -979,6 +1013,7 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
   // Placements whose refinement fails (the arm finds no way there in time)
   // are replaced by others, up to three times as many as wanted.
   int found = 0, refined = 0;
+  std::vector<SharedMotion> shared;  // the arm out to the pick: the same for every place
   for (int attempt = 0; attempt < 120 && refined < opt_.placements_per_object && found < 3 * opt_.placements_per_object;
        ++attempt) {
     std::string why;
@@ -1029,7 +1064,7 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
     auto rm2 = motion_for(s);
     Branch b;
     Eigen::VectorXd q = s.q;
-    if (!refine_plan(plan, {{"bp-cur", s.q}}, pick_q, *ik, blocker, *rm2, q, b)) continue;
+    if (!refine_plan(plan, {{"bp-cur", s.q}}, pick_q, *ik, blocker, *rm2, q, b, &shared)) continue;
     b.end = s;
     b.end.q = q;
     b.end.poses[blocker] = rm2->world().pose(blocker);
