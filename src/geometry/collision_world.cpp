@@ -73,6 +73,11 @@ struct CollisionWorld::Impl {
     int attached_link = -1;
     Isometry attach_offset = Isometry::Identity();
     std::vector<int> touch_links;  // links a carried object may touch (fingers)
+    // Its bounding capsule (as a body's), posed while it is carried: a long
+    // board in the hand overlaps the base's box in most postures.
+    Eigen::Vector3d cap_a = Eigen::Vector3d::Zero(), cap_b = Eigen::Vector3d::Zero();
+    double cap_r = -1.0;
+    mutable Eigen::Vector3d world_a = Eigen::Vector3d::Zero(), world_b = Eigen::Vector3d::Zero();
   };
   struct Body {
     RobotBody spec;
@@ -143,7 +148,10 @@ struct CollisionWorld::Impl {
     }
     for (int slot : attached_slots) {
       const Object& o = *objects[slot];
-      place(*o.fcl, link_poses[o.attached_link] * o.attach_offset);
+      const Isometry pose = link_poses[o.attached_link] * o.attach_offset;
+      place(*o.fcl, pose);
+      o.world_a = pose * o.cap_a;
+      o.world_b = pose * o.cap_b;
     }
   }
 
@@ -218,7 +226,8 @@ CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
 namespace {
 
 // A capsule (segment a-b, radius r) that contains the shape, in its frame;
-// r < 0 for a mesh (no capsule: the narrow phase alone decides).
+// meshes round their vertices' box; r < 0 for a mesh without vertices
+// (no capsule: the narrow phase alone decides).
 void bounding_capsule(const Shape& shape, Eigen::Vector3d& a, Eigen::Vector3d& b, double& r) {
   a.setZero();
   b.setZero();
@@ -242,8 +251,24 @@ void bounding_capsule(const Shape& shape, Eigen::Vector3d& a, Eigen::Vector3d& b
       r = std::sqrt(h.squaredNorm() - h[k] * h[k]);
       break;
     }
-    default:
+    case Shape::Type::kMesh: {
+      // Round the vertices' box in the mesh's frame, as for a box.
+      if (!shape.mesh || shape.mesh->vertices.empty()) break;
+      Eigen::Vector3d lo = shape.mesh->vertices.front(), hi = lo;
+      for (const Eigen::Vector3d& v : shape.mesh->vertices) {
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+      }
+      const Eigen::Vector3d c = 0.5 * (lo + hi), h = 0.5 * (hi - lo);
+      int k = 0;
+      h.maxCoeff(&k);
+      a = c;
+      b = c;
+      a[k] -= h[k];
+      b[k] += h[k];
+      r = std::sqrt(h.squaredNorm() - h[k] * h[k]);
       break;
+    }
   }
 }
 
@@ -316,6 +341,7 @@ void CollisionWorld::add_object(const std::string& name, const Shape& shape, con
   o->pose = pose;
   o->movable = movable;
   o->geom = impl_->geometry_for(shape);
+  bounding_capsule(shape, o->cap_a, o->cap_b, o->cap_r);
   o->fcl = std::make_unique<fcl::CollisionObjectd>(o->geom);
   o->tag = {Tag::Kind::kObject, static_cast<int>(impl_->objects.size())};
   o->fcl->setUserData(&o->tag);
@@ -483,14 +509,14 @@ bool CollisionWorld::self_collision_posed() const {
   // that overlap in nearly every posture (a rotated cylinder's box is loose)
   // and meet in few; 3.4 narrow-phase tests per check, 1 hit in 8000, were
   // half the time of an arm query in clutter.
+  // Two capsules (radius < 0: none) that do not meet: their contents cannot either.
+  auto apart = [](double ra, const Eigen::Vector3d& a0, const Eigen::Vector3d& a1, double rb, const Eigen::Vector3d& b0,
+                  const Eigen::Vector3d& b1) { return ra >= 0 && rb >= 0 && segment_distance(a0, a1, b0, b1) > ra + rb; };
   for (const auto& [i, j] : impl_->body_pairs) {
     const Impl::Body& x = bodies[i];
     const Impl::Body& y = bodies[j];
     if (!x.fcl->getAABB().overlap(y.fcl->getAABB())) continue;
-    if (x.cap_r >= 0 && y.cap_r >= 0 &&
-        segment_distance(x.world_a, x.world_b, y.world_a, y.world_b) > x.cap_r + y.cap_r) {
-      continue;
-    }
+    if (apart(x.cap_r, x.world_a, x.world_b, y.cap_r, y.world_a, y.world_b)) continue;
     if (collide(x.fcl.get(), y.fcl.get())) return true;
   }
   // A carried object belongs to its link and may touch its touch links.
@@ -504,11 +530,13 @@ bool CollisionWorld::self_collision_posed() const {
     };
     for (const auto& body : bodies) {
       if (exempt(o, body.spec.link)) continue;
+      if (apart(o.cap_r, o.world_a, o.world_b, body.cap_r, body.world_a, body.world_b)) continue;
       if (collide(o.fcl.get(), body.fcl.get())) return true;
     }
     for (std::size_t l = k + 1; l < slots.size(); ++l) {
       const auto& p = *impl_->objects[slots[l]];
       if (exempt(o, p.attached_link) || exempt(p, o.attached_link)) continue;
+      if (apart(o.cap_r, o.world_a, o.world_b, p.cap_r, p.world_a, p.world_b)) continue;
       if (collide(o.fcl.get(), p.fcl.get())) return true;
     }
   }

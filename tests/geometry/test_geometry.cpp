@@ -18,12 +18,15 @@ Isometry at(double x, double y, double z, double yaw = 0.0) {
 }
 
 // An ASCII STL of an axis-aligned cube of side `side` centred at the origin.
-std::string write_cube_stl(const std::string& name, double side) {
+std::string write_cube_stl(const std::string& name, double side, const Eigen::Vector3d& centre = Eigen::Vector3d::Zero()) {
   const std::string path = ::testing::TempDir() + "/" + name;
   std::ofstream out(path);
   const double h = side / 2;
-  const double v[8][3] = {{-h, -h, -h}, {h, -h, -h}, {h, h, -h}, {-h, h, -h},
-                          {-h, -h, h},  {h, -h, h},  {h, h, h},  {-h, h, h}};
+  double v[8][3] = {{-h, -h, -h}, {h, -h, -h}, {h, h, -h}, {-h, h, -h},
+                    {-h, -h, h},  {h, -h, h},  {h, h, h},  {-h, h, h}};
+  for (auto& p : v) {
+    for (int k = 0; k < 3; ++k) p[k] += centre[k];
+  }
   const int f[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
                         {2, 3, 7}, {2, 7, 6}, {1, 2, 6}, {1, 6, 5}, {0, 4, 7}, {0, 7, 3}};
   out << "solid cube\n";
@@ -189,8 +192,11 @@ TEST(CollisionWorld, SkippedBodyPairStillChecksWhatTheLinkCarries) {
 // over random poses of every pair of primitive kinds, close enough that their
 // boxes overlap, it agrees with the exact distance between the same shapes.
 TEST(CollisionWorld, SelfCollisionCapsulesNeverHideAContact) {
+  // A mesh too, long and off its origin (its capsule rounds the vertices' box).
+  const Shape mesh = Shape::from_mesh(
+      load_mesh(write_cube_stl("ctamp_capsule_mesh.stl", 1.0, Eigen::Vector3d(0.2, -0.1, 0.3)), Eigen::Vector3d(0.3, 0.1, 0.06)));
   const std::vector<Shape> shapes{Shape::box(0.4, 0.1, 0.05), Shape::cylinder(0.04, 0.3), Shape::sphere(0.06),
-                                  Shape::box(0.1, 0.1, 0.1)};
+                                  Shape::box(0.1, 0.1, 0.1), mesh};
   std::mt19937_64 rng(17);
   std::uniform_real_distribution<double> pos(-0.25, 0.25), ang(-M_PI, M_PI);
   auto random_pose = [&]() {
@@ -221,6 +227,24 @@ TEST(CollisionWorld, SelfCollisionCapsulesNeverHideAContact) {
         const bool touching = d <= 0.0;
         EXPECT_EQ(w.robot_self_collision(links), touching) << "shapes " << static_cast<int>(sa.type) << " and "
                                                            << static_cast<int>(sb.type) << ", pose " << k << ", distance " << d;
+        (touching ? hits : misses) += 1;
+      }
+      // The same with b an object carried by link 1 (it has no body of its own).
+      CollisionWorld carrying;
+      carrying.set_robot({RobotBody{0, sa, oa, "a"}}, 2);
+      carrying.add_object("b", sb, ob, true);
+      carrying.attach("b", 1, {Isometry::Identity(), Isometry::Identity()}, {});
+      for (int k = 0; k < 300; ++k) {
+        const std::vector<Isometry> links{random_pose(), random_pose()};
+        CollisionWorld exact;
+        exact.add_object("a", sa, links[0] * oa, false);
+        exact.add_object("b", sb, links[1] * ob, false);
+        const double d = exact.object_distance("a", "b");
+        if (d > 0.0 && d < 5e-3) continue;
+        const bool touching = d <= 0.0;
+        EXPECT_EQ(carrying.robot_self_collision(links), touching) << "carried, shapes " << static_cast<int>(sa.type)
+                                                                  << " and " << static_cast<int>(sb.type) << ", pose " << k
+                                                                  << ", distance " << d;
         (touching ? hits : misses) += 1;
       }
     }
