@@ -84,8 +84,8 @@ struct CollisionWorld::Impl {
     GeomPtr geom;
     std::unique_ptr<fcl::CollisionObjectd> fcl;
     Tag tag;
-    // A capsule that contains the body (radius < 0: none, a mesh): segment
-    // ends in the body's frame, and in the world as last posed.
+    // A capsule that contains the body (radius < 0: none, an empty mesh):
+    // segment ends in the body's frame, and in the world as last posed.
     Eigen::Vector3d cap_a = Eigen::Vector3d::Zero(), cap_b = Eigen::Vector3d::Zero();
     double cap_r = -1.0;
     mutable Eigen::Vector3d world_a = Eigen::Vector3d::Zero(), world_b = Eigen::Vector3d::Zero();
@@ -107,7 +107,18 @@ struct CollisionWorld::Impl {
   mutable std::vector<std::pair<int, int>> body_pairs;
   mutable bool body_pairs_valid = false;
   std::unordered_map<const Mesh*, GeomPtr> mesh_cache;
+  // A mesh's capsule walks its vertices: once per mesh, not per world copy.
+  // The entry holds the mesh, so that its address is not reused for another.
+  struct Capsule {
+    Eigen::Vector3d a, b;
+    double r;
+    std::shared_ptr<const Mesh> mesh;
+  };
+  std::unordered_map<const Mesh*, Capsule> capsule_cache;
   mutable CollisionStats stats;
+
+  // bounding_capsule, cached for meshes.
+  void capsule_for(const Shape& s, Eigen::Vector3d& a, Eigen::Vector3d& b, double& r);
 
   GeomPtr geometry_for(const Shape& s) {
     if (s.type != Shape::Type::kMesh) return make_geometry(s);
@@ -305,9 +316,27 @@ double segment_distance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, co
 
 }  // namespace
 
+void CollisionWorld::Impl::capsule_for(const Shape& s, Eigen::Vector3d& a, Eigen::Vector3d& b, double& r) {
+  if (s.type != Shape::Type::kMesh || !s.mesh) {
+    bounding_capsule(s, a, b, r);
+    return;
+  }
+  auto it = capsule_cache.find(s.mesh.get());
+  if (it == capsule_cache.end()) {
+    Capsule c;
+    bounding_capsule(s, c.a, c.b, c.r);
+    c.mesh = s.mesh;
+    it = capsule_cache.emplace(s.mesh.get(), c).first;
+  }
+  a = it->second.a;
+  b = it->second.b;
+  r = it->second.r;
+}
+
 CollisionWorld::CollisionWorld(const CollisionWorld& other) : impl_(std::make_unique<Impl>()) {
   // Rebuild rather than copy FCL state: managers hold raw pointers.
   impl_->mesh_cache = other.impl_->mesh_cache;
+  impl_->capsule_cache = other.impl_->capsule_cache;
   std::vector<RobotBody> bodies;
   for (const auto& b : other.impl_->bodies) bodies.push_back(b.spec);
   set_robot(bodies, other.impl_->num_links);
@@ -341,7 +370,7 @@ void CollisionWorld::add_object(const std::string& name, const Shape& shape, con
   o->pose = pose;
   o->movable = movable;
   o->geom = impl_->geometry_for(shape);
-  bounding_capsule(shape, o->cap_a, o->cap_b, o->cap_r);
+  impl_->capsule_for(shape, o->cap_a, o->cap_b, o->cap_r);
   o->fcl = std::make_unique<fcl::CollisionObjectd>(o->geom);
   o->tag = {Tag::Kind::kObject, static_cast<int>(impl_->objects.size())};
   o->fcl->setUserData(&o->tag);
@@ -400,7 +429,7 @@ void CollisionWorld::set_robot(std::vector<RobotBody> bodies, int num_links) {
     }
     Impl::Body b;
     b.spec = std::move(bodies[i]);
-    bounding_capsule(b.spec.shape, b.cap_a, b.cap_b, b.cap_r);
+    impl_->capsule_for(b.spec.shape, b.cap_a, b.cap_b, b.cap_r);
     b.geom = impl_->geometry_for(b.spec.shape);
     b.fcl = std::make_unique<fcl::CollisionObjectd>(b.geom);
     b.tag = {Tag::Kind::kBody, static_cast<int>(i)};

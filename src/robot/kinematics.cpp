@@ -438,10 +438,11 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
     // are still far better than the annulus' random bases, and whole-body IK
     // closes the gap.
     if (add(strict, false) < kFewProposals) {
+      std::vector<char> taken(static_cast<std::size_t>(map->size()), 0);
+      for (const auto& p : strict) taken[static_cast<std::size_t>(p.entry)] = 1;
       std::vector<ReachabilityMap::Proposal> extra;
       for (const auto& p : loose) {
-        const bool dup = std::any_of(strict.begin(), strict.end(), [&](const auto& q) { return q.entry == p.entry; });
-        if (!dup) extra.push_back(p);
+        if (!taken[static_cast<std::size_t>(p.entry)]) extra.push_back(p);
       }
       add(extra, true);
     }

@@ -1001,10 +1001,16 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
   // here (the box round the reach's circle at the grasp's height): on a long
   // table most of a uniform draw over the whole top lies out of reach, and a
   // crowded one then ran out of attempts before finding a free place.
-  const double grasp_dz = (pose * grasps[grasp]).translation().z() - shoulder.z();
+  // The reach test below is on the tool, a fixed offset from the object's
+  // centre (the place keeps the object's orientation): the box follows it.
+  const Eigen::Vector3d grasp_offset = pose.linear() * grasps[grasp].translation();
+  const double grasp_dz = pose.translation().z() + grasp_offset.z() - shoulder.z();
   const double horizontal = std::sqrt(std::max(0.0, reach * reach - grasp_dz * grasp_dz));
-  const double px_min = std::max(surface->x_min, shoulder.x() - horizontal), px_max = std::min(surface->x_max, shoulder.x() + horizontal);
-  const double py_min = std::max(surface->y_min, shoulder.y() - horizontal), py_max = std::min(surface->y_max, shoulder.y() + horizontal);
+  const Eigen::Vector2d centre = shoulder.head<2>() - grasp_offset.head<2>();
+  const double px_min = std::max(surface->x_min + radius, centre.x() - horizontal),
+               px_max = std::min(surface->x_max - radius, centre.x() + horizontal);
+  const double py_min = std::max(surface->y_min + radius, centre.y() - horizontal),
+               py_max = std::min(surface->y_max - radius, centre.y() + horizontal);
   if (!(px_min < px_max && py_min < py_max)) {
     failures_.push_back(blocker + ": no part of " + surface->name + " within the arm's reach from this base pose");
     return best;

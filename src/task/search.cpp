@@ -982,15 +982,18 @@ SearchResult Searcher::run() {
         if (last == Outcome::kFound) improved(p);
       }
       if (have_best) {
-        // Two sequences of rounds share the time: the greedy round, which
+        // Sequences of rounds share the time: the greedy round, which
         // matters when the first plan is far from cheap (it finds a cheaper
-        // plan quickly where weighted A* drowns in g), and the weighted A*
+        // plan quickly where weighted A* drowns in g), the lazy weighted A*
         // rounds, which matter when the first plan is already decent (greedy
-        // search then wanders under the tight bound). They alternate with
-        // expansion budgets doubling each cycle, a round cut off by its budget
-        // restarting under the current bound in the next cycle. Neither can
-        // starve the other: each gets half of the expansions, and the restarts
-        // cost a sequence at most as much again as its last, successful try.
+        // search then wanders under the tight bound), and on tasks with costs
+        // the eager ones (below). They take turns with evaluation budgets
+        // doubling each cycle, a round cut off by its budget restarting under
+        // the current bound in the next cycle. None can starve the others:
+        // each gets an equal share of the evaluations (checked between
+        // expansions, so an eager one may overrun by one expansion's
+        // children), and the restarts cost a sequence at most as much again as
+        // its last, successful try.
         // Greedy rounds, each run once (as LAMA's): unit-cost search with the
         // landmark queues (lama-first's search; only after an EHC plan, else it
         // found the first plan) and without them (it wins on domains where the

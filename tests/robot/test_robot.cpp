@@ -732,7 +732,14 @@ TEST(BasePoses, FloorBoardIsReachedInAFewTries) {
       forward_kinematics(*m, b.q, d);
       const Isometry target = board * grasps[b.grasp];
       EXPECT_LT((d.link_poses[g.tool_link].translation() - target.translation()).norm(), 1e-3);
+      EXPECT_LT(rot_error(d.link_poses[g.tool_link].linear(), target.linear()), 0.01);
       EXPECT_FALSE(without.robot_in_collision(d.link_poses, geometry::CheckMode::kAll));
+      EXPECT_TRUE(m->within_limits(b.q));
+      // The robot drives there with the seed's arm: clear of the board too.
+      Eigen::VectorXd tucked = seed;
+      tucked.head<3>() = b.q.head<3>();
+      forward_kinematics(*m, tucked, d);
+      EXPECT_FALSE(world.robot_in_collision(d.link_poses, geometry::CheckMode::kAll));
       const double r = std::hypot(b.x - 1.5, b.y - 0.3);
       EXPECT_GE(r, 0.45 - 1e-9);
       EXPECT_LE(r, 1.1 + 1e-9);
