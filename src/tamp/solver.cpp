@@ -924,6 +924,7 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
   // no collision-free approach, and every placement would then fail alike.
   std::optional<Eigen::VectorXd> first_ik;
   std::optional<std::pair<Eigen::VectorXd, int>> fallback;
+  std::optional<motion::RobotMotionResult> pick_approach;  // the refinements' arm motion out to the pick
   // Each grasp gets a few IK answers: the first from the current arm, the
   // others from random ones, which end in other postures (elbow up or down,
   // wrist flipped). In clutter the first posture often sweeps through a
@@ -962,7 +963,7 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
     auto approach =
         query(without, motion::Group::kArm, s.q, without.extract(motion::Group::kArm, *ik), CheckMode::kAll, 0.0,
               kShortLook * opt_.query_time);
-    if (approach.exact()) pick_q = *ik, grasp = static_cast<int>(g);
+    if (approach.exact()) pick_q = *ik, grasp = static_cast<int>(g), pick_approach = approach;
   }
   // None with an approach found in time: the first collision-free one still
   // gets its chance in the refinement (with the planner's full budget).
@@ -1020,6 +1021,9 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
   // are replaced by others, up to three times as many as wanted.
   int found = 0, refined = 0;
   std::vector<SharedMotion> shared;  // the arm out to the pick: the same for every place
+  if (pick_approach) {
+    shared.push_back({motion::Group::kArm, s.q, rm->extract(motion::Group::kArm, pick_q), true, false, *pick_approach});
+  }
   for (int attempt = 0; attempt < 120 && refined < opt_.placements_per_object && found < 3 * opt_.placements_per_object;
        ++attempt) {
     std::string why;
