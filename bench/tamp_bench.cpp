@@ -658,7 +658,7 @@ int main(int argc, char** argv) {
   Options o;
   std::string families = "corridor,rooms,table", csv_file, svg_file, dump_dir, scenes_dir;
   bool exhaustive = true;
-  std::vector<int> corridor_k{1, 2, 3}, room_n{1, 5, 10, 20}, table_n{1, 5, 10, 20};
+  std::vector<int> corridor_k{1, 2, 3}, room_n{1, 5, 10, 20, 50}, table_n{1, 5, 10, 20};
   std::vector<double> ratios{1.0, 1.5, 2.0, 3.0};
   app.add_option("--seeds", seeds, "seeds per family and size")->capture_default_str();
   app.add_option("--first-seed", first_seed, "first seed")->capture_default_str();
