@@ -1205,17 +1205,23 @@ Solution Engine::run_fetch(const std::string& target, Clock::time_point t0) {
   // (which grasps and postures reach them, which free places are in reach),
   // and a budget left unused proves nothing.
   constexpr int kFetchRounds = 4;
+  bool any_sampled = false;
   for (int round = 0; round < kFetchRounds && best.cost == kInf; ++round) {
     std::string budget_why;
     if (out_of_budget(budget_why)) break;
     auto bases = robot::sample_base_poses(*sc_.model, sc_.groups, statics, target, start_.poses.at(target), grasps,
                                           start_.q, rng_, 4, 2400, 0.45, kPickRadius, &deadline_);
-    if (bases.empty() && round == 0) {
-      // The sampler stops with the budget: then nothing was proven.
+    if (bases.empty()) {
+      // Sampling found none this round: the next round draws again. After
+      // the last, still a sampling failure, not a proof (the message says so).
       std::string why;
       if (out_of_budget(why)) return finish(Status::kLimitReached, "no base pose reaches a grasp of " + target + " yet: " + why);
-      return finish(Status::kUnsolvable, "no base pose reaches a grasp of " + target);
+      failures_.push_back("round " + std::to_string(round + 1) + ": no base pose sampled reaches a grasp of " + target);
+      if (round + 1 < kFetchRounds || any_sampled) continue;
+      return finish(Status::kUnsolvable, "no base pose reaches a grasp of " + target + " (none sampled in " +
+                                             std::to_string(kFetchRounds) + " rounds)");
     }
+    any_sampled = true;
     if (round > 0) trace("fetch round %d: %zu more base poses for %s", round + 1, bases.size(), target.c_str());
     std::sort(bases.begin(), bases.end(), [&](const robot::BaseSample& a, const robot::BaseSample& b) {
       return base_bound(start_.q, a.q) < base_bound(start_.q, b.q);

@@ -130,6 +130,28 @@ TEST(ClutteredTable, DenseTableClearsEachOccluderOnce) {
   }
 }
 
+// A can out of every reach (lifted 2 m above the table): each of the four
+// rounds of base sampling finds nothing, and only then is it reported, as a
+// sampling failure that says how many rounds found none.
+TEST(ClutteredTable, UnreachableCanIsReportedAfterEveryRound) {
+  io::LoadedScene ls = io::build_scene(io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/cluttered_table/table.yaml"));
+  bool lifted = false;
+  for (auto& o : ls.scene.objects) {
+    if (o.name != "can") continue;
+    o.pose.translation().z() += 2.0;
+    ls.world.set_pose("can", o.pose);
+    lifted = true;
+  }
+  ASSERT_TRUE(lifted);
+  tamp::SolverOptions opt;
+  opt.time_limit = 60;
+  const tamp::Solution s = tamp::solve(ls, test_support::scaled(opt));
+  EXPECT_EQ(s.status, tamp::Status::kUnsolvable) << s.message;
+  EXPECT_NE(s.message.find("none sampled in 4 rounds"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("round 4: no base pose sampled"), std::string::npos) << s.message;
+  EXPECT_TRUE(s.actions.empty());
+}
+
 // Energy is the alternative effort: the same scene is solved with every action
 // costed in joules, and the total is the sum of the actions' efforts.
 TEST(Namo, EnergyEffortIsAccepted) {
