@@ -194,7 +194,7 @@ TEST(CollisionWorld, SkippedBodyPairStillChecksWhatTheLinkCarries) {
 TEST(CollisionWorld, SelfCollisionCapsulesNeverHideAContact) {
   // A mesh too, long and off its origin (its capsule rounds the vertices' box).
   const Shape mesh = Shape::from_mesh(
-      load_mesh(write_cube_stl("ctamp_capsule_mesh.stl", 1.0, Eigen::Vector3d(0.2, -0.1, 0.3)), Eigen::Vector3d(0.3, 0.1, 0.06)));
+      load_mesh(write_cube_stl("ctamp_capsule_mesh.stl", 1.0, Eigen::Vector3d(0.6, -0.5, 1.0)), Eigen::Vector3d(0.3, 0.1, 0.06)));
   const std::vector<Shape> shapes{Shape::box(0.4, 0.1, 0.05), Shape::cylinder(0.04, 0.3), Shape::sphere(0.06),
                                   Shape::box(0.1, 0.1, 0.1), mesh};
   std::mt19937_64 rng(17);
@@ -208,45 +208,38 @@ TEST(CollisionWorld, SelfCollisionCapsulesNeverHideAContact) {
     return p;
   };
   int hits = 0, misses = 0;
+  // The bodies' own origins are not the identity: the capsule follows them.
+  const Isometry oa = at(0.01, 0.02, 0.0, 0.3), ob = at(0.0, -0.02, 0.01, -0.7);
+  // Random link poses: the robot's self-collision answer against FCL's exact
+  // distance between the two shapes posed alike.
+  auto agree = [&](const CollisionWorld& w, const Shape& sa, const Shape& sb, const char* what) {
+    for (int k = 0; k < 300; ++k) {
+      const std::vector<Isometry> links{random_pose(), random_pose()};
+      CollisionWorld exact;
+      exact.add_object("a", sa, links[0] * oa, false);
+      exact.add_object("b", sb, links[1] * ob, false);
+      // FCL's distance (GJK through libccd) and its collision test (box-box
+      // by separating axes) disagree near contact, by up to 4 mm between
+      // boxes here; within 5 mm either answer is taken as right.
+      const double d = exact.object_distance("a", "b");
+      if (d > 0.0 && d < 5e-3) continue;
+      const bool touching = d <= 0.0;
+      EXPECT_EQ(w.robot_self_collision(links), touching) << what << ", shapes " << static_cast<int>(sa.type) << " and "
+                                                         << static_cast<int>(sb.type) << ", pose " << k << ", distance " << d;
+      (touching ? hits : misses) += 1;
+    }
+  };
   for (const Shape& sa : shapes) {
     for (const Shape& sb : shapes) {
       CollisionWorld w;
-      // The bodies' own origins are not the identity: the capsule follows them.
-      const Isometry oa = at(0.01, 0.02, 0.0, 0.3), ob = at(0.0, -0.02, 0.01, -0.7);
       w.set_robot({RobotBody{0, sa, oa, "a"}, RobotBody{1, sb, ob, "b"}}, 2);
-      for (int k = 0; k < 300; ++k) {
-        const std::vector<Isometry> links{random_pose(), random_pose()};
-        CollisionWorld exact;
-        exact.add_object("a", sa, links[0] * oa, false);
-        exact.add_object("b", sb, links[1] * ob, false);
-        // FCL's distance (GJK through libccd) and its collision test (box-box
-        // by separating axes) disagree near contact, by up to 4 mm between
-        // boxes here; within 5 mm either answer is taken as right.
-        const double d = exact.object_distance("a", "b");
-        if (d > 0.0 && d < 5e-3) continue;
-        const bool touching = d <= 0.0;
-        EXPECT_EQ(w.robot_self_collision(links), touching) << "shapes " << static_cast<int>(sa.type) << " and "
-                                                           << static_cast<int>(sb.type) << ", pose " << k << ", distance " << d;
-        (touching ? hits : misses) += 1;
-      }
+      agree(w, sa, sb, "bodies");
       // The same with b an object carried by link 1 (it has no body of its own).
       CollisionWorld carrying;
       carrying.set_robot({RobotBody{0, sa, oa, "a"}}, 2);
       carrying.add_object("b", sb, ob, true);
       carrying.attach("b", 1, {Isometry::Identity(), Isometry::Identity()}, {});
-      for (int k = 0; k < 300; ++k) {
-        const std::vector<Isometry> links{random_pose(), random_pose()};
-        CollisionWorld exact;
-        exact.add_object("a", sa, links[0] * oa, false);
-        exact.add_object("b", sb, links[1] * ob, false);
-        const double d = exact.object_distance("a", "b");
-        if (d > 0.0 && d < 5e-3) continue;
-        const bool touching = d <= 0.0;
-        EXPECT_EQ(carrying.robot_self_collision(links), touching) << "carried, shapes " << static_cast<int>(sa.type)
-                                                                  << " and " << static_cast<int>(sb.type) << ", pose " << k
-                                                                  << ", distance " << d;
-        (touching ? hits : misses) += 1;
-      }
+      agree(carrying, sa, sb, "carried");
     }
   }
   // Both outcomes are exercised.
