@@ -942,7 +942,9 @@ SearchResult Searcher::run() {
       //     cost-weighted landmark count, with preferred operators;
       //  3. lazy weighted A* with the same guidance, w = 5, 3, 2, 1 and then 1
       //     again for as long as plans keep improving;
-      // 2 and 3 alternate under expansion budgets (below) until 2 is over.
+      //  4. not LAMA's: on tasks with costs, eager weighted A* guided by h_add
+      //     with the costs, w = 5, 3, 2, 1 (below);
+      // 2, 3 and 4 take turns under evaluation budgets (below); 2 ends when its rounds are over.
       // g counts the search's costs; states with g >= the incumbent's cost are
       // pruned, so every plan found is strictly cheaper, and an exhausted
       // weighted-A* round (which reopens) proves the incumbent optimal.

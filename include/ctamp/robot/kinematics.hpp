@@ -67,7 +67,9 @@ double arm_reach(const RobotModel& model, const PlanningGroups& groups);
 /// drives to a base with its arm as in `seed`, so a base where that
 /// configuration collides with anything, `object_name` included, is skipped
 /// before any IK. Bases come mostly from the arm's reachability map
-/// (reachability.hpp), postures near the seed's arm first; the others from
+/// (reachability.hpp), postures near the seed's arm first (where fewer than 8
+/// match a grasp within the map's tolerance, those within a wider one, 0.1 m
+/// and 0.6 rad, follow, solved by whole-body IK); the others from
 /// the annulus [min_radius, max_radius] (m) round the object, where whole-body
 /// IK may move the base by up to 0.2 m per axis and 0.5 rad (the result stays
 /// in the annulus). Grasps no map sample comes near get few of those tries.
