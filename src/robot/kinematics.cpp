@@ -454,6 +454,16 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
   ik_near.restarts = 0;  // a seed near the answer either converges or the base is not worth retrying
   IkOptions ik_loose = ik_near;
   ik_loose.move_base = true;
+  // Whole-body IK moved the base with the arm: is it still in the annulus, and
+  // clear there with the seed's arm (the robot drives there with it)?
+  auto moved_base_ok = [&](const Eigen::VectorXd& sol) {
+    const double r_sol = std::hypot(sol[bq] - obj.x(), sol[bq + 1] - obj.y());
+    if (r_sol < min_radius || r_sol > max_radius) return false;
+    Eigen::VectorXd tucked = seed;
+    tucked.segment<3>(bq) = sol.segment<3>(bq);
+    forward_kinematics(model, tucked, data);
+    return !around.robot_in_collision(data.link_poses, geometry::CheckMode::kAll);
+  };
   for (int attempt = 0; attempt < max_tries && static_cast<int>(out.size()) < count; ++attempt) {
     if (stop && stop->should_stop()) break;  // the caller's budget or a cancellation
     if (attempt % 4 != 3 && next_proposed < proposed.size()) {
@@ -483,14 +493,8 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
           solve_ik(model, groups, object_pose * grasps[pr.grasp], q, rng, pr.loose ? ik_loose : ik_near);
       if (!sol) continue;
       if (pr.loose) {
-        // The base moved with the arm: still in the annulus and clear with the seed's arm?
-        const double r_sol = std::hypot((*sol)[bq] - obj.x(), (*sol)[bq + 1] - obj.y());
-        if (r_sol < min_radius || r_sol > max_radius) continue;
+        if (!moved_base_ok(*sol)) continue;
         q.segment<3>(bq) = sol->segment<3>(bq);
-        Eigen::VectorXd tucked = seed;
-        tucked.segment<3>(bq) = q.segment<3>(bq);
-        forward_kinematics(model, tucked, data);
-        if (around.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) continue;
       }
       // The map's posture is a random one; from the seed's arm, at the base now
       // known to reach, IK often lands nearer the seed (a shorter arm motion
@@ -585,14 +589,7 @@ std::vector<BaseSample> sample_base_poses(const RobotModel& model, const Plannin
       if ((target.translation() - shoulder).norm() > reach + std::hypot(ik.base_slack, ik.base_slack)) continue;
       std::optional<Eigen::VectorXd> sol = solve_ik(model, groups, target, q, rng, ik);
       if (!sol) continue;
-      // The base moved with the arm: still in the annulus, and clear there
-      // with the seed's arm?
-      const double r_sol = std::hypot((*sol)[bq] - obj.x(), (*sol)[bq + 1] - obj.y());
-      if (r_sol < min_radius || r_sol > max_radius) continue;
-      Eigen::VectorXd tucked = seed;
-      tucked.segment<3>(bq) = sol->segment<3>(bq);
-      forward_kinematics(model, tucked, data);
-      if (around.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) continue;
+      if (!moved_base_ok(*sol)) continue;
       forward_kinematics(model, *sol, data);
       if (w.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) continue;
       if (w.robot_self_collision(data.link_poses)) continue;
