@@ -264,6 +264,47 @@ bool BaseGrid::connected(const Eigen::Vector2d& from, const Eigen::Vector2d& to)
   return false;
 }
 
+double BaseGrid::step_distance(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double max_length) const {
+  const int s = index(from), g = index(to);
+  if (s < 0 || g < 0 || blocked_[static_cast<std::size_t>(s)] || blocked_[static_cast<std::size_t>(g)]) return -1.0;
+  // Unit moves, so Chebyshev cells to the goal is the consistent heuristic.
+  const int gi = g % nx_, gj = g / nx_;
+  const double cap = max_length / res_;
+  const int max_steps = cap >= static_cast<double>(std::numeric_limits<int>::max() / 2)
+                            ? std::numeric_limits<int>::max() / 2
+                            : static_cast<int>(std::floor(cap));
+  std::vector<int> dist(blocked_.size(), std::numeric_limits<int>::max());
+  using Entry = std::pair<int, int>;  // f, cell
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  auto h = [&](int i, int j) { return std::max(std::abs(i - gi), std::abs(j - gj)); };
+  dist[static_cast<std::size_t>(s)] = 0;
+  open.emplace(h(s % nx_, s / nx_), s);
+  bool cut = false;
+  while (!open.empty()) {
+    const auto [f, k] = open.top();
+    open.pop();
+    const int i = k % nx_, j = k / nx_;
+    const int dk = dist[static_cast<std::size_t>(k)];
+    if (f > dk + h(i, j)) continue;  // stale
+    if (k == g) return dk * res_;
+    for (int dj = -1; dj <= 1; ++dj) {
+      for (int di = -1; di <= 1; ++di) {
+        const int ii = i + di, jj = j + dj;
+        if ((di == 0 && dj == 0) || ii < 0 || jj < 0 || ii >= nx_ || jj >= ny_) continue;
+        const std::size_t m = static_cast<std::size_t>(jj) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ii);
+        if (blocked_[m] || dk + 1 >= dist[m]) continue;
+        if (dk + 1 + h(ii, jj) > max_steps) {
+          cut = true;
+          continue;
+        }
+        dist[m] = dk + 1;
+        open.emplace(dk + 1 + h(ii, jj), static_cast<int>(m));
+      }
+    }
+  }
+  return cut ? std::numeric_limits<double>::infinity() : -1.0;
+}
+
 bool BaseGrid::blocked(int k, const Eigen::Vector2d& from, const Eigen::Vector2d& to, double escape) const {
   if (!blocked_[static_cast<std::size_t>(k)]) return false;
   if (escape <= 0.0) return true;

@@ -259,6 +259,7 @@ std::string to_string(MotionStatus s) {
     case MotionStatus::kInvalidGoal: return "invalid goal";
     case MotionStatus::kFailed: return "failed";
     case MotionStatus::kNoPath: return "no path exists";
+    case MotionStatus::kTooLong: return "every path is longer than the bound";
   }
   return "?";
 }

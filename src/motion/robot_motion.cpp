@@ -183,9 +183,20 @@ void RobotMotion::base_grid_plan(const Eigen::VectorXd& q_start, const MotionQue
     o.z_max = e.base_z_max;
     o.upright_primitives_only = true;
     const auto proof = BaseGrid::shared(world_, mode, x_min_, x_max_, y_min_, y_max_, o);
-    if (proof->free(from) && proof->free(to) && !proof->connected(from, to)) {
-      mr.status = MotionStatus::kNoPath;
-      return;
+    if (proof->free(from) && proof->free(to)) {
+      if (!std::isfinite(q.max_length)) {
+        if (!proof->connected(from, to)) {
+          mr.status = MotionStatus::kNoPath;
+          return;
+        }
+      } else {
+        // Every path is at least the grid's step distance less one cell long.
+        const double d = proof->step_distance(from, to, q.max_length + res);
+        if (d < 0.0 || !std::isfinite(d)) {
+          mr.status = d < 0.0 ? MotionStatus::kNoPath : MotionStatus::kTooLong;
+          return;
+        }
+      }
     }
   }
   // Guides at three radii, from the circumscribed one (any heading fits) down to
@@ -294,6 +305,12 @@ RobotMotionResult RobotMotion::plan(Group group, const Eigen::VectorXd& q_start,
   const ValidityFn fn = [this, group, &q_start, mode, base_only](const Eigen::VectorXd& sub) {
     return valid(insert(group, sub, q_start), mode, !base_only);
   };
+  if (group == Group::kBase && (q.goal.head<2>() - q.start.head<2>()).norm() > q.max_length) {
+    RobotMotionResult far;
+    far.status = MotionStatus::kTooLong;
+    far.effort = std::numeric_limits<double>::infinity();
+    return far;
+  }
   // The straight line, when it is free, is the shortest path: try it before sampling.
   MotionResult mr;
   if (fn(q.start) && fn(q.goal)) {
@@ -318,7 +335,7 @@ RobotMotionResult RobotMotion::plan(Group group, const Eigen::VectorXd& q_start,
   }
   if (!mr.exact() && group == Group::kBase && grid_resolution_ > 0.0 && fn(q.start) && fn(q.goal)) {
     base_grid_plan(q_start, q, mode, fn, mr);
-    if (mr.status == MotionStatus::kNoPath) {
+    if (mr.status == MotionStatus::kNoPath || mr.status == MotionStatus::kTooLong) {
       RobotMotionResult none;
       none.status = mr.status;
       none.validity_checks = mr.validity_checks;

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "ctamp/motion/base_grid.hpp"
 #include "ctamp/motion/robot_motion.hpp"
@@ -126,6 +127,61 @@ TEST(BaseGrid, RobotBaseQueryProvesThatNoPathExists) {
   double len = 0.0;
   for (std::size_t i = 0; i + 1 < r2.path.size(); ++i) len += (r2.path[i + 1] - r2.path[i]).head<2>().norm();
   EXPECT_LT(len, 2.0 * std::hypot(2.5, 1.25) + 0.5);  // near the shortest way through the opening
+}
+
+TEST(BaseGrid, StepDistanceIsALowerBoundThatStopsAtItsCap) {
+  geometry::CollisionWorld w;
+  // A wall at x = 0 from y = -3 up to 1.5; the way round is through y > 1.5.
+  w.add_object("wall", Shape::box(0.2, 4.5, 1.0), at(0, -0.75, 0.5), false);
+  BaseGrid::Options o;
+  o.radius = 0.3;
+  const BaseGrid g(w, CheckMode::kAll, -3, 3, -3, 3, o);
+  const Eigen::Vector2d a(-1, -2), b(1, -2);
+  const double d = g.step_distance(a, b, std::numeric_limits<double>::infinity());
+  const auto p = g.shortest_path(a, b);
+  ASSERT_GE(p.size(), 3u);
+  // A lower bound of a path in free cells (less one cell), and not a loose one:
+  // up past the wall's end and down again is about 7.6 m in steps.
+  EXPECT_LE(d, length(p) + g.resolution());
+  EXPECT_GE(d, 2.0 * (1.5 + o.radius + 2.0) - 0.3);
+  EXPECT_EQ(g.step_distance(a, b, 0.9 * d), std::numeric_limits<double>::infinity());
+  EXPECT_DOUBLE_EQ(g.step_distance(a, b, d), d);
+  // Not connected, or an end in a blocked cell: -1, whatever the cap.
+  geometry::CollisionWorld closed = w;
+  closed.add_object("gap", Shape::box(0.2, 1.5, 1.0), at(0, 2.25, 0.5), false);
+  EXPECT_EQ(BaseGrid(closed, CheckMode::kAll, -3, 3, -3, 3, o).step_distance(a, b, 100.0), -1.0);
+  EXPECT_EQ(g.step_distance({0, -2}, b, 100.0), -1.0);
+}
+
+TEST(BaseGrid, RobotBaseQueryRefusesOnlyDetoursProvenLongerThanItsBound) {
+  seed_motion_planning(7);
+  auto model = robot::RobotModel::load_urdf(std::string(CTAMP_EXAMPLES_DIR) +
+                                            "/robots/mobile_manipulator/mobile_manipulator.urdf");
+  const auto groups = robot::make_groups(*model, "arm_base_link", "tool_link", {"left_finger_joint"});
+  geometry::CollisionWorld w;
+  w.add_object("wall", Shape::box(0.3, 4.5, 1.0), at(0, -0.75, 0.5), false);  // y in [-3, 1.5]
+  RobotMotion m(model, groups, w);
+  m.set_base_bounds(-4, 4, -3, 3);
+  Eigen::VectorXd q0 = model->neutral();
+  q0[0] = -1.5;
+  q0[1] = -2.0;
+  TimeEffort effort;
+  MotionQuery opt;
+  opt.termination = Termination::after_seconds(5.0);
+  Eigen::VectorXd goal(3);
+  goal << 1.5, -2.0, 0.0;
+  // The straight line is 3 m; any way round the wall's end is over 8 m.
+  opt.max_length = 6.0;
+  EXPECT_EQ(m.plan(Group::kBase, q0, goal, CheckMode::kAll, opt, effort).status, MotionStatus::kTooLong);
+  opt.max_length = 2.5;  // shorter than the straight line: refused before any search
+  EXPECT_EQ(m.plan(Group::kBase, q0, goal, CheckMode::kAll, opt, effort).status, MotionStatus::kTooLong);
+  opt.max_length = 20.0;
+  const auto r = m.plan(Group::kBase, q0, goal, CheckMode::kAll, opt, effort);
+  ASSERT_TRUE(r.exact());
+  double len = 0.0;
+  for (std::size_t i = 0; i + 1 < r.path.size(); ++i) len += (r.path[i + 1] - r.path[i]).head<2>().norm();
+  EXPECT_GT(len, 6.0);
+  EXPECT_LE(len, 20.0);
 }
 
 // Shared grids: the same objects give the same grid; a moved movable object

@@ -74,6 +74,15 @@ class BaseGrid {
   /// True if `to` is reachable from `from` by 8-connected moves over free cells
   /// (diagonal moves between two blocked cells allowed: the optimistic reading).
   bool connected(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const;
+  /// A lower bound on path length, for pruning: the least number of
+  /// 8-connected moves over free cells (diagonal ones between two blocked
+  /// cells allowed, as in connected()) from the cell of `from` to that of
+  /// `to`, times the resolution (m). Any path whose points all lie in free
+  /// cells is at least this long less one resolution (sampled every
+  /// resolution, its cells are neighbours). The search stops past
+  /// `max_length` (m) and then returns +infinity; -1 when they are not
+  /// connected or an end is outside or blocked.
+  double step_distance(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double max_length) const;
   /// The shortest 8-connected grid path from `from` to `to` (A*), pulled taut by
   /// line of sight on the grid: a few corner points, `from` first and `to` last.
   /// Cells closer than `escape` (m) to either end count as free: a robot that

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <functional>
 #include <string>
 #include <vector>
@@ -35,7 +36,9 @@ using ValidityFn = std::function<bool(const Eigen::VectorXd&)>;
 /// The outcome of a query, as OMPL's PlannerStatus but only exact paths are solutions.
 /// kNoPath: proven that no path exists (the floor grid of a base query shows
 /// start and goal disconnected); kFailed: the planner gave up without a proof.
-enum class MotionStatus { kExact, kApproximate, kTimeout, kInvalidStart, kInvalidGoal, kFailed, kNoPath };
+/// kNoPath: proven that no path exists; kTooLong: proven that every path is
+/// longer than MotionQuery::max_length.
+enum class MotionStatus { kExact, kApproximate, kTimeout, kInvalidStart, kInvalidGoal, kFailed, kNoPath, kTooLong };
 std::string to_string(MotionStatus s);
 
 struct MotionQuery {
@@ -48,6 +51,12 @@ struct MotionQuery {
   /// can be missed: pad the geometry when that matters.
   double resolution = 0.01;
   double goal_tolerance = 1e-3;  ///< for control-kpiece (distance in the state space)
+  /// Base motions only: a path longer than this (m, in the plane) is not
+  /// wanted. Where the floor grid proves every path longer, the query returns
+  /// kTooLong at once; otherwise it plans as usual. A caller with a cost
+  /// bound (a time budget times the top speed) saves the search for detours
+  /// that could not pay.
+  double max_length = std::numeric_limits<double>::infinity();
 };
 
 struct MotionResult {

@@ -78,8 +78,9 @@ class RobotMotion {
   /// Plans `group` from `q_start` to `goal` (group coordinates), the rest of the
   /// robot fixed at q_start. The straight line is tried first (when free it is
   /// the shortest path); base queries then consult the floor grid (a proof that
-  /// no path exists: kNoPath; or the shortest grid path, if the exact check
-  /// accepts it); then the OMPL planner. kStaticOnly is the lazy query: its result lists the
+  /// no path exists: kNoPath, or that none is within options.max_length:
+  /// kTooLong; or the shortest grid path, if the exact check accepts it);
+  /// then the OMPL planner. kStaticOnly is the lazy query: its result lists the
   /// movable objects the path crosses, in order (path sampled every `contact_step` m or rad).
   RobotMotionResult plan(Group group, const Eigen::VectorXd& q_start, const Eigen::VectorXd& goal,
                          geometry::CheckMode mode, const MotionQuery& options, const EffortModel& effort,
