@@ -172,13 +172,18 @@ class Engine {
 
   motion::RobotMotionResult query(const motion::RobotMotion& m, motion::Group g, const Eigen::VectorXd& from,
                                   const Eigen::VectorXd& goal, CheckMode mode, double carried = 0.0,
-                                  double seconds = -1.0) {
+                                  double seconds = -1.0, double max_effort = kInf) {
     ++queries_;
     ++sol_.stats.motion_queries;
     if (mode == CheckMode::kStaticOnly) ++sol_.stats.lazy_queries;
     motion::MotionQuery q;
     q.planner = opt_.planner;
     q.termination = deadline_.sub(seconds > 0 ? std::min(seconds, opt_.query_time) : opt_.query_time);
+    // A base motion that cannot cost less than `max_effort`, under the time
+    // effort, is one longer than that time at top speed: the grid may prove so at once.
+    if (g == motion::Group::kBase && opt_.effort == "time" && max_effort < kInf) {
+      q.max_length = std::max(0.0, max_effort) * limits_.base_linear_velocity;
+    }
     const auto t0 = Clock::now();
     auto r = m.plan(g, from, goal, mode, q, *effort_, {carried});
     sol_.stats.motion_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
@@ -274,6 +279,14 @@ class Engine {
   const io::LoadedScene& sc_;
   SolverOptions opt_;
   std::mt19937_64 rng_;
+  // Pick stances sampled for an object at a pose, the arm as it drove there.
+  struct PickStances {
+    std::string object;
+    Isometry pose;
+    Eigen::VectorXd arm;
+    std::vector<robot::BaseSample> samples;
+  };
+  std::vector<PickStances> pick_cache_;
   Termination deadline_;
   std::unique_ptr<motion::EffortModel> effort_;
   motion::MotionLimits limits_;
@@ -360,7 +373,34 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   }
   auto m = motion_for(s);
   const Isometry pose = s.poses.at(object);
-  auto picks = robot::sample_base_poses(*sc_.model, sc_.groups, m->world(), object, pose, grasps, s.q, rng_, 6, 1200, 0.45, kPickRadius, &deadline_);
+  // Sibling branches (other placements of the object moved before) meet this
+  // object where it was: its pick stances are sampled once and checked again
+  // against the objects as they now stand.
+  const Eigen::VectorXd arm_now = m->extract(motion::Group::kArm, s.q);
+  std::vector<robot::BaseSample> picks;
+  PickStances* cached = nullptr;
+  for (PickStances& ps : pick_cache_) {
+    if (ps.object == object && ps.pose.isApprox(pose, 1e-12) && ps.arm.size() == arm_now.size() &&
+        (ps.arm - arm_now).norm() < 1e-12) {
+      cached = &ps;
+    }
+  }
+  if (cached) {
+    motion::RobotMotion without(sc_.model, sc_.groups, m->world(), limits_);
+    without.world().remove_object(object);
+    for (const robot::BaseSample& b : cached->samples) {
+      if (without.valid(b.q, CheckMode::kAll)) picks.push_back(b);
+    }
+  }
+  if (picks.empty()) {
+    picks = robot::sample_base_poses(*sc_.model, sc_.groups, m->world(), object, pose, grasps, s.q, rng_, 6, 1200, 0.45,
+                                     kPickRadius, &deadline_);
+    if (cached) {
+      cached->samples = picks;
+    } else {
+      pick_cache_.push_back({object, pose, arm_now, picks});
+    }
+  }
   if (picks.empty()) {
     failures_.push_back(object + ": no collision-free base pose reaches a grasp");
     return best;
@@ -376,7 +416,9 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   bool reachable = false;
   double pick_effort = kInf, pick_rank = kInf;
   motion::RobotMotionResult pick_drive;  // the refinements drive to the pick on it
-  int tried = 0;
+  int tried = 0, too_long = 0;
+  const double grasp_release =
+      effort_->action(motion::DiscreteAction::kGrasp) + effort_->action(motion::DiscreteAction::kRelease);
   for (const auto& cand : picks) {
     if (tried >= 4 || base_bound(s.q, cand.q) >= pick_rank) break;
     // The sampler ignores the target itself; the base must not stand on it.
@@ -386,10 +428,15 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     ++tried;
     // A short look each: the grid answers a reachable pick at once, and a pick
     // boxed in by other objects is not worth the planner's whole budget.
-    auto r = query(*m, motion::Group::kBase, s.q, cand.q.head<3>(), CheckMode::kAll, 0.0, kShortLook * opt_.query_time);
     // Ranked with the arm's way out to the grasp and back: a posture far from
     // tucked costs seconds each way, more than a few metres of driving.
     const double arm_there = arm_bound(*m, s.q, cand.q) + arm_bound(*m, cand.q, tucked_);
+    // Wanted only if it could rank first, and the relocation through it still beat c*.
+    const double useful = std::min(pick_rank - arm_there, incumbent_ - cost_so_far - arm_there - grasp_release -
+                                                             effort_bound(cand.q, target));
+    auto r = query(*m, motion::Group::kBase, s.q, cand.q.head<3>(), CheckMode::kAll, 0.0, kShortLook * opt_.query_time,
+                   useful);
+    if (r.status == motion::MotionStatus::kTooLong) ++too_long;
     if (r.exact() && r.effort + arm_there < pick_rank) {
       pick = cand;
       pick_effort = r.effort;
@@ -399,15 +446,18 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     }
   }
   if (!reachable) {
-    failures_.push_back(object + ": no reachable base pose to grasp it from");
+    if (too_long > 0) {
+      trace("prune relocating %s: every drive to its picks is too long to beat c* %.2f", object.c_str(), incumbent_);
+      ++sol_.stats.branches_pruned;
+    } else {
+      failures_.push_back(object + ": no reachable base pose to grasp it from");
+    }
     return best;
   }
   // What every placement adds at least: the grasp and the release. With the
   // drive to the pick and the straight line on from it, already beaten?
   // And the arm: out to the grasp and back to tucked for the drive.
-  const double hand = effort_->action(motion::DiscreteAction::kGrasp) +
-                      effort_->action(motion::DiscreteAction::kRelease) + arm_bound(*m, s.q, pick.q) +
-                      arm_bound(*m, pick.q, tucked_);
+  const double hand = grasp_release + arm_bound(*m, s.q, pick.q) + arm_bound(*m, pick.q, tucked_);
   if (cost_so_far + pick_effort + hand + effort_bound(pick.q, target) >= incumbent_) {
     trace("prune relocating %s at its pick (%.2f + %.2f + %.2f + bound %.2f >= c* %.2f)", object.c_str(), cost_so_far,
           pick_effort, hand, effort_bound(pick.q, target), incumbent_);
@@ -424,7 +474,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     bool hinted;        // an earlier plan's placement: always refined
     double way_on;      // lazy effort of the way on from the drop (or its straight line, if more)
     double bound;       // to rank, and compare with a refined relocation plus its way on
-    double admissible;  // to prune against c*: straight lines only, with `hand` added there
+    double admissible;  // to prune against c*: the drive to the pick as planned (every refinement reuses it), straight lines on; `hand` added there
   };
   std::vector<Candidate> candidates;
   int found = 0;
@@ -490,7 +540,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
       const Eigen::Vector2d at = place.translation().head<2>();
       const double carry = std::max(0.0, (at - pick.q.head<2>()).norm() - kPickRadius);
       const double on = std::max(0.0, (target.head<2>() - at).norm() - kPickRadius);
-      if (cost_so_far + effort_bound(s.q, pick.q) + hand + drive_bound(carry) + drive_bound(on) >= incumbent_) {
+      if (cost_so_far + pick_effort + hand + drive_bound(carry) + drive_bound(on) >= incumbent_) {
         dropped("cannot beat c*");
         continue;
       }
@@ -570,9 +620,10 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
         continue;
       }
     }
-    if (opt_.effort == "time" && cost_so_far + base_bound(s.q, pick.q) + base_bound(pick.q, places.front().q) +
-                                         base_bound(places.front().q, target) + hand >=
-                                     incumbent_) {
+    const double place_arm = arm_bound(*m2, tucked_, places.front().q) + arm_bound(*m2, places.front().q, tucked_);
+    if (cost_so_far + pick_effort + effort_bound(pick.q, places.front().q) + place_arm +
+            effort_bound(places.front().q, target) + hand >=
+        incumbent_) {
       dropped("cannot beat c*");
       continue;  // not worth the lazy query below
     }
@@ -612,11 +663,10 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     // a far better guess than the straight line when a wall stands between.
     // The drive to the pick is known too (its full query above).
     const double carry = base_bound(pick.q, places.front().q);
-    // The arm at the drop: out to the placement and back to tucked.
-    const double place_arm = arm_bound(*m2, tucked_, places.front().q) + arm_bound(*m2, places.front().q, tucked_);
     const double way_on = std::max(base_bound(places.front().q, target), way_on_effort);
     candidates.push_back({place, places.front(), hinted, way_on, pick_effort + hand + carry + place_arm + way_on,
-                          effort_bound(s.q, pick.q) + carry + place_arm + base_bound(places.front().q, target)});
+                          pick_effort + effort_bound(pick.q, places.front().q) + place_arm +
+                              effort_bound(places.front().q, target)});
   }
   // Refine the most promising placements first: the lazy bound of the whole
   // detour through each (drive to the pick, carry, drive on to the target).
@@ -632,7 +682,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   for (const Candidate& cand : candidates) {
     // Sorted by bound: once one cannot beat the best refined, no later fresh one can.
     if (refined >= opt_.placements_per_object && cand.bound >= best_refined && !cand.hinted) continue;
-    if (opt_.effort == "time" && cost_so_far + cand.admissible + hand >= incumbent_) {
+    if (cost_so_far + cand.admissible + hand >= incumbent_) {
       ++sol_.stats.branches_pruned;
       continue;
     }
@@ -812,8 +862,10 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
     incumbent_ = std::min(incumbent_, cost_so_far + best.cost);
     return best;
   }
-  // The detour, with full collision checking.
-  auto full = query(*m, motion::Group::kBase, s.q, target, CheckMode::kAll);
+  // The detour, with full collision checking. In effort mode one that cannot
+  // beat c* is not wanted (the baseline needs to know whether one exists).
+  auto full = query(*m, motion::Group::kBase, s.q, target, CheckMode::kAll, 0.0, -1.0,
+                    opt_.mode == Mode::kBlockedOnly ? kInf : incumbent_ - cost_so_far);
   if (full.exact()) {
     best.cost = full.effort;
     SolvedAction a{"move-base", {"current", target_name}, full.trajectory.duration(), full.effort, full.path, full.trajectory, {}, Isometry::Identity()};
