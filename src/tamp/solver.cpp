@@ -274,7 +274,8 @@ class Engine {
   bool refine_plan(const std::vector<std::pair<std::string, std::vector<std::string>>>& plan,
                    const std::map<std::string, Eigen::VectorXd>& bases, const Eigen::VectorXd& pick_q,
                    const Eigen::VectorXd& place_q, const std::string& object, motion::RobotMotion& rm,
-                   Eigen::VectorXd& q, Branch& b, std::vector<SharedMotion>* shared = nullptr);
+                   Eigen::VectorXd& q, Branch& b, std::vector<SharedMotion>* shared = nullptr, double cap = kInf,
+                   double tail = 0.0);
 
   const io::LoadedScene& sc_;
   SolverOptions opt_;
@@ -701,7 +702,11 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     Branch b;
     Eigen::VectorXd q = s.q;
     const std::map<std::string, Eigen::VectorXd> bases{{"bp-cur", s.q}, {"bp-pick", pick.q}, {"bp-place", drop.q}};
-    const bool ok = refine_plan(plan, bases, pick.q, drop.q, object, *rm, q, b, &shared);
+    // Stopped once it cannot beat c* with the arm's place and release, and the way on, still to come.
+    const double tail = arm_bound(*rm, tucked_, drop.q) + arm_bound(*rm, drop.q, tucked_) +
+                        effort_->action(motion::DiscreteAction::kRelease);
+    const bool ok = refine_plan(plan, bases, pick.q, drop.q, object, *rm, q, b, &shared,
+                                incumbent_ - cost_so_far - effort_bound(drop.q, target), tail);
     if (!ok) continue;
     b.end = s;
     b.end.q = q;
@@ -724,7 +729,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
 bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<std::string>>>& plan,
                          const std::map<std::string, Eigen::VectorXd>& bases, const Eigen::VectorXd& pick_q,
                          const Eigen::VectorXd& place_q, const std::string& object, motion::RobotMotion& rm,
-                         Eigen::VectorXd& q, Branch& b, std::vector<SharedMotion>* shared) {
+                         Eigen::VectorXd& q, Branch& b, std::vector<SharedMotion>* shared, double cap, double tail) {
   const io::SceneObject* so = sc_.scene.find_object(object);
   double carried = 0.0;
   b.cost = 0.0;
@@ -782,6 +787,16 @@ bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<st
       b.cost += act.effort;
       b.actions.push_back(std::move(act));
       q = r.path.back();
+      // With the arm tucked, before the place: all of `tail` (out to the place,
+      // the release, back to tucked, which the problem's goal asks) is to come.
+      const bool tucked_now =
+          (rm.extract(motion::Group::kArm, q) - rm.extract(motion::Group::kArm, tucked_)).norm() < 1e-9;
+      if (!placed && tucked_now && b.cost + tail >= cap) {
+        trace("relocation of %s stopped after the drive to %s (%.2f + %.2f to come >= %.2f)", object.c_str(),
+              args[1].c_str(), b.cost, tail, cap);
+        ++sol_.stats.branches_pruned;
+        return false;
+      }
     } else if (name == "move-arm") {
       // Extended means the IK answer of the next pick or place; tucked the start arm.
       Eigen::VectorXd goal_q = tucked_;
