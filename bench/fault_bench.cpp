@@ -180,6 +180,7 @@ int main(int argc, char** argv) {
         std::string kind;
         const std::string faults = random_fault(rng, at, kind);
         const Result r = run_child(path, faults, seed, attempts, limit);
+        if (!r.succeeded) std::fprintf(stderr, "  the fault: %s", faults.substr(faults.find('\n') + 1).c_str());
         ++runs;
         ok += r.succeeded;
         injected += r.injected;

@@ -141,6 +141,12 @@ class Engine {
  private:
   Solution run_goal(Clock::time_point t0);
   Branch put_down(const State& s);
+  Branch carry_and_put_down(const State& s, const Isometry& obj_in_tool);
+  // From q (the object held, attached in rm's world): the arm out to place_q,
+  // the release, the arm back to tucked. Appends to b; false (with `why`) if
+  // an arm motion fails.
+  bool place_held(motion::RobotMotion& rm, const std::string& obj, const Eigen::VectorXd& q, const Eigen::VectorXd& place_q,
+                  Branch& b, std::string& why);
   Branch tuck(const State& s);
   template <typename... Args>
   void trace(const char* format, Args... args) const {
@@ -1463,7 +1469,6 @@ Branch Engine::put_down(const State& s) {
   const Isometry held = s.poses.at(obj);
   const Isometry obj_in_tool = tool.inverse() * held;
   const double half_z = so->shape.half_extents().z();
-  const double mass = so->mass;
   std::uniform_real_distribution<double> ur(0.35, 0.95), uang(-M_PI / 2, M_PI / 2), uyaw(-M_PI, M_PI);
   const double heading = s.q[2];
   // First the arm postures of the replaced plan's releases of this object
@@ -1528,47 +1533,14 @@ Branch Engine::put_down(const State& s) {
       continue;
     }
     ++tried;
-    auto to_place = query(*rm, motion::Group::kArm, s.q, rm->extract(motion::Group::kArm, *ik), CheckMode::kAll, mass);
-    if (!to_place.exact()) {
-      ++no_motion;
-      last_motion = "there: " + motion::to_string(to_place.status);
-      continue;
-    }
     Branch b;
-    b.cost = to_place.effort;
-    b.actions.push_back({"move-arm", {"current", "extended"}, to_place.trajectory.duration(), to_place.effort, to_place.path,
-                         to_place.trajectory, {}, Isometry::Identity()});
-    robot::forward_kinematics(*sc_.model, to_place.path.back(), data);
-    rm->world().detach(obj, data.link_poses);
-    SolvedAction rel;
-    rel.name = "place";
-    rel.args = {obj, "floor", "current"};
-    rel.object = obj;
-    rel.object_pose = rm->world().pose(obj);
-    rel.duration = sc_.scene.durations.release;
-    rel.effort = effort_->action(motion::DiscreteAction::kRelease);
-    b.cost += rel.effort;
-    b.actions.push_back(rel);
-    // The retreat starts with the fingers around the object: it may touch it.
-    motion::RobotMotion without(sc_.model, sc_.groups, rm->world(), limits_);
-    without.world().remove_object(obj);
-    Eigen::VectorXd goal_q = tucked_;
-    goal_q.head<3>() = s.q.head<3>();
-    auto back = query(without, motion::Group::kArm, to_place.path.back(), without.extract(motion::Group::kArm, goal_q),
-                      CheckMode::kAll);
-    if (!back.exact()) {
+    b.cost = 0.0;
+    b.end = s;
+    if (!place_held(*rm, obj, s.q, *ik, b, why)) {
       ++no_motion;
-      last_motion = "back: " + motion::to_string(back.status);
+      last_motion = why;
       continue;
     }
-    b.cost += back.effort;
-    b.actions.push_back({"move-arm", {"extended", "tucked"}, back.trajectory.duration(), back.effort, back.path, back.trajectory,
-                         {}, Isometry::Identity()});
-    b.end = s;
-    b.end.held.clear();
-    b.end.q = back.path.back();
-    b.end.poses[obj] = rel.object_pose;
-    b.moved.push_back(obj);
     ++found;
     if (b.cost < best.cost) best = std::move(b);
   }
@@ -1576,6 +1548,152 @@ Branch Engine::put_down(const State& s) {
     failures_.push_back("no place beside the robot to put " + obj + " down (" + std::to_string(no_ik) + " out of the arm's reach, " +
                         std::to_string(in_collision) + " in collision, " + std::to_string(no_motion) +
                         " with no arm motion there or back" + (last_motion.empty() ? "" : ", last " + last_motion) + ")");
+    std::string why;
+    if (!out_of_budget(why)) best = carry_and_put_down(s, obj_in_tool);
+  }
+  return best;
+}
+
+bool Engine::place_held(motion::RobotMotion& rm, const std::string& obj, const Eigen::VectorXd& q,
+                        const Eigen::VectorXd& place_q, Branch& b, std::string& why) {
+  const io::SceneObject* so = sc_.scene.find_object(obj);
+  auto to_place = query(rm, motion::Group::kArm, q, rm.extract(motion::Group::kArm, place_q), CheckMode::kAll,
+                        so ? so->mass : 0.0);
+  if (!to_place.exact()) {
+    why = "there: " + motion::to_string(to_place.status);
+    return false;
+  }
+  b.cost += to_place.effort;
+  b.actions.push_back({"move-arm", {"current", "extended"}, to_place.trajectory.duration(), to_place.effort, to_place.path,
+                       to_place.trajectory, {}, Isometry::Identity()});
+  robot::KinematicsData data = sc_.model->make_data();
+  robot::forward_kinematics(*sc_.model, to_place.path.back(), data);
+  rm.world().detach(obj, data.link_poses);
+  SolvedAction rel;
+  rel.name = "place";
+  rel.args = {obj, "floor", "current"};
+  rel.object = obj;
+  rel.object_pose = rm.world().pose(obj);
+  rel.duration = sc_.scene.durations.release;
+  rel.effort = effort_->action(motion::DiscreteAction::kRelease);
+  b.cost += rel.effort;
+  b.actions.push_back(rel);
+  // The retreat starts with the fingers around the object: it may touch it.
+  motion::RobotMotion without(sc_.model, sc_.groups, rm.world(), limits_);
+  without.world().remove_object(obj);
+  Eigen::VectorXd goal_q = tucked_;
+  goal_q.head<3>() = q.head<3>();
+  auto back = query(without, motion::Group::kArm, to_place.path.back(), without.extract(motion::Group::kArm, goal_q),
+                    CheckMode::kAll);
+  if (!back.exact()) {
+    why = "back: " + motion::to_string(back.status);
+    return false;
+  }
+  b.cost += back.effort;
+  b.actions.push_back({"move-arm", {"extended", "tucked"}, back.trajectory.duration(), back.effort, back.path, back.trajectory,
+                       {}, Isometry::Identity()});
+  b.end.held.clear();
+  b.end.q = back.path.back();
+  b.end.poses[obj] = rel.object_pose;
+  b.moved.push_back(obj);
+  return true;
+}
+
+// put_down's fallback, where nothing beside the robot is in the arm's reach
+// (it holds the object mid-drive, away from the surfaces): places on the
+// scene's surfaces and on the floor round the robot, each with a stance that
+// holds it in the same grasp; the robot drives there carrying it, places it
+// and tucks. The nearest stances are refined; the cheapest plan wins.
+Branch Engine::carry_and_put_down(const State& s, const Isometry& obj_in_tool) {
+  Branch best;
+  const std::string obj = s.held;
+  const io::SceneObject* so = sc_.scene.find_object(obj);
+  const double half_z = so->shape.half_extents().z();
+  const double margin = so->shape.half_extents().head<2>().norm();
+  const Isometry grasp = obj_in_tool.inverse();  // the tool in the object's frame
+  std::uniform_real_distribution<double> u01(0.0, 1.0), ur(0.6, 2.5), uang(-M_PI, M_PI);
+  auto carrying = motion_for(s);
+  struct Stance {
+    Isometry place;
+    robot::BaseSample base;
+  };
+  std::vector<Stance> stances;
+  int sampled = 0, no_stance = 0;
+  for (int attempt = 0; attempt < 120 && stances.size() < 6; ++attempt) {
+    std::string why;
+    if (out_of_budget(why)) break;
+    Isometry place = Isometry::Identity();
+    place.linear() = Eigen::AngleAxisd(uang(rng_), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    // Every other try on a surface (the object stood on one before), else the floor.
+    const std::size_t n_surfaces = sc_.scene.surfaces.size();
+    if (n_surfaces > 0 && attempt % 2 == 0) {
+      const auto& sf = sc_.scene.surfaces[static_cast<std::size_t>(attempt / 2) % n_surfaces];
+      if (sf.x_max - sf.x_min <= 2 * margin || sf.y_max - sf.y_min <= 2 * margin) continue;
+      place.translation() << sf.x_min + margin + u01(rng_) * (sf.x_max - sf.x_min - 2 * margin),
+          sf.y_min + margin + u01(rng_) * (sf.y_max - sf.y_min - 2 * margin), sf.z + half_z + 1e-3;
+    } else {
+      const double r = ur(rng_), a = uang(rng_);
+      place.translation() << s.q[0] + r * std::cos(a), s.q[1] + r * std::sin(a), half_z;
+    }
+    if (place.translation().x() < sc_.scene.x_min + 0.3 || place.translation().x() > sc_.scene.x_max - 0.3 ||
+        place.translation().y() < sc_.scene.y_min + 0.3 || place.translation().y() > sc_.scene.y_max - 0.3) {
+      continue;
+    }
+    State s2 = s;
+    s2.held.clear();
+    s2.poses[obj] = place;
+    auto m2 = motion_for(s2);
+    if (!m2->world().objects_touching(obj).empty()) continue;
+    ++sampled;
+    auto found = robot::sample_base_poses(*sc_.model, sc_.groups, m2->world(), obj, place, {grasp}, s.q, rng_, 1, 40, 0.45,
+                                          kPickRadius, &deadline_);
+    if (found.empty()) {
+      ++no_stance;
+      continue;
+    }
+    // The robot arrives carrying the object with the arm as it is now.
+    Eigen::VectorXd there = s.q;
+    there.head<3>() = found.front().q.head<3>();
+    if (!carrying->valid(there, CheckMode::kAll)) {
+      ++no_stance;
+      continue;
+    }
+    stances.push_back({place, found.front()});
+  }
+  std::sort(stances.begin(), stances.end(), [&](const Stance& a, const Stance& b) {
+    return base_bound(s.q, a.base.q) < base_bound(s.q, b.base.q);
+  });
+  int refined = 0;
+  std::string last;
+  for (const Stance& st : stances) {
+    if (refined >= 3 || (best.cost < kInf && effort_bound(s.q, st.base.q) >= best.cost)) break;
+    std::string why;
+    if (out_of_budget(why)) break;
+    ++refined;
+    auto rm = motion_for(s);
+    auto drive = query(*rm, motion::Group::kBase, s.q, st.base.q.head<3>(), CheckMode::kAll, so->mass);
+    if (!drive.exact()) {
+      last = "no drive there carrying it (" + motion::to_string(drive.status) + ")";
+      continue;
+    }
+    Branch b;
+    b.cost = drive.effort;
+    b.end = s;
+    b.actions.push_back({"move-base", {"current", "bp-place"}, drive.trajectory.duration(), drive.effort, drive.path,
+                         drive.trajectory, {}, Isometry::Identity()});
+    Eigen::VectorXd place_q = st.base.q;
+    if (!place_held(*rm, obj, drive.path.back(), place_q, b, why)) {
+      last = "no arm motion " + why;
+      continue;
+    }
+    trace("carrying %s to (%.2f, %.2f, %.2f) to put it down: cost %.2f", obj.c_str(), st.place.translation().x(),
+          st.place.translation().y(), st.place.translation().z(), b.cost);
+    if (b.cost < best.cost) best = std::move(b);
+  }
+  if (best.cost == kInf) {
+    failures_.push_back("no place to carry " + obj + " to and put it down (" + std::to_string(sampled) + " free places, " +
+                        std::to_string(no_stance) + " with no stance that holds them in the grasp" +
+                        (last.empty() ? "" : ", last: " + last) + ")");
   }
   return best;
 }

@@ -179,6 +179,20 @@ TEST(Execution, UnexpectedObjectInTheHandIsPutDownThenThePlanGoesOn) {
   EXPECT_TRUE(r.accounting.ok) << describe(r);
 }
 
+// A cup is too small to put down on the floor (the arm does not reach that
+// low): the robot carries it to the table and puts it down there.
+TEST(Execution, ObjectTheArmCannotSetOnTheFloorIsCarriedToASurface) {
+  const Outcome r = run("replanning/open_table.yaml",
+                        "faults:\n  - {type: gripper_not_empty, object: {name: mug, shape: cylinder, radius: 0.04,"
+                        " length: 0.1, mass: 0.2}}\n");
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_EQ(r.report.replans, 1) << describe(r);
+  ASSERT_NE(r.truth.find("mug"), nullptr);
+  EXPECT_GT(r.truth.find("mug")->pose.translation().z(), 0.5) << describe(r);  // on the table
+  EXPECT_EQ(r.truth.held, "can");
+  EXPECT_TRUE(r.accounting.ok) << describe(r);
+}
+
 TEST(Execution, ContemplatedGripperNotEmptyTakesItsBranchWithoutReplanning) {
   const Outcome r = run("replanning/namo_contingencies.yaml",
                     "faults:\n  - {type: gripper_not_empty, object: {name: parcel, shape: box, size: [0.08, 0.3, 0.55], mass: 1}}\n");
