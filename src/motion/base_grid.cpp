@@ -242,26 +242,33 @@ bool BaseGrid::line_free(const Eigen::Vector2d& a, const Eigen::Vector2d& b) con
 bool BaseGrid::connected(const Eigen::Vector2d& from, const Eigen::Vector2d& to) const {
   const int s = index(from), g = index(to);
   if (s < 0 || g < 0 || blocked_[static_cast<std::size_t>(s)] || blocked_[static_cast<std::size_t>(g)]) return false;
-  std::vector<std::uint8_t> seen(blocked_.size(), 0);
-  std::vector<int> stack{s};
-  seen[static_cast<std::size_t>(s)] = 1;
-  while (!stack.empty()) {
-    const int k = stack.back();
-    stack.pop_back();
-    if (k == g) return true;
-    const int i = k % nx_, j = k / nx_;
-    for (int dj = -1; dj <= 1; ++dj) {
-      for (int di = -1; di <= 1; ++di) {
-        const int ii = i + di, jj = j + dj;
-        if ((di == 0 && dj == 0) || ii < 0 || jj < 0 || ii >= nx_ || jj >= ny_) continue;
-        const std::size_t n = static_cast<std::size_t>(jj) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ii);
-        if (blocked_[n] || seen[n]) continue;
-        seen[n] = 1;
-        stack.push_back(static_cast<int>(n));
+  std::call_once(labelled_, [this]() {
+    component_.assign(blocked_.size(), -1);
+    std::vector<int> stack;
+    int label = 0;
+    for (std::size_t start = 0; start < blocked_.size(); ++start) {
+      if (blocked_[start] || component_[start] >= 0) continue;
+      component_[start] = label;
+      stack.assign(1, static_cast<int>(start));
+      while (!stack.empty()) {
+        const int k = stack.back();
+        stack.pop_back();
+        const int i = k % nx_, j = k / nx_;
+        for (int dj = -1; dj <= 1; ++dj) {
+          for (int di = -1; di <= 1; ++di) {
+            const int ii = i + di, jj = j + dj;
+            if ((di == 0 && dj == 0) || ii < 0 || jj < 0 || ii >= nx_ || jj >= ny_) continue;
+            const std::size_t n = static_cast<std::size_t>(jj) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(ii);
+            if (blocked_[n] || component_[n] >= 0) continue;
+            component_[n] = label;
+            stack.push_back(static_cast<int>(n));
+          }
+        }
       }
+      ++label;
     }
-  }
-  return false;
+  });
+  return component_[static_cast<std::size_t>(s)] == component_[static_cast<std::size_t>(g)];
 }
 
 double BaseGrid::step_distance(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double max_length) const {

@@ -45,6 +45,16 @@ struct State {
   std::string held;                       // in the gripper (only at a replanning start)
 };
 
+// Where a refinement stops early: once its cost so far plus `tail` (what
+// is still to come after a drive with the arm tucked, before the place)
+// reaches `cap`; arm motions planned for at most `arm_seconds` (s; <= 0:
+// the query time).
+struct RefineLimits {
+  double cap = kInf;
+  double tail = 0.0;
+  double arm_seconds = -1.0;
+};
+
 struct Branch {
   double cost = kInf;
   std::vector<SolvedAction> actions;
@@ -280,8 +290,8 @@ class Engine {
   bool refine_plan(const std::vector<std::pair<std::string, std::vector<std::string>>>& plan,
                    const std::map<std::string, Eigen::VectorXd>& bases, const Eigen::VectorXd& pick_q,
                    const Eigen::VectorXd& place_q, const std::string& object, motion::RobotMotion& rm,
-                   Eigen::VectorXd& q, Branch& b, std::vector<SharedMotion>* shared = nullptr, double cap = kInf,
-                   double tail = 0.0);
+                   Eigen::VectorXd& q, Branch& b, std::vector<SharedMotion>* shared = nullptr,
+                   const RefineLimits& limits = {});
 
   const io::LoadedScene& sc_;
   SolverOptions opt_;
@@ -711,8 +721,11 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     // Stopped once it cannot beat c* with the arm's place and release, and the way on, still to come.
     const double tail = arm_bound(*rm, tucked_, drop.q) + arm_bound(*rm, drop.q, tucked_) +
                         effort_->action(motion::DiscreteAction::kRelease);
+    // An arm motion the planner does not find at a short look is one of a
+    // placement not worth the query time: there are others.
     const bool ok = refine_plan(plan, bases, pick.q, drop.q, object, *rm, q, b, &shared,
-                                incumbent_ - cost_so_far - effort_bound(drop.q, target), tail);
+                                {incumbent_ - cost_so_far - effort_bound(drop.q, target), tail,
+                                 kShortLook * opt_.query_time});
     if (!ok) continue;
     b.end = s;
     b.end.q = q;
@@ -735,13 +748,15 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
 bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<std::string>>>& plan,
                          const std::map<std::string, Eigen::VectorXd>& bases, const Eigen::VectorXd& pick_q,
                          const Eigen::VectorXd& place_q, const std::string& object, motion::RobotMotion& rm,
-                         Eigen::VectorXd& q, Branch& b, std::vector<SharedMotion>* shared, double cap, double tail) {
+                         Eigen::VectorXd& q, Branch& b, std::vector<SharedMotion>* shared,
+                         const RefineLimits& limits) {
   const io::SceneObject* so = sc_.scene.find_object(object);
   double carried = 0.0;
   b.cost = 0.0;
   bool placed = false, held = false;
   // A full query, or the same one planned by an earlier refinement sharing `shared`.
   auto planned = [&](motion::Group g, const Eigen::VectorXd& goal, bool ignore_object) {
+    const double seconds = g == motion::Group::kArm ? limits.arm_seconds : -1.0;
     const bool share = shared && !placed;
     if (share) {
       for (const SharedMotion& m : *shared) {
@@ -756,9 +771,9 @@ bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<st
     if (ignore_object) {
       motion::RobotMotion without(sc_.model, sc_.groups, rm.world(), limits_);
       without.world().remove_object(object);
-      r = query(without, g, q, goal, CheckMode::kAll, carried);
+      r = query(without, g, q, goal, CheckMode::kAll, carried, seconds);
     } else {
-      r = query(rm, g, q, goal, CheckMode::kAll, carried);
+      r = query(rm, g, q, goal, CheckMode::kAll, carried, seconds);
     }
     if (share && r.exact()) shared->push_back({g, q, goal, ignore_object, held, r});
     return r;
@@ -797,9 +812,9 @@ bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<st
       // the release, back to tucked, which the problem's goal asks) is to come.
       const bool tucked_now =
           (rm.extract(motion::Group::kArm, q) - rm.extract(motion::Group::kArm, tucked_)).norm() < 1e-9;
-      if (!placed && tucked_now && b.cost + tail >= cap) {
+      if (!placed && tucked_now && b.cost + limits.tail >= limits.cap) {
         trace("relocation of %s stopped after the drive to %s (%.2f + %.2f to come >= %.2f)", object.c_str(),
-              args[1].c_str(), b.cost, tail, cap);
+              args[1].c_str(), b.cost, limits.tail, limits.cap);
         ++sol_.stats.branches_pruned;
         return false;
       }

@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <vector>
 
@@ -98,6 +99,10 @@ class BaseGrid {
   double x0_, y0_, res_;
   int nx_ = 0, ny_ = 0;
   std::vector<std::uint8_t> blocked_;
+  // 8-connected components of the free cells, labelled on the first
+  // connected() call (a shared grid answers many): -1 for blocked cells.
+  mutable std::once_flag labelled_;
+  mutable std::vector<int> component_;
 };
 
 }  // namespace ctamp::motion
