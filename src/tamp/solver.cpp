@@ -757,6 +757,8 @@ bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<st
   // A full query, or the same one planned by an earlier refinement sharing `shared`.
   auto planned = [&](motion::Group g, const Eigen::VectorXd& goal, bool ignore_object) {
     const double seconds = g == motion::Group::kArm ? limits.arm_seconds : -1.0;
+    // A drive before the place: `tail` is still to come after it.
+    const double max_effort = g == motion::Group::kBase && !placed ? limits.cap - b.cost - limits.tail : kInf;
     const bool share = shared && !placed;
     if (share) {
       for (const SharedMotion& m : *shared) {
@@ -771,9 +773,9 @@ bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<st
     if (ignore_object) {
       motion::RobotMotion without(sc_.model, sc_.groups, rm.world(), limits_);
       without.world().remove_object(object);
-      r = query(without, g, q, goal, CheckMode::kAll, carried, seconds);
+      r = query(without, g, q, goal, CheckMode::kAll, carried, seconds, max_effort);
     } else {
-      r = query(rm, g, q, goal, CheckMode::kAll, carried, seconds);
+      r = query(rm, g, q, goal, CheckMode::kAll, carried, seconds, max_effort);
     }
     if (share && r.exact()) shared->push_back({g, q, goal, ignore_object, held, r});
     return r;
@@ -801,6 +803,11 @@ bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<st
       if ((q.head<3>() - target).norm() < 1e-9) continue;
       const motion::RobotMotionResult r = planned(motion::Group::kBase, target, false);
       if (!r.exact()) {
+        if (r.status == motion::MotionStatus::kTooLong) {
+          trace("relocation of %s stopped: the drive to %s is too long to beat c*", object.c_str(), args[1].c_str());
+          ++sol_.stats.branches_pruned;
+          return false;
+        }
         failures_.push_back(object + ": no collision-free base motion to " + args[1]);
         return false;
       }
