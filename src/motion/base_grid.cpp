@@ -279,7 +279,7 @@ double BaseGrid::step_distance(const Eigen::Vector2d& from, const Eigen::Vector2
   const double cap = max_length / res_;
   const int max_steps = cap >= static_cast<double>(std::numeric_limits<int>::max() / 2)
                             ? std::numeric_limits<int>::max() / 2
-                            : static_cast<int>(std::floor(cap));
+                            : static_cast<int>(std::floor(cap + 1e-9));  // a goal exactly at the cap counts
   std::vector<int> dist(blocked_.size(), std::numeric_limits<int>::max());
   using Entry = std::pair<int, int>;  // f, cell
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;

@@ -184,18 +184,14 @@ void RobotMotion::base_grid_plan(const Eigen::VectorXd& q_start, const MotionQue
     o.upright_primitives_only = true;
     const auto proof = BaseGrid::shared(world_, mode, x_min_, x_max_, y_min_, y_max_, o);
     if (proof->free(from) && proof->free(to)) {
-      if (!std::isfinite(q.max_length)) {
-        if (!proof->connected(from, to)) {
-          mr.status = MotionStatus::kNoPath;
-          return;
-        }
-      } else {
-        // Every path is at least the grid's step distance less one cell long.
-        const double d = proof->step_distance(from, to, q.max_length + res);
-        if (d < 0.0 || !std::isfinite(d)) {
-          mr.status = d < 0.0 ? MotionStatus::kNoPath : MotionStatus::kTooLong;
-          return;
-        }
+      if (!proof->connected(from, to)) {
+        mr.status = MotionStatus::kNoPath;
+        return;
+      }
+      // Every path is at least the grid's step distance less one cell long.
+      if (std::isfinite(q.max_length) && !std::isfinite(proof->step_distance(from, to, q.max_length + res))) {
+        mr.status = MotionStatus::kTooLong;
+        return;
       }
     }
   }

@@ -156,7 +156,7 @@ class Engine {
   // the release, the arm back to tucked. Appends to b; false (with `why`) if
   // an arm motion fails.
   bool place_held(motion::RobotMotion& rm, const std::string& obj, const Eigen::VectorXd& q, const Eigen::VectorXd& place_q,
-                  Branch& b, std::string& why);
+                  const std::string& on, Branch& b, std::string& why);
   Branch tuck(const State& s);
   template <typename... Args>
   void trace(const char* format, Args... args) const {
@@ -195,8 +195,8 @@ class Engine {
     motion::MotionQuery q;
     q.planner = opt_.planner;
     q.termination = deadline_.sub(seconds > 0 ? std::min(seconds, opt_.query_time) : opt_.query_time);
-    // A base motion that cannot cost less than `max_effort`, under the time
-    // effort, is one longer than that time at top speed: the grid may prove so at once.
+    // Under the time effort a base motion longer than `max_effort` times the
+    // top speed cannot cost less than `max_effort`: the grid may prove every path so.
     if (g == motion::Group::kBase && opt_.effort == "time" && max_effort < kInf) {
       q.max_length = std::max(0.0, max_effort) * limits_.base_linear_velocity;
     }
@@ -463,7 +463,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     }
   }
   if (!reachable) {
-    if (too_long > 0) {
+    if (too_long > 0 && too_long == tried) {
       trace("prune relocating %s: every drive to its picks is too long to beat c* %.2f", object.c_str(), incumbent_);
       ++sol_.stats.branches_pruned;
     } else {
@@ -753,10 +753,12 @@ bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<st
   const io::SceneObject* so = sc_.scene.find_object(object);
   double carried = 0.0;
   b.cost = 0.0;
-  bool placed = false, held = false;
+  bool placed = false, held = false, carried_to = false;  // carried_to: driven with the object
   // A full query, or the same one planned by an earlier refinement sharing `shared`.
   auto planned = [&](motion::Group g, const Eigen::VectorXd& goal, bool ignore_object) {
-    const double seconds = g == motion::Group::kArm ? limits.arm_seconds : -1.0;
+    // The short look is for the place's arm motions only: the pick's are the
+    // same for every placement, and cutting them short would lose them all.
+    const double seconds = g == motion::Group::kArm && (carried_to || placed) ? limits.arm_seconds : -1.0;
     // A drive before the place: `tail` is still to come after it.
     const double max_effort = g == motion::Group::kBase && !placed ? limits.cap - b.cost - limits.tail : kInf;
     const bool share = shared && !placed;
@@ -815,6 +817,7 @@ bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<st
       b.cost += act.effort;
       b.actions.push_back(std::move(act));
       q = r.path.back();
+      carried_to = carried_to || held;
       // With the arm tucked, before the place: all of `tail` (out to the place,
       // the release, back to tucked, which the problem's goal asks) is to come.
       const bool tucked_now =
@@ -917,6 +920,9 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
     best.end.q = full.path.back();
     best.node = add_node("at " + target_name + " (detour)", cost_so_far + best.cost, parent, "move-base");
     incumbent_ = std::min(incumbent_, cost_so_far + best.cost);
+  } else if (full.status == motion::MotionStatus::kTooLong) {
+    trace("depth %d: prune the detour (every path is too long to beat c* %.2f)", depth, incumbent_);
+    ++sol_.stats.branches_pruned;
   } else {
     failures_.push_back("no detour to " + target_name + " (" + motion::to_string(full.status) + ")");
   }
@@ -1478,9 +1484,10 @@ Branch Engine::tuck(const State& s) {
 }
 
 // The gripper holds an object at the start (Figure 1 of the paper, "gripper not
-// empty", or a replan while carrying): put it down upright on the free floor
-// beside the robot, without moving the base, then tuck the arm. Only the arm
-// moves: a place the arm cannot reach from here is not tried.
+// empty", or a replan while carrying): put it down upright beside the robot
+// (the free floor, or a surface where the spot is over one), moving the arm
+// only, then tuck the arm; where none of those is in the arm's reach,
+// carry_and_put_down drives it elsewhere.
 Branch Engine::put_down(const State& s) {
   Branch best;
   const std::string obj = s.held;
@@ -1531,11 +1538,14 @@ Branch Engine::put_down(const State& s) {
     place.translation() << s.q[0] + r * std::cos(a), s.q[1] + r * std::sin(a), half_z;
     // On a surface when the spot is over one (a small object may be out of the
     // arm's reach on the floor but not on a table), else on the floor.
+    std::string on = "floor";
     for (const auto& sf : sc_.scene.surfaces) {
       const Eigen::Vector3d c = place.translation();
       const double m = so->shape.half_extents().head<2>().norm();
-      if (c.x() - m >= sf.x_min && c.x() + m <= sf.x_max && c.y() - m >= sf.y_min && c.y() + m <= sf.y_max) {
-        place.translation().z() = std::max(place.translation().z(), sf.z + half_z + 1e-3);
+      if (c.x() - m >= sf.x_min && c.x() + m <= sf.x_max && c.y() - m >= sf.y_min && c.y() + m <= sf.y_max &&
+          sf.z + half_z + 1e-3 > place.translation().z()) {
+        place.translation().z() = sf.z + half_z + 1e-3;
+        on = sf.name;
       }
     }
     if (posed) place = postures[static_cast<std::size_t>(attempt)].first;
@@ -1558,7 +1568,7 @@ Branch Engine::put_down(const State& s) {
     Branch b;
     b.cost = 0.0;
     b.end = s;
-    if (!place_held(*rm, obj, s.q, *ik, b, why)) {
+    if (!place_held(*rm, obj, s.q, *ik, posed ? "floor" : on, b, why)) {
       ++no_motion;
       last_motion = why;
       continue;
@@ -1567,17 +1577,20 @@ Branch Engine::put_down(const State& s) {
     if (b.cost < best.cost) best = std::move(b);
   }
   if (best.cost == kInf) {
-    failures_.push_back("no place beside the robot to put " + obj + " down (" + std::to_string(no_ik) + " out of the arm's reach, " +
-                        std::to_string(in_collision) + " in collision, " + std::to_string(no_motion) +
-                        " with no arm motion there or back" + (last_motion.empty() ? "" : ", last " + last_motion) + ")");
     std::string why;
     if (!out_of_budget(why)) best = carry_and_put_down(s, obj_in_tool);
+    if (best.cost == kInf) {
+      failures_.push_back("no place beside the robot to put " + obj + " down (" + std::to_string(no_ik) +
+                          " out of the arm's reach, " + std::to_string(in_collision) + " in collision, " +
+                          std::to_string(no_motion) + " with no arm motion there or back" +
+                          (last_motion.empty() ? "" : ", last " + last_motion) + ")");
+    }
   }
   return best;
 }
 
 bool Engine::place_held(motion::RobotMotion& rm, const std::string& obj, const Eigen::VectorXd& q,
-                        const Eigen::VectorXd& place_q, Branch& b, std::string& why) {
+                        const Eigen::VectorXd& place_q, const std::string& on, Branch& b, std::string& why) {
   const io::SceneObject* so = sc_.scene.find_object(obj);
   auto to_place = query(rm, motion::Group::kArm, q, rm.extract(motion::Group::kArm, place_q), CheckMode::kAll,
                         so ? so->mass : 0.0);
@@ -1593,7 +1606,7 @@ bool Engine::place_held(motion::RobotMotion& rm, const std::string& obj, const E
   rm.world().detach(obj, data.link_poses);
   SolvedAction rel;
   rel.name = "place";
-  rel.args = {obj, "floor", "current"};
+  rel.args = {obj, on, "current"};
   rel.object = obj;
   rel.object_pose = rm.world().pose(obj);
   rel.duration = sc_.scene.durations.release;
@@ -1638,6 +1651,7 @@ Branch Engine::carry_and_put_down(const State& s, const Isometry& obj_in_tool) {
   struct Stance {
     Isometry place;
     robot::BaseSample base;
+    std::string on;  // the surface's name, or "floor"
   };
   std::vector<Stance> stances;
   int sampled = 0, no_stance = 0;
@@ -1646,10 +1660,12 @@ Branch Engine::carry_and_put_down(const State& s, const Isometry& obj_in_tool) {
     if (out_of_budget(why)) break;
     Isometry place = Isometry::Identity();
     place.linear() = Eigen::AngleAxisd(uang(rng_), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    std::string on = "floor";
     // Every other try on a surface (the object stood on one before), else the floor.
     const std::size_t n_surfaces = sc_.scene.surfaces.size();
     if (n_surfaces > 0 && attempt % 2 == 0) {
       const auto& sf = sc_.scene.surfaces[static_cast<std::size_t>(attempt / 2) % n_surfaces];
+      on = sf.name;
       if (sf.x_max - sf.x_min <= 2 * margin || sf.y_max - sf.y_min <= 2 * margin) continue;
       place.translation() << sf.x_min + margin + u01(rng_) * (sf.x_max - sf.x_min - 2 * margin),
           sf.y_min + margin + u01(rng_) * (sf.y_max - sf.y_min - 2 * margin), sf.z + half_z + 1e-3;
@@ -1680,7 +1696,7 @@ Branch Engine::carry_and_put_down(const State& s, const Isometry& obj_in_tool) {
       ++no_stance;
       continue;
     }
-    stances.push_back({place, found.front()});
+    stances.push_back({place, found.front(), on});
   }
   std::sort(stances.begin(), stances.end(), [&](const Stance& a, const Stance& b) {
     return base_bound(s.q, a.base.q) < base_bound(s.q, b.base.q);
@@ -1704,7 +1720,7 @@ Branch Engine::carry_and_put_down(const State& s, const Isometry& obj_in_tool) {
     b.actions.push_back({"move-base", {"current", "bp-place"}, drive.trajectory.duration(), drive.effort, drive.path,
                          drive.trajectory, {}, Isometry::Identity()});
     Eigen::VectorXd place_q = st.base.q;
-    if (!place_held(*rm, obj, drive.path.back(), place_q, b, why)) {
+    if (!place_held(*rm, obj, drive.path.back(), place_q, st.on, b, why)) {
       last = "no arm motion " + why;
       continue;
     }

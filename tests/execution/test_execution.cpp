@@ -187,6 +187,13 @@ TEST(Execution, ObjectTheArmCannotSetOnTheFloorIsCarriedToASurface) {
                         " length: 0.1, mass: 0.2}}\n");
   ASSERT_TRUE(r.report.succeeded) << describe(r);
   EXPECT_EQ(r.report.replans, 1) << describe(r);
+  // Carried: the robot drives before it lets go of the mug.
+  const auto release = std::find_if(r.report.executed.begin(), r.report.executed.end(), [](const auto& a) {
+    return a.name == "place" && !a.args.empty() && a.args[0] == "mug";
+  });
+  ASSERT_NE(release, r.report.executed.end()) << describe(r);
+  EXPECT_TRUE(std::any_of(r.report.executed.begin(), release, [](const auto& a) { return a.name == "move-base"; }))
+      << describe(r);
   ASSERT_NE(r.truth.find("mug"), nullptr);
   EXPECT_GT(r.truth.find("mug")->pose.translation().z(), 0.5) << describe(r);  // on the table
   EXPECT_EQ(r.truth.held, "can");

@@ -175,13 +175,15 @@ TEST(BaseGrid, RobotBaseQueryRefusesOnlyDetoursProvenLongerThanItsBound) {
   EXPECT_EQ(m.plan(Group::kBase, q0, goal, CheckMode::kAll, opt, effort).status, MotionStatus::kTooLong);
   opt.max_length = 2.5;  // shorter than the straight line: refused before any search
   EXPECT_EQ(m.plan(Group::kBase, q0, goal, CheckMode::kAll, opt, effort).status, MotionStatus::kTooLong);
-  opt.max_length = 20.0;
+  opt.max_length = std::numeric_limits<double>::infinity();
   const auto r = m.plan(Group::kBase, q0, goal, CheckMode::kAll, opt, effort);
   ASSERT_TRUE(r.exact());
   double len = 0.0;
   for (std::size_t i = 0; i + 1 < r.path.size(); ++i) len += (r.path[i + 1] - r.path[i]).head<2>().norm();
   EXPECT_GT(len, 6.0);
-  EXPECT_LE(len, 20.0);
+  // A bound at the length of a path that exists is never refused (only proven-longer ones are).
+  opt.max_length = len;
+  EXPECT_NE(m.plan(Group::kBase, q0, goal, CheckMode::kAll, opt, effort).status, MotionStatus::kTooLong);
 }
 
 // Shared grids: the same objects give the same grid; a moved movable object

@@ -35,9 +35,8 @@ using ValidityFn = std::function<bool(const Eigen::VectorXd&)>;
 
 /// The outcome of a query, as OMPL's PlannerStatus but only exact paths are solutions.
 /// kNoPath: proven that no path exists (the floor grid of a base query shows
-/// start and goal disconnected); kFailed: the planner gave up without a proof.
-/// kNoPath: proven that no path exists; kTooLong: proven that every path is
-/// longer than MotionQuery::max_length.
+/// start and goal disconnected); kFailed: the planner gave up without a proof;
+/// kTooLong: proven that every path is longer than MotionQuery::max_length.
 enum class MotionStatus { kExact, kApproximate, kTimeout, kInvalidStart, kInvalidGoal, kFailed, kNoPath, kTooLong };
 std::string to_string(MotionStatus s);
 

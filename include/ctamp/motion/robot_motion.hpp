@@ -76,8 +76,9 @@ class RobotMotion {
                                                     double contact_step = 0.02) const;
 
   /// Plans `group` from `q_start` to `goal` (group coordinates), the rest of the
-  /// robot fixed at q_start. The straight line is tried first (when free it is
-  /// the shortest path); base queries then consult the floor grid (a proof that
+  /// robot fixed at q_start. A base query whose straight line is longer than
+  /// options.max_length returns kTooLong before anything else. The straight
+  /// line is tried first (when free it is the shortest path); base queries then consult the floor grid (a proof that
   /// no path exists: kNoPath, or that none is within options.max_length:
   /// kTooLong; or the shortest grid path, if the exact check accepts it);
   /// then the OMPL planner. kStaticOnly is the lazy query: its result lists the
