@@ -11,6 +11,40 @@ namespace ctamp::motion {
 
 namespace {
 
+// True if every state of the polyline at `resolution` (state-space distance)
+// is valid, the yaw at `yaw_index` (-1: none) taken the short way round. The
+// states are checked in coarse strides first: a path that collides usually
+// does so at one spot, found after a few dozen checks rather than a walk of
+// thousands up to it; a free path costs the same checks either way.
+bool polyline_valid(const std::vector<Eigen::VectorXd>& path, double resolution, int yaw_index, const ValidityFn& fn,
+                    std::uint64_t& checks) {
+  struct Step {
+    std::size_t seg;
+    int k, n;
+  };
+  std::vector<Step> steps;
+  std::vector<Eigen::VectorXd> deltas;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    Eigen::VectorXd d = path[i + 1] - path[i];
+    if (yaw_index >= 0) d[yaw_index] = std::remainder(d[yaw_index], 2.0 * M_PI);
+    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / resolution)));
+    deltas.push_back(std::move(d));
+    for (int k = 1; k <= n; ++k) steps.push_back({i, k, n});
+  }
+  constexpr std::size_t kStrides[] = {64, 16, 4, 1};
+  for (std::size_t pass = 0; pass < 4; ++pass) {
+    const std::size_t stride = kStrides[pass];
+    for (std::size_t j = stride - 1; j < steps.size(); j += stride) {
+      if (pass > 0 && (j + 1) % kStrides[pass - 1] == 0) continue;  // checked in a coarser pass
+      const Step& st = steps[j];
+      ++checks;
+      if (!fn(path[st.seg] + deltas[st.seg] * (static_cast<double>(st.k) / st.n))) return false;
+    }
+  }
+  return true;
+}
+
+
 // How much floor the robot covers at a configuration, about its base centre.
 struct BaseExtent {
   double inscribed = 0.0;      // the largest disc inside the base link's footprint (m)
@@ -225,16 +259,7 @@ void RobotMotion::base_grid_plan(const Eigen::VectorXd& q_start, const MotionQue
     std::vector<double> cum{0.0};
     for (std::size_t i = 0; i + 1 < corners.size(); ++i) cum.push_back(cum.back() + (corners[i + 1] - corners[i]).norm());
     auto validate = [&](const std::vector<Eigen::VectorXd>& path) {
-      for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-        Eigen::VectorXd d = path[i + 1] - path[i];
-        d[2] = std::remainder(d[2], 2.0 * M_PI);
-        const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / q.resolution)));
-        for (int k = 1; k <= n; ++k) {
-          ++mr.validity_checks;
-          if (!fn(path[i] + d * (static_cast<double>(k) / n))) return false;
-        }
-      }
-      return true;
+      return polyline_valid(path, q.resolution, 2, fn, mr.validity_checks);
     };
     // Heading profiles: first the heading turning evenly along the way (the base
     // is holonomic); then, for a wide robot or load in a narrow passage, a fixed
@@ -310,21 +335,7 @@ RobotMotionResult RobotMotion::plan(Group group, const Eigen::VectorXd& q_start,
   // The straight line, when it is free, is the shortest path: try it before sampling.
   MotionResult mr;
   if (fn(q.start) && fn(q.goal)) {
-    const Eigen::VectorXd d = q.goal - q.start;
-    double yaw_wrap = 0.0;
-    Eigen::VectorXd step_d = d;
-    if (sp.has_base) {
-      yaw_wrap = std::remainder(d[2], 2.0 * M_PI);
-      step_d[2] = yaw_wrap;
-    }
-    const int n = std::max(1, static_cast<int>(std::ceil(step_d.norm() / q.resolution)));
-    bool free = true;
-    for (int k = 1; k < n && free; ++k) {
-      Eigen::VectorXd x = q.start + step_d * (static_cast<double>(k) / n);
-      free = fn(x);
-      ++mr.validity_checks;
-    }
-    if (free) {
+    if (polyline_valid({q.start, q.goal}, q.resolution, sp.has_base ? 2 : -1, fn, mr.validity_checks)) {
       mr.status = MotionStatus::kExact;
       mr.path = {q.start, q.goal};
     }
