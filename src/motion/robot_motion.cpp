@@ -11,40 +11,6 @@ namespace ctamp::motion {
 
 namespace {
 
-// True if every state of the polyline at `resolution` (state-space distance)
-// is valid, the yaw at `yaw_index` (-1: none) taken the short way round. The
-// states are checked in coarse strides first: a path that collides usually
-// does so at one spot, found after a few dozen checks rather than a walk of
-// thousands up to it; a free path costs the same checks either way.
-bool polyline_valid(const std::vector<Eigen::VectorXd>& path, double resolution, int yaw_index, const ValidityFn& fn,
-                    std::uint64_t& checks) {
-  struct Step {
-    std::size_t seg;
-    int k, n;
-  };
-  std::vector<Step> steps;
-  std::vector<Eigen::VectorXd> deltas;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
-    Eigen::VectorXd d = path[i + 1] - path[i];
-    if (yaw_index >= 0) d[yaw_index] = std::remainder(d[yaw_index], 2.0 * M_PI);
-    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / resolution)));
-    deltas.push_back(std::move(d));
-    for (int k = 1; k <= n; ++k) steps.push_back({i, k, n});
-  }
-  constexpr std::size_t kStrides[] = {64, 16, 4, 1};
-  for (std::size_t pass = 0; pass < 4; ++pass) {
-    const std::size_t stride = kStrides[pass];
-    for (std::size_t j = stride - 1; j < steps.size(); j += stride) {
-      if (pass > 0 && (j + 1) % kStrides[pass - 1] == 0) continue;  // checked in a coarser pass
-      const Step& st = steps[j];
-      ++checks;
-      if (!fn(path[st.seg] + deltas[st.seg] * (static_cast<double>(st.k) / st.n))) return false;
-    }
-  }
-  return true;
-}
-
-
 // How much floor the robot covers at a configuration, about its base centre.
 struct BaseExtent {
   double inscribed = 0.0;      // the largest disc inside the base link's footprint (m)
@@ -95,6 +61,34 @@ BaseExtent base_extent(const robot::RobotModel& model, const robot::PlanningGrou
 }
 
 }  // namespace
+
+bool polyline_valid(const std::vector<Eigen::VectorXd>& path, double resolution, int yaw_index, const ValidityFn& fn,
+                    std::uint64_t& checks) {
+  struct Step {
+    std::size_t seg;
+    int k, n;
+  };
+  std::vector<Step> steps;
+  std::vector<Eigen::VectorXd> deltas;
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    Eigen::VectorXd d = path[i + 1] - path[i];
+    if (yaw_index >= 0) d[yaw_index] = std::remainder(d[yaw_index], 2.0 * M_PI);
+    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / resolution)));
+    deltas.push_back(std::move(d));
+    for (int k = 1; k <= n; ++k) steps.push_back({i, k, n});
+  }
+  constexpr std::size_t kStrides[] = {64, 16, 4, 1};
+  for (std::size_t pass = 0; pass < 4; ++pass) {
+    const std::size_t stride = kStrides[pass];
+    for (std::size_t j = stride - 1; j < steps.size(); j += stride) {
+      if (pass > 0 && (j + 1) % kStrides[pass - 1] == 0) continue;  // checked in a coarser pass
+      const Step& st = steps[j];
+      ++checks;
+      if (!fn(path[st.seg] + deltas[st.seg] * (static_cast<double>(st.k) / st.n))) return false;
+    }
+  }
+  return true;
+}
 
 RobotMotion::RobotMotion(std::shared_ptr<const robot::RobotModel> model, robot::PlanningGroups groups,
                          geometry::CollisionWorld world, MotionLimits limits)

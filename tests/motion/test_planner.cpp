@@ -2,7 +2,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "ctamp/motion/planner.hpp"
 
@@ -195,4 +197,42 @@ TEST(MotionPlanner, ReseedingWithAnotherSeedIsRefused) {
   seed_motion_planning(7);
   EXPECT_NO_THROW(seed_motion_planning(7));
   EXPECT_THROW(seed_motion_planning(8), std::logic_error);
+}
+
+// Every state of the polyline once, whatever the stride order; one invalid
+// state anywhere (a thin obstacle between coarse strides) is found.
+TEST(PolylineValid, ChecksEveryStateOnceAndFindsASingleBadOne) {
+  std::vector<Eigen::VectorXd> path(3, Eigen::VectorXd::Zero(2));
+  path[1] << 1.0, 0.0;  // 100 steps at 0.01
+  path[2] << 1.0, 0.37;  // 37 steps
+  std::vector<Eigen::VectorXd> seen;
+  const ValidityFn all = [&](const Eigen::VectorXd& x) {
+    seen.push_back(x);
+    return true;
+  };
+  std::uint64_t checks = 0;
+  EXPECT_TRUE(polyline_valid(path, 0.01, -1, all, checks));
+  EXPECT_EQ(checks, 137u);
+  ASSERT_EQ(seen.size(), 137u);
+  std::sort(seen.begin(), seen.end(), [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return a[0] + a[1] < b[0] + b[1];
+  });
+  for (std::size_t i = 0; i + 1 < seen.size(); ++i) EXPECT_GT((seen[i + 1] - seen[i]).norm(), 0.009) << i;
+  EXPECT_NEAR((seen.back() - path[2]).norm(), 0.0, 1e-12);
+  for (const int bad : {1, 63, 64, 99, 100, 101, 136, 137}) {
+    const ValidityFn one = [&](const Eigen::VectorXd& x) {
+      const double s = x[0] + x[1];  // arc length along this path
+      return std::abs(s - 0.01 * bad) > 1e-9;
+    };
+    checks = 0;
+    EXPECT_FALSE(polyline_valid(path, 0.01, -1, one, checks)) << bad;
+    EXPECT_LE(checks, 137u);
+  }
+  // The yaw the short way round: from 3 to -3 rad is 0.28 rad, not 6.
+  std::vector<Eigen::VectorXd> turn(2, Eigen::VectorXd::Zero(3));
+  turn[0][2] = 3.0;
+  turn[1][2] = -3.0;
+  checks = 0;
+  EXPECT_TRUE(polyline_valid(turn, 0.01, 2, all, checks));
+  EXPECT_EQ(checks, 29u);
 }

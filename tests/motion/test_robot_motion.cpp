@@ -132,3 +132,37 @@ TEST(RobotMotion, SceneVelocityOverridesReplaceTheUrdfLimits) {
   limits.arm_velocity_override = {1.0};
   EXPECT_THROW(RobotMotion(f.model, f.groups, f.motion->world(), limits), std::invalid_argument);
 }
+
+// A post thinner than the robot is wide, on the straight line well past its
+// first coarse validation strides: the straight line is refused (every state
+// at the query's resolution is checked, in whatever order), and the path that
+// comes back is valid at that resolution everywhere.
+TEST(RobotMotion, ThinPostOnTheStraightLineIsNotSteppedOver) {
+  seed_motion_planning(7);
+  auto model = robot::RobotModel::load_urdf(std::string(CTAMP_EXAMPLES_DIR) +
+                                            "/robots/mobile_manipulator/mobile_manipulator.urdf");
+  const auto groups = robot::make_groups(*model, "arm_base_link", "tool_link", {"left_finger_joint"});
+  for (const double x : {-1.37, 0.0, 1.91}) {
+    geometry::CollisionWorld w;
+    w.add_object("post", Shape::box(0.02, 0.02, 1.0), at(x, 0.0, 0.5), false);
+    RobotMotion m(model, groups, w);
+    m.set_base_bounds(-4, 4, -3, 3);
+    Eigen::VectorXd q0 = model->neutral();
+    q0[0] = -3.0;
+    Eigen::VectorXd goal(3);
+    goal << 3.0, 0.0, 0.0;
+    TimeEffort effort;
+    MotionQuery opt;
+    opt.termination = Termination::after_seconds(5.0);
+    const auto r = m.plan(Group::kBase, q0, goal, CheckMode::kAll, opt, effort);
+    ASSERT_TRUE(r.exact()) << x;
+    EXPECT_GT(r.path.size(), 2u) << x;  // not the straight line
+    for (std::size_t i = 0; i + 1 < r.path.size(); ++i) {
+      const Eigen::VectorXd a = r.path[i], b = r.path[i + 1];
+      Eigen::VectorXd d = b - a;
+      d[2] = std::remainder(d[2], 2.0 * M_PI);
+      const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / opt.resolution)));
+      for (int k = 0; k <= n; ++k) EXPECT_TRUE(m.valid(a + d * (static_cast<double>(k) / n), CheckMode::kAll)) << x;
+    }
+  }
+}

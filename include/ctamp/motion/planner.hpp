@@ -68,6 +68,16 @@ struct MotionResult {
   bool exact() const { return status == MotionStatus::kExact; }
 };
 
+/// True if every state of the polyline `path` at `resolution` (state-space
+/// distance: each segment split into ceil(length / resolution) equal steps,
+/// its end included, its start not) satisfies `valid`; the coordinate at
+/// `yaw_index` (-1: none) is taken the short way round. States are checked in
+/// strides of 64, 16, 4 and 1 steps, each once: a colliding path usually
+/// fails at one spot, found after a few dozen checks instead of a walk up to
+/// it. `checks` is increased by the number of calls to `valid`.
+bool polyline_valid(const std::vector<Eigen::VectorXd>& path, double resolution, int yaw_index, const ValidityFn& valid,
+                    std::uint64_t& checks);
+
 /// Plans one query. Throws std::invalid_argument for a bad space, sizes that do not
 /// match, or an unknown planner name (naming the known ones).
 MotionResult plan_motion(const MotionSpace& space, const ValidityFn& valid, const MotionQuery& query);
