@@ -64,6 +64,7 @@ BaseExtent base_extent(const robot::RobotModel& model, const robot::PlanningGrou
 
 bool polyline_valid(const std::vector<Eigen::VectorXd>& path, double resolution, int yaw_index, const ValidityFn& fn,
                     std::uint64_t& checks) {
+  if (!(resolution > 0)) throw std::invalid_argument("polyline_valid: the resolution must be positive");
   struct Step {
     std::size_t seg;
     int k, n;
@@ -73,7 +74,9 @@ bool polyline_valid(const std::vector<Eigen::VectorXd>& path, double resolution,
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
     Eigen::VectorXd d = path[i + 1] - path[i];
     if (yaw_index >= 0) d[yaw_index] = std::remainder(d[yaw_index], 2.0 * M_PI);
-    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / resolution)));
+    const double parts = std::ceil(d.norm() / resolution);
+    if (!(parts < 1e8)) throw std::invalid_argument("polyline_valid: a segment is not finite, or too long for the resolution");
+    const int n = std::max(1, static_cast<int>(parts));
     deltas.push_back(std::move(d));
     for (int k = 1; k <= n; ++k) steps.push_back({i, k, n});
   }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
 
 #include "ctamp/motion/planner.hpp"
 
@@ -235,4 +236,7 @@ TEST(PolylineValid, ChecksEveryStateOnceAndFindsASingleBadOne) {
   checks = 0;
   EXPECT_TRUE(polyline_valid(turn, 0.01, 2, all, checks));
   EXPECT_EQ(checks, 29u);
+  EXPECT_THROW(polyline_valid(turn, 0.0, 2, all, checks), std::invalid_argument);
+  turn[1][0] = std::nan("");
+  EXPECT_THROW(polyline_valid(turn, 0.01, 2, all, checks), std::invalid_argument);
 }

@@ -74,7 +74,9 @@ struct MotionResult {
 /// `yaw_index` (-1: none) is taken the short way round. States are checked in
 /// strides of 64, 16, 4 and 1 steps, each once: a colliding path usually
 /// fails at one spot, found after a few dozen checks instead of a walk up to
-/// it. `checks` is increased by the number of calls to `valid`.
+/// it. `checks` is increased by the number of calls to `valid`. Throws
+/// std::invalid_argument for a resolution that is not positive, or a segment
+/// that is not finite or needs 10^8 steps or more.
 bool polyline_valid(const std::vector<Eigen::VectorXd>& path, double resolution, int yaw_index, const ValidityFn& valid,
                     std::uint64_t& checks);
 
