@@ -222,6 +222,12 @@ class Engine {
                                                                             limits_.base_angular_acceleration));
   }
 
+  // True if `p` lies in the scene's workspace, at least `margin` (m) inside its edges.
+  bool in_workspace(const Eigen::Vector3d& p, double margin) const {
+    return p.x() >= sc_.scene.x_min + margin && p.x() <= sc_.scene.x_max - margin && p.y() >= sc_.scene.y_min + margin &&
+           p.y() <= sc_.scene.y_max - margin;
+  }
+
   // An admissible bound of the effort of a base motion, for pruning: the
   // straight-line time under the time effort; no bound (0) under energy.
   double effort_bound(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
@@ -400,6 +406,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     if (ps.object == object && ps.pose.isApprox(pose, 1e-12) && ps.arm.size() == arm_now.size() &&
         (ps.arm - arm_now).norm() < 1e-12) {
       cached = &ps;
+      break;
     }
   }
   if (cached) {
@@ -542,8 +549,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
           pose.translation().z();
       place.linear() = Eigen::AngleAxisd(uyaw(rng_), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     }
-    if (place.translation().x() < sc_.scene.x_min + 0.3 || place.translation().x() > sc_.scene.x_max - 0.3 ||
-        place.translation().y() < sc_.scene.y_min + 0.3 || place.translation().y() > sc_.scene.y_max - 0.3) {
+    if (!in_workspace(place.translation(), 0.3)) {
       dropped("outside the workspace");
       continue;
     }
@@ -1549,8 +1555,7 @@ Branch Engine::put_down(const State& s) {
       }
     }
     if (posed) place = postures[static_cast<std::size_t>(attempt)].first;
-    if (place.translation().x() < sc_.scene.x_min || place.translation().x() > sc_.scene.x_max ||
-        place.translation().y() < sc_.scene.y_min || place.translation().y() > sc_.scene.y_max) {
+    if (!in_workspace(place.translation(), 0.0)) {
       continue;
     }
     const auto ik = posed ? std::optional<Eigen::VectorXd>(postures[static_cast<std::size_t>(attempt)].second)
@@ -1673,8 +1678,7 @@ Branch Engine::carry_and_put_down(const State& s, const Isometry& obj_in_tool) {
       const double r = ur(rng_), a = uang(rng_);
       place.translation() << s.q[0] + r * std::cos(a), s.q[1] + r * std::sin(a), half_z;
     }
-    if (place.translation().x() < sc_.scene.x_min + 0.3 || place.translation().x() > sc_.scene.x_max - 0.3 ||
-        place.translation().y() < sc_.scene.y_min + 0.3 || place.translation().y() > sc_.scene.y_max - 0.3) {
+    if (!in_workspace(place.translation(), 0.3)) {
       continue;
     }
     State s2 = s;
@@ -1719,8 +1723,7 @@ Branch Engine::carry_and_put_down(const State& s, const Isometry& obj_in_tool) {
     b.end = s;
     b.actions.push_back({"move-base", {"current", "bp-place"}, drive.trajectory.duration(), drive.effort, drive.path,
                          drive.trajectory, {}, Isometry::Identity()});
-    Eigen::VectorXd place_q = st.base.q;
-    if (!place_held(*rm, obj, drive.path.back(), place_q, st.on, b, why)) {
+    if (!place_held(*rm, obj, drive.path.back(), st.base.q, st.on, b, why)) {
       last = "no arm motion " + why;
       continue;
     }
