@@ -45,6 +45,14 @@ class StateRegistry {
     is_new = true;
     return count_++;
   }
+  // The id of `s`, or -1 when it is not stored.
+  int find(const std::uint64_t* s) const {
+    const std::size_t mask = table_.size() - 1;
+    for (std::size_t i = hash(s) & mask; table_[i] >= 0; i = (i + 1) & mask) {
+      if (std::memcmp(get(table_[i]), s, static_cast<std::size_t>(words_) * 8) == 0) return table_[i];
+    }
+    return -1;
+  }
 
  private:
   std::size_t hash(const std::uint64_t* s) const {
@@ -470,6 +478,7 @@ class Searcher {
   }
 
   SearchResult run();
+  NeighbourhoodResult improve_in_neighbourhood(const std::vector<OpId>& plan, std::size_t max_states);
 
  private:
   double op_cost(OpId o) const { return use_costs_ ? task_.op(o).cost : (task_.op(o).artificial ? 0.0 : 1.0); }
@@ -540,6 +549,17 @@ class Searcher {
   // reaches the goal at a lower cost. Greedy plans carry such detours, and a
   // search round under the incumbent's bound rarely undoes them cheaply.
   void eliminate_actions(std::vector<OpId>& plan);
+  // Plan neighbourhood graph search (after Nakhost & Mueller 2010): a
+  // breadth-first search from every state of `plan` at once, up to `max_nodes`
+  // states, then the cheapest plan within that neighbourhood (Dijkstra from
+  // the initial state). It finds the cheaper variants a heuristic search under
+  // the incumbent's bound misses: another vehicle for one leg, a shortcut
+  // between two states of the plan. kFound: `out` costs less than `bound`;
+  // kExhausted: the neighbourhood holds no cheaper plan, and `complete` tells
+  // whether it was the whole reachable space (then none exists); kLimit: the
+  // termination condition.
+  Outcome neighbourhood(const std::vector<OpId>& plan, std::size_t max_nodes, double bound,
+                        std::vector<OpId>& out, bool& complete);
 
   const GroundTask& task_;
   Goal goal_;
@@ -852,6 +872,103 @@ void Searcher::eliminate_actions(std::vector<OpId>& plan) {
   eliminate_redundant_actions(task_, init_, goal_, plan, use_costs_, &opt_.termination);
 }
 
+Searcher::Outcome Searcher::neighbourhood(const std::vector<OpId>& plan, std::size_t max_nodes, double bound,
+                                          std::vector<OpId>& out, bool& complete) {
+  reset_space();
+  complete = false;
+  bool is_new = false;
+  intern(init_, is_new);
+  State cur = init_;
+  for (OpId o : plan) {
+    successor(cur.words().data(), o);
+    intern(child_, is_new);
+    std::swap(cur, child_);
+  }
+  // Breadth-first: states get their ids in the order they are reached, so the
+  // registry itself is the queue.
+  std::vector<OpId> ops;
+  int head = 0;
+  for (; head < reg_->size() && static_cast<std::size_t>(reg_->size()) < max_nodes; ++head) {
+    if (limit(why_)) return Outcome::kLimit;
+    ++stats_.expansions;
+    gen_.applicable(reg_->get(head), words_, ops);
+    for (OpId o : ops) {
+      successor(reg_->get(head), o);
+      ++stats_.generated;
+      intern(child_, is_new);
+    }
+    peak_search_bytes_ = std::max(peak_search_bytes_, memory());
+  }
+  complete = head == reg_->size();
+  // Dijkstra over the edges between the states reached.
+  for (Node& n : nodes_) n.g = kInfinity;
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  nodes_[0].g = 0.0;
+  open.push({0.0, 0});
+  while (!open.empty()) {
+    const auto [g, id] = open.top();
+    open.pop();
+    if (nodes_[id].closed || g > nodes_[id].g) continue;
+    if (limit(why_)) return Outcome::kLimit;
+    if (task_.satisfies(reg_->get(id), goal_)) {
+      out = trace(id);
+      return Outcome::kFound;
+    }
+    nodes_[id].closed = true;
+    ++stats_.expansions;
+    gen_.applicable(reg_->get(id), words_, ops);
+    for (OpId o : ops) {
+      successor(reg_->get(id), o);
+      ++stats_.generated;
+      const double cg = g + op_cost(o);
+      if (cg >= bound) continue;
+      const int c = reg_->find(child_.words().data());
+      if (c < 0 || cg >= nodes_[c].g) continue;
+      nodes_[c].g = cg;
+      nodes_[c].parent = id;
+      nodes_[c].op = o;
+      open.push({cg, c});
+    }
+  }
+  return Outcome::kExhausted;
+}
+
+NeighbourhoodResult Searcher::improve_in_neighbourhood(const std::vector<OpId>& plan, std::size_t max_states) {
+  const auto t0 = std::chrono::steady_clock::now();
+  NeighbourhoodResult r;
+  State cur = init_;
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    if (plan[k] < 0 || plan[k] >= task_.num_operators() || !task_.applicable(cur.words().data(), plan[k])) {
+      throw std::invalid_argument("plan_neighbourhood_search: action " + std::to_string(k + 1) +
+                                  " is not an applicable operator");
+    }
+    successor(cur.words().data(), plan[k]);
+    std::swap(cur, child_);
+    r.cost += op_cost(plan[k]);
+  }
+  if (!task_.satisfies(cur.words().data(), goal_)) {
+    throw std::invalid_argument("plan_neighbourhood_search: the plan does not reach the goal");
+  }
+  r.plan = plan;
+  std::vector<OpId> found;
+  const Outcome o = neighbourhood(plan, max_states, r.cost, found, r.complete);
+  r.stopped = o == Outcome::kLimit;
+  r.states = static_cast<std::size_t>(reg_->size());
+  if (o == Outcome::kFound) {
+    r.improved = true;
+    r.plan.swap(found);
+    r.cost = 0.0;
+    for (OpId op : r.plan) r.cost += op_cost(op);
+  }
+  if (r.stopped) r.complete = false;
+  r.stats = stats_;
+  r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.stats.search_memory_bytes = peak_search_bytes_;
+  r.stats.peak_rss_bytes = peak_rss();
+  return r;
+}
+
 double plan_cost(const GroundTask& t, const std::vector<OpId>& plan) {
   double c = 0.0;
   for (OpId o : plan) c += t.op(o).artificial ? 0.0 : t.op(o).cost;
@@ -1037,6 +1154,9 @@ SearchResult Searcher::run() {
         // Budgets count evaluations, which is where the time goes: an eager
         // expansion evaluates every child, a lazy one only itself.
         std::uint64_t budget = 2000;
+        // A breadth-first state costs a successor computation and a hash
+        // lookup, a small fraction of an evaluation of a relaxation heuristic.
+        constexpr std::size_t kNeighbourhoodStatesPerEvaluation = 4;
         while (!(best_g <= 0.0) && last != Outcome::kLimit) {
           bool proven = false;
           for (int turn = 0; turn < num_turns && !proven && last != Outcome::kLimit && !(best_g <= 0.0); ++turn) {
@@ -1044,8 +1164,7 @@ SearchResult Searcher::run() {
             // A round that finishes leaves the rest of its turn's budget to the next round of its sequence.
             const std::uint64_t turn_end = stats_.evaluations + budget;
             while (!(best_g <= 0.0)) {
-              // Once the greedy rounds are over, a lone weighted A* sequence has the time to itself.
-              round_budget_end_ = greedy_done && num_turns == 2 ? std::numeric_limits<std::uint64_t>::max() : turn_end;
+              round_budget_end_ = turn_end;
               std::vector<OpId> p;
               bool pr = false;
               const GreedyRound gr = turn == 0 ? greedy_rounds[greedy_round] : GreedyRound{false, true};
@@ -1078,6 +1197,22 @@ SearchResult Searcher::run() {
               if (w + 1 < kNumWeights) ++w;
               if (stats_.evaluations >= turn_end) break;
             }
+          }
+          // Plan neighbourhood graph search around the incumbent, its state
+          // limit growing with the budget; each plan it finds is searched
+          // around again under the same limit (Nakhost & Mueller's schedule).
+          while (!proven && last != Outcome::kLimit && !(best_g <= 0.0)) {
+            std::vector<OpId> p;
+            bool complete = false;
+            const Outcome o = neighbourhood(best, static_cast<std::size_t>(budget) * kNeighbourhoodStatesPerEvaluation,
+                                            best_g, p, complete);
+            if (o == Outcome::kLimit) {
+              last = o;
+              break;
+            }
+            // The whole reachable space searched by Dijkstra: the cheapest plan is known.
+            if (complete) proven = true;
+            if (o != Outcome::kFound || !improved(p)) break;
           }
           if (proven) break;
           budget *= 2;
@@ -1192,6 +1327,21 @@ SearchResult search(const GroundTask& task, const State& init, const Goal& goal,
   }
   Searcher s(task, init, goal, options);
   return s.run();
+}
+
+NeighbourhoodResult plan_neighbourhood_search(const GroundTask& task, const State& init, const Goal& goal,
+                                              const std::vector<OpId>& plan, std::size_t max_states,
+                                              const SearchOptions& options) {
+  if (static_cast<int>(init.words().size()) * 64 < task.num_facts()) {
+    throw std::invalid_argument("initial state has fewer bits than the task has facts");
+  }
+  for (FactId f : goal.pos) {
+    if (f < 0 || f >= task.num_facts()) throw std::invalid_argument("goal fact id out of range");
+  }
+  SearchOptions o = options;
+  o.algorithm = SearchAlgorithm::kAnytime;
+  Searcher s(task, init, goal, o);
+  return s.improve_in_neighbourhood(plan, max_states);
 }
 
 SearchResult search(const GroundTask& task, const SearchOptions& options) {

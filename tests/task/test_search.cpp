@@ -1164,3 +1164,102 @@ TEST(ActionElimination, RejectsAPlanThatIsNotValid) {
   std::vector<OpId> bad_id{t->num_operators()};
   EXPECT_THROW(eliminate_redundant_actions(*t, t->initial_state(), t->goal(), bad_id, true), std::invalid_argument);
 }
+
+// ------------------------------------------------------------ plan neighbourhood graph search
+
+namespace {
+// The plan s-p-q-t costs 9; a shortcut s-q (2) joins two of its states, and
+// the route s-r-t (1 + 1) passes a state the plan never visits.
+const char* kShortcutsProblem = R"((define (problem shortcuts) (:domain graph)
+  (:objects s p q r t - node)
+  (:init (at s) (edge s p) (edge p q) (edge q t) (edge s q) (edge s r) (edge r t)
+         (= (w s p) 3) (= (w p q) 3) (= (w q t) 3) (= (w s q) 2) (= (w s r) 1) (= (w r t) 1)
+         (= (total-cost) 0))
+  (:goal (at t))
+  (:metric minimize (total-cost))))";
+
+SearchResult as_result(const NeighbourhoodResult& n, const GroundTask& t) {
+  SearchResult r;
+  r.status = SearchStatus::kSolved;
+  r.plan = n.plan;
+  r.cost = replay(t, t.initial_state(), t.goal(), n.plan);
+  return r;
+}
+}  // namespace
+
+TEST(PlanNeighbourhood, SmallLimitFindsOnlyShortcutsBetweenPlanStates) {
+  const TaskPtr t = ground_text(kGraph, kShortcutsProblem);
+  const std::vector<OpId> plan{op_named(*t, "(go s p)"), op_named(*t, "(go p q)"), op_named(*t, "(go q t)")};
+  // Four states: the plan's own, so only edges among them count.
+  const NeighbourhoodResult n =
+      plan_neighbourhood_search(*t, t->initial_state(), t->goal(), plan, 4, SearchOptions{});
+  EXPECT_TRUE(n.improved);
+  EXPECT_FALSE(n.complete);
+  EXPECT_FALSE(n.stopped);
+  EXPECT_EQ(n.states, 4u);
+  EXPECT_DOUBLE_EQ(n.cost, 5.0);
+  ASSERT_EQ(n.plan.size(), 2u);
+  EXPECT_EQ(t->op(n.plan[0]).name, "(go s q)");
+  expect_valid_plan(*t, as_result(n, *t));
+}
+
+TEST(PlanNeighbourhood, LargeLimitCoversTheSpaceAndFindsTheOptimum) {
+  const TaskPtr t = ground_text(kGraph, kShortcutsProblem);
+  const std::vector<OpId> plan{op_named(*t, "(go s p)"), op_named(*t, "(go p q)"), op_named(*t, "(go q t)")};
+  const NeighbourhoodResult n =
+      plan_neighbourhood_search(*t, t->initial_state(), t->goal(), plan, 1000, SearchOptions{});
+  EXPECT_TRUE(n.improved);
+  EXPECT_TRUE(n.complete);
+  EXPECT_EQ(n.states, 5u);
+  EXPECT_DOUBLE_EQ(n.cost, uniform_cost_optimum(*t, t->initial_state(), t->goal()));
+  EXPECT_DOUBLE_EQ(n.cost, 2.0);
+  expect_valid_plan(*t, as_result(n, *t));
+  // From the optimum nothing is cheaper: the plan comes back unchanged.
+  const NeighbourhoodResult again =
+      plan_neighbourhood_search(*t, t->initial_state(), t->goal(), n.plan, 1000, SearchOptions{});
+  EXPECT_FALSE(again.improved);
+  EXPECT_TRUE(again.complete);
+  EXPECT_EQ(again.plan, n.plan);
+  EXPECT_DOUBLE_EQ(again.cost, 2.0);
+}
+
+TEST(PlanNeighbourhood, UnitCostsCountActions) {
+  const TaskPtr t = ground_text(kGraph, kShortcutsProblem);
+  const std::vector<OpId> plan{op_named(*t, "(go s p)"), op_named(*t, "(go p q)"), op_named(*t, "(go q t)")};
+  SearchOptions o;
+  o.cost_mode = SearchOptions::CostMode::kUnit;
+  const NeighbourhoodResult n = plan_neighbourhood_search(*t, t->initial_state(), t->goal(), plan, 1000, o);
+  EXPECT_TRUE(n.improved);
+  EXPECT_DOUBLE_EQ(n.cost, 2.0);
+  EXPECT_EQ(n.plan.size(), 2u);
+}
+
+TEST(PlanNeighbourhood, ImprovesGreedyPlansOnABenchmark) {
+  // Every plan it returns is valid and no dearer than its input, on a real
+  // instance with costs; and it can be stopped.
+  const TaskPtr t = ground_bench("elevators-sat08", "p01.pddl");
+  const SearchResult g = search(*t, options(SearchAlgorithm::kGBFS, HeuristicKind::kFF));
+  ASSERT_EQ(g.status, SearchStatus::kSolved);
+  SearchOptions o;
+  const NeighbourhoodResult n = plan_neighbourhood_search(*t, t->initial_state(), t->goal(), g.plan, 20000, o);
+  EXPECT_FALSE(n.stopped);
+  EXPECT_LE(n.cost, g.cost + 1e-9);
+  EXPECT_GT(n.stats.expansions, 0u);
+  expect_valid_plan(*t, as_result(n, *t));
+  o.termination.request_stop();
+  const NeighbourhoodResult s = plan_neighbourhood_search(*t, t->initial_state(), t->goal(), g.plan, 20000, o);
+  EXPECT_TRUE(s.stopped);
+  EXPECT_FALSE(s.improved);
+  EXPECT_EQ(s.plan, g.plan);
+}
+
+TEST(PlanNeighbourhood, RejectsAPlanThatIsNotValid) {
+  const TaskPtr t = ground_text(kGraph, kShortcutsProblem);
+  const State init = t->initial_state();
+  EXPECT_THROW(plan_neighbourhood_search(*t, init, t->goal(), {op_named(*t, "(go p q)")}, 100, SearchOptions{}),
+               std::invalid_argument);
+  EXPECT_THROW(plan_neighbourhood_search(*t, init, t->goal(), {op_named(*t, "(go s p)")}, 100, SearchOptions{}),
+               std::invalid_argument);
+  EXPECT_THROW(plan_neighbourhood_search(*t, init, t->goal(), {t->num_operators()}, 100, SearchOptions{}),
+               std::invalid_argument);
+}

@@ -117,4 +117,29 @@ std::string format_plan(const GroundTask& task, const std::vector<OpId>& plan);
 double eliminate_redundant_actions(const GroundTask& task, const State& init, const Goal& goal,
                                    std::vector<OpId>& plan, bool use_costs, const Termination* stop = nullptr);
 
+/// What plan_neighbourhood_search found.
+struct NeighbourhoodResult {
+  std::vector<OpId> plan;  ///< the cheapest plan in the neighbourhood; the input plan when none is cheaper
+  double cost = 0.0;       ///< its cost as the search counted it (action costs or one per action)
+  bool improved = false;   ///< `plan` is strictly cheaper than the input
+  bool complete = false;   ///< the neighbourhood was the whole reachable state space: `plan` is optimal
+  bool stopped = false;    ///< the termination condition cut the search short (`plan` is the input)
+  std::size_t states = 0;  ///< states in the neighbourhood
+  SearchStats stats;
+};
+
+/// Plan neighbourhood graph search (after Nakhost & Mueller 2010): a
+/// breadth-first search from every state of `plan` at once, until the
+/// neighbourhood holds `max_states` states, then the cheapest plan from
+/// `init` to `goal` over the edges within it. It finds the cheaper variants a
+/// heuristic search under the incumbent's cost misses (another vehicle for
+/// one leg, a shortcut between two states of the plan); the anytime mode runs
+/// it on each incumbent with a growing limit. Costs and the termination
+/// condition come from `options` (its cost mode as in the anytime mode).
+/// Throws std::invalid_argument when `plan` is not valid (pass artificial
+/// operators too, as for eliminate_redundant_actions).
+NeighbourhoodResult plan_neighbourhood_search(const GroundTask& task, const State& init, const Goal& goal,
+                                              const std::vector<OpId>& plan, std::size_t max_states,
+                                              const SearchOptions& options);
+
 }  // namespace ctamp::task
