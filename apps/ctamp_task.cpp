@@ -102,10 +102,15 @@ int main(int argc, char** argv) {
   try {
     domain = pddl::parse_domain_file(domain_path);
     problem = pddl::parse_problem_file(domain, problem_path);
-    task = task::GroundTask::ground(domain, problem);
+    task::GroundingOptions gopt;
+    gopt.termination = opt.termination;  // --time-limit and SIGINT bound the grounding too
+    task = task::GroundTask::ground(domain, problem, gopt);
   } catch (const pddl::ParseError& e) {
     std::cerr << e.what() << "\n";
     return 2;
+  } catch (const task::GroundingStopped& e) {
+    std::printf("; status = %s: %s\n", task::to_string(task::SearchStatus::kLimitReached).c_str(), e.what());
+    return 12;
   } catch (const task::GroundingError& e) {
     std::cerr << "ctamp-task: grounding failed: " << e.what() << "\n";
     return 2;

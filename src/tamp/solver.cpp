@@ -327,7 +327,16 @@ std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(
   ++sol_.stats.task_planner_calls;
   const auto t0 = Clock::now();
   const pddl::Problem p = pddl::parse_problem_string(domain_, text, "<tamp problem>");
-  const auto task = task::GroundTask::ground(domain_, p);
+  task::GroundingOptions go;
+  go.termination = deadline_.sub(5.0);
+  std::shared_ptr<const task::GroundTask> task;
+  try {
+    task = task::GroundTask::ground(domain_, p, go);
+  } catch (const task::GroundingStopped&) {
+    // The deadline or a stop request: no plan, as a search cut short; the callers ask out_of_budget why.
+    sol_.stats.task_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    return {};
+  }
   task::SearchOptions so;
   so.algorithm = task::SearchAlgorithm::kAStar;  // the symbolic problems are small: take the optimum
   so.heuristic = task::HeuristicKind::kLmCut;

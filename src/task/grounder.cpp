@@ -127,6 +127,11 @@ class Grounder {
 
   // One more candidate binding (see GroundingLimits::max_enumerations).
   void count_enumeration() {
+    // A clock read per 4096 bindings: a few nanoseconds each, checked often enough for a 0.1 s deadline.
+    if ((enumerations_ & 4095u) == 0 && opt_.termination.should_stop()) {
+      throw GroundingStopped(opt_.termination.stop_requested() ? "grounding stopped on request"
+                                                               : "time limit reached while grounding");
+    }
     if (++enumerations_ > opt_.limits.max_enumerations) {
       throw GroundingError("grounding exceeded the limit of " + std::to_string(opt_.limits.max_enumerations) +
                            " enumerated bindings (quantified variables and parameters over the objects)");

@@ -721,6 +721,24 @@ TEST(Grounder, LimitOnABenchmarkInstance) {
   EXPECT_THROW(ground_bench("blocks", "probBLOCKS-40-0.pddl", "domain.pddl", opt), GroundingError);
 }
 
+TEST(Grounder, TerminationStopsGrounding) {
+  GroundingOptions opt;
+  opt.termination = ctamp::Termination::after_seconds(600.0);
+  EXPECT_EQ(ground_bench("blocks", "probBLOCKS-10-0.pddl", "domain.pddl", opt)->num_operators(), 220);
+  // A stop request (as SIGINT in ctamp-task, or an engine's cancelled query) ends it with its own error.
+  opt.termination.request_stop();
+  try {
+    ground_bench("blocks", "probBLOCKS-10-0.pddl", "domain.pddl", opt);
+    FAIL() << "expected GroundingStopped";
+  } catch (const GroundingStopped& e) {
+    EXPECT_TRUE(contains(e.what(), "stopped")) << e.what();
+  }
+  // A deadline already past.
+  GroundingOptions late;
+  late.termination.set_time_limit(1e-9);
+  EXPECT_THROW(ground_bench("blocks", "probBLOCKS-10-0.pddl", "domain.pddl", late), GroundingStopped);
+}
+
 // ------------------------------------------------------------ benchmark counts
 
 struct Counts {

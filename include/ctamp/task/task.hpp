@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "ctamp/core/termination.hpp"
 #include "ctamp/pddl/ast.hpp"
 
 namespace ctamp::task {
@@ -82,12 +83,21 @@ struct GroundingOptions {
   /// initial states that the problem's own does not reach.
   bool prune_unreachable = true;
   GroundingLimits limits;
+  /// Wall-clock deadline and stop flag; checked every few thousand candidate
+  /// bindings, so that a planner call's time limit also bounds its grounding.
+  Termination termination;
 };
 
 /// Thrown when grounding fails (missing cost function value, a limit exceeded).
 class GroundingError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// Thrown when GroundingOptions::termination ends grounding (time limit or stop request).
+class GroundingStopped : public GroundingError {
+ public:
+  using GroundingError::GroundingError;
 };
 
 /// The grounded task. Immutable after construction; cheap views share it.
