@@ -1204,8 +1204,15 @@ SearchResult Searcher::run() {
           while (!proven && last != Outcome::kLimit && !(best_g <= 0.0)) {
             std::vector<OpId> p;
             bool complete = false;
-            const Outcome o = neighbourhood(best, static_cast<std::size_t>(budget) * kNeighbourhoodStatesPerEvaluation,
-                                            best_g, p, complete);
+            // A quarter of the memory limit (vectors grow by doubling), so
+            // that the neighbourhood's own growth never ends the anytime
+            // search, as reaching the limit would.
+            std::size_t states = static_cast<std::size_t>(budget) * kNeighbourhoodStatesPerEvaluation;
+            if (opt_.max_memory_bytes) {
+              const std::size_t per_state = static_cast<std::size_t>(words_) * 8 + sizeof(Node) + 8;
+              states = std::min(states, opt_.max_memory_bytes / 4 / per_state);
+            }
+            const Outcome o = neighbourhood(best, states, best_g, p, complete);
             if (o == Outcome::kLimit) {
               last = o;
               break;
