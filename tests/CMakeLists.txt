@@ -56,7 +56,7 @@ ctamp_add_gtest(test_task SOURCES task/test_grounder.cpp task/test_search.cpp LI
 add_test(NAME cli_task COMMAND ${CMAKE_COMMAND} -DTASK=$<TARGET_FILE:ctamp-task>
          -DVALIDATE=$<TARGET_FILE:ctamp-validate> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_task
          -P ${CMAKE_CURRENT_SOURCE_DIR}/task/cli_task.cmake)
-set_tests_properties(cli_task PROPERTIES LABELS unit)
+set_tests_properties(cli_task PROPERTIES LABELS unit TIMEOUT 120)
 # Inputs found by the fuzz targets (fuzz/), through the targets' own code paths.
 ctamp_add_gtest(test_fuzz_regressions_pddl SOURCES pddl/test_fuzz_regressions.cpp LIBS ctamp::task)
 target_include_directories(test_fuzz_regressions_pddl PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)

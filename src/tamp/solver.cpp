@@ -333,7 +333,8 @@ std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(
   try {
     task = task::GroundTask::ground(domain_, p, go);
   } catch (const task::GroundingStopped&) {
-    // The deadline or a stop request: no plan, as a search cut short; the callers ask out_of_budget why.
+    // The deadline, a stop request or this call's 5 s cap: no plan, as for a
+    // search cut short (a caller that finds the budget left reports no plan).
     sol_.stats.task_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     return {};
   }

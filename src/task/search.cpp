@@ -903,15 +903,20 @@ Searcher::Outcome Searcher::neighbourhood(const std::vector<OpId>& plan, std::si
   // Dijkstra over the edges between the states reached.
   for (Node& n : nodes_) n.g = kInfinity;
   using Entry = std::pair<double, int>;
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  struct Queue : std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> {
+    std::size_t bytes() const { return c.capacity() * sizeof(Entry); }
+  } open;
   nodes_[0].g = 0.0;
   open.push({0.0, 0});
   while (!open.empty()) {
     const auto [g, id] = open.top();
     open.pop();
     if (nodes_[id].closed || g > nodes_[id].g) continue;
+    extra_bytes_ = open.bytes();
+    peak_search_bytes_ = std::max(peak_search_bytes_, memory());
     if (limit(why_)) return Outcome::kLimit;
-    if (task_.satisfies(reg_->get(id), goal_)) {
+    // g < bound: only a strictly cheaper plan counts (the start itself, with a bound of 0, does not).
+    if (g < bound && task_.satisfies(reg_->get(id), goal_)) {
       out = trace(id);
       return Outcome::kFound;
     }
@@ -1162,6 +1167,9 @@ SearchResult Searcher::run() {
           for (int turn = 0; turn < num_turns && !proven && last != Outcome::kLimit && !(best_g <= 0.0); ++turn) {
             if (turn == 0 && greedy_done) continue;
             // A round that finishes leaves the rest of its turn's budget to the next round of its sequence.
+            // Every round has a budget, also a lone weighted A* sequence once
+            // the greedy rounds are over: the neighbourhood search takes its
+            // turn after each cycle (a restart costs at most as much again).
             const std::uint64_t turn_end = stats_.evaluations + budget;
             while (!(best_g <= 0.0)) {
               round_budget_end_ = turn_end;

@@ -62,10 +62,10 @@ foreach(search ff anytime)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "${search} on route: exit ${rc}\n${out}\n${err}")
   endif()
+  if(search STREQUAL "anytime" AND (NOT out MATCHES "; cost = 2 " OR out MATCHES "stopped"))
+    message(FATAL_ERROR "anytime on route: expected cost 2, proven before the time limit:\n${out}")
+  endif()
 endforeach()
-if(NOT out MATCHES "; cost = 2 " OR out MATCHES "stopped")
-  message(FATAL_ERROR "anytime on route: expected cost 2, proven before the time limit:\n${out}")
-endif()
 
 execute_process(COMMAND "${TASK}" "${OUT}/domain.pddl" "${OUT}/oneway.pddl"
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -78,6 +78,13 @@ execute_process(COMMAND "${TASK}" "${OUT}/domain.pddl" "${OUT}/route.pddl" --sea
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 12 OR NOT out MATCHES "limit reached")
   message(FATAL_ERROR "one expansion: expected exit 12 (limit reached), got ${rc}\n${out}\n${err}")
+endif()
+
+# A deadline that has passed before grounding begins: the grounding itself stops.
+execute_process(COMMAND "${TASK}" "${OUT}/domain.pddl" "${OUT}/route.pddl" --time-limit 1e-9
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 12 OR NOT out MATCHES "limit reached: time limit reached while grounding")
+  message(FATAL_ERROR "a passed deadline: expected exit 12 while grounding, got ${rc}\n${out}\n${err}")
 endif()
 
 execute_process(COMMAND "${TASK}" "${OUT}/domain.pddl" "${OUT}/broken.pddl"

@@ -1243,14 +1243,29 @@ TEST(PlanNeighbourhood, ImprovesGreedyPlansOnABenchmark) {
   SearchOptions o;
   const NeighbourhoodResult n = plan_neighbourhood_search(*t, t->initial_state(), t->goal(), g.plan, 20000, o);
   EXPECT_FALSE(n.stopped);
-  EXPECT_LE(n.cost, g.cost + 1e-9);
+  // The greedy plan (cost 86) has cheaper variants within 20000 states.
+  EXPECT_TRUE(n.improved);
+  EXPECT_LT(n.cost, g.cost - 1e-9);
   EXPECT_GT(n.stats.expansions, 0u);
+  EXPECT_GE(n.states, 20000u);
   expect_valid_plan(*t, as_result(n, *t));
   o.termination.request_stop();
   const NeighbourhoodResult s = plan_neighbourhood_search(*t, t->initial_state(), t->goal(), g.plan, 20000, o);
   EXPECT_TRUE(s.stopped);
   EXPECT_FALSE(s.improved);
   EXPECT_EQ(s.plan, g.plan);
+}
+
+TEST(PlanNeighbourhood, NothingIsCheaperThanAFreePlan) {
+  // The start is a goal: the empty plan costs 0, and so does any plan of free actions.
+  const TaskPtr t = ground_text(kKeys, R"((define (problem free) (:domain keys)
+  (:init (inside) (= (total-cost) 0)) (:goal (inside)) (:metric minimize (total-cost))))");
+  const std::vector<OpId> free_plan{op_named(*t, "(take-key)")};
+  const NeighbourhoodResult n =
+      plan_neighbourhood_search(*t, t->initial_state(), t->goal(), free_plan, 100, SearchOptions{});
+  EXPECT_FALSE(n.improved);
+  EXPECT_EQ(n.plan, free_plan);
+  EXPECT_DOUBLE_EQ(n.cost, 0.0);
 }
 
 TEST(PlanNeighbourhood, RejectsAPlanThatIsNotValid) {

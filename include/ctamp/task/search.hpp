@@ -16,11 +16,13 @@ namespace ctamp::task {
 
 /// Search algorithms.
 enum class SearchAlgorithm {
-  kFF,       ///< EHC with helpful actions, then weighted A* (w = 5) if EHC fails (FF's default)
+  kFF,       ///< EHC with helpful actions over FF's goal agenda, then a complete lazy greedy
+             ///< best-first search from the start if EHC fails (FF's default)
   kGBFS,     ///< greedy best-first search, preferred-operator queue alternation
   kWAStar,   ///< weighted A*: f = g + w * h
-  kAnytime,  ///< FF's mode with unit costs, then cost-aware lazy greedy and weighted A* rounds
-             ///< (w = 5, 3, 2, 1) under the incumbent's cost until the time limit; best plan kept
+  kAnytime,  ///< FF's mode with unit costs, then greedy, lazy and eager weighted A* rounds
+             ///< (w = 5, 3, 2, 1) under the incumbent's cost and plan neighbourhood graph
+             ///< search around the incumbent, until the time limit; best plan kept
   kAStar,    ///< A*; optimal when the heuristic is admissible (LM-cut, h_max)
 };
 
@@ -61,7 +63,7 @@ struct PlanImprovement {
 
 /// Per-call statistics.
 struct SearchStats {
-  std::uint64_t expansions = 0;
+  std::uint64_t expansions = 0;  ///< the neighbourhood search's included (they count against the expansion limit)
   std::uint64_t evaluations = 0;
   std::uint64_t generated = 0;
   std::uint64_t plans_found = 0;  ///< anytime mode: improving plans found
@@ -119,18 +121,26 @@ double eliminate_redundant_actions(const GroundTask& task, const State& init, co
 
 /// What plan_neighbourhood_search found.
 struct NeighbourhoodResult {
-  std::vector<OpId> plan;  ///< the cheapest plan in the neighbourhood; the input plan when none is cheaper
-  double cost = 0.0;       ///< its cost as the search counted it (action costs or one per action)
+  /// The cheapest plan in the neighbourhood, artificial operators included;
+  /// the input plan when none is cheaper.
+  std::vector<OpId> plan;
+  /// Its cost as the search counted it: action costs, or one per action, as
+  /// SearchOptions::cost_mode says; artificial operators cost nothing.
+  double cost = 0.0;
   bool improved = false;   ///< `plan` is strictly cheaper than the input
   bool complete = false;   ///< the neighbourhood was the whole reachable state space: `plan` is optimal
-  bool stopped = false;    ///< the termination condition cut the search short (`plan` is the input)
-  std::size_t states = 0;  ///< states in the neighbourhood
+  /// The termination condition, the expansion limit or the memory limit cut
+  /// the search short (`plan` is then the input).
+  bool stopped = false;
+  std::size_t states = 0;  ///< states in the neighbourhood (see max_states)
   SearchStats stats;
 };
 
 /// Plan neighbourhood graph search (after Nakhost & Mueller 2010): a
 /// breadth-first search from every state of `plan` at once, until the
-/// neighbourhood holds `max_states` states, then the cheapest plan from
+/// neighbourhood holds `max_states` states (checked before each expansion,
+/// so it may hold one expansion's successors more; and always the plan's own
+/// states, however many), then the cheapest plan from
 /// `init` to `goal` over the edges within it. It finds the cheaper variants a
 /// heuristic search under the incumbent's cost misses (another vehicle for
 /// one leg, a shortcut between two states of the plan); the anytime mode runs
