@@ -1178,6 +1178,11 @@ const char* kShortcutsProblem = R"((define (problem shortcuts) (:domain graph)
   (:goal (at t))
   (:metric minimize (total-cost))))";
 
+// The plan s-p-q-t of kShortcutsProblem.
+std::vector<OpId> long_way(const GroundTask& t) {
+  return {op_named(t, "(go s p)"), op_named(t, "(go p q)"), op_named(t, "(go q t)")};
+}
+
 SearchResult as_result(const NeighbourhoodResult& n, const GroundTask& t) {
   SearchResult r;
   r.status = SearchStatus::kSolved;
@@ -1189,7 +1194,7 @@ SearchResult as_result(const NeighbourhoodResult& n, const GroundTask& t) {
 
 TEST(PlanNeighbourhood, SmallLimitFindsOnlyShortcutsBetweenPlanStates) {
   const TaskPtr t = ground_text(kGraph, kShortcutsProblem);
-  const std::vector<OpId> plan{op_named(*t, "(go s p)"), op_named(*t, "(go p q)"), op_named(*t, "(go q t)")};
+  const std::vector<OpId> plan = long_way(*t);
   // Four states: the plan's own, so only edges among them count.
   const NeighbourhoodResult n =
       plan_neighbourhood_search(*t, t->initial_state(), t->goal(), plan, 4, SearchOptions{});
@@ -1205,7 +1210,7 @@ TEST(PlanNeighbourhood, SmallLimitFindsOnlyShortcutsBetweenPlanStates) {
 
 TEST(PlanNeighbourhood, LargeLimitCoversTheSpaceAndFindsTheOptimum) {
   const TaskPtr t = ground_text(kGraph, kShortcutsProblem);
-  const std::vector<OpId> plan{op_named(*t, "(go s p)"), op_named(*t, "(go p q)"), op_named(*t, "(go q t)")};
+  const std::vector<OpId> plan = long_way(*t);
   const NeighbourhoodResult n =
       plan_neighbourhood_search(*t, t->initial_state(), t->goal(), plan, 1000, SearchOptions{});
   EXPECT_TRUE(n.improved);
@@ -1225,7 +1230,7 @@ TEST(PlanNeighbourhood, LargeLimitCoversTheSpaceAndFindsTheOptimum) {
 
 TEST(PlanNeighbourhood, UnitCostsCountActions) {
   const TaskPtr t = ground_text(kGraph, kShortcutsProblem);
-  const std::vector<OpId> plan{op_named(*t, "(go s p)"), op_named(*t, "(go p q)"), op_named(*t, "(go q t)")};
+  const std::vector<OpId> plan = long_way(*t);
   SearchOptions o;
   o.cost_mode = SearchOptions::CostMode::kUnit;
   const NeighbourhoodResult n = plan_neighbourhood_search(*t, t->initial_state(), t->goal(), plan, 1000, o);
