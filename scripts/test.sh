@@ -14,7 +14,8 @@ ctest --test-dir build/ci --output-on-failure -j"$jobs"
 cmake -S . -B build/asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCTAMP_WERROR=ON -DCTAMP_SANITIZE=ON \
   -DCTAMP_BUILD_BENCH=OFF -DCTAMP_PACKAGE_TESTS=OFF
 cmake --build build/asan -j"$jobs"
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+# The unit tests' few wall-clock budgets (anytime searches) are scaled as well.
+CTAMP_TEST_TIME_SCALE=4 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/asan --output-on-failure -j"$jobs" -L unit
 # Whole planning runs under the sanitizers, their wall-clock budgets scaled by 4 (the planners
 # run several times slower there; tests/common/time_scale.hpp). CI runs the NAMO planning tests,

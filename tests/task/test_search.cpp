@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "../common/sample_pddl.hpp"
+#include "../common/time_factor.hpp"
 #include "task_test_util.hpp"
 
 using namespace ctamp::task;
@@ -284,8 +285,9 @@ TEST_P(SearchMatrix, EveryAlgorithmAndHeuristicFindsAValidPlan) {
       SCOPED_TRACE(std::string(alg_name(a)) + "/" + h_name(h));
       SearchOptions o = options(a, h);
       if (a == SearchAlgorithm::kAnytime) {
-        // Bounded so that the test does not depend on the machine's speed much.
-        o.termination = Termination::after_seconds(2.0);
+        // Bounded so that the test does not depend on the machine's speed much
+        // (the first plan with LM-cut takes over 2 s under the sanitizers).
+        o.termination = Termination::after_seconds(2.0 * ctamp::test_support::time_scale());
         o.termination.set_max_expansions(100000);
       }
       const SearchResult r = search(*t, o);
@@ -306,7 +308,7 @@ TEST_P(SearchMatrix, AnytimeIsNoWorseThanItsFirstGreedyPlan) {
   const TaskPtr t = ground_bench(b.dir, b.problem);
   const SearchResult g = search(*t, options(SearchAlgorithm::kGBFS, HeuristicKind::kFF));
   SearchOptions o = options(SearchAlgorithm::kAnytime, HeuristicKind::kFF);
-  o.termination = Termination::after_seconds(2.0);
+  o.termination = Termination::after_seconds(2.0 * ctamp::test_support::time_scale());
   o.termination.set_max_expansions(100000);
   const SearchResult r = search(*t, o);
   ASSERT_EQ(g.status, SearchStatus::kSolved);
