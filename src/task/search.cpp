@@ -482,6 +482,11 @@ class Searcher {
 
  private:
   double op_cost(OpId o) const { return use_costs_ ? task_.op(o).cost : (task_.op(o).artificial ? 0.0 : 1.0); }
+  double path_cost(const std::vector<OpId>& plan) const {
+    double g = 0.0;
+    for (OpId o : plan) g += op_cost(o);
+    return g;
+  }
   // The registry keeps at least one word per state, also for a task without facts.
   void successor(const std::uint64_t* s, OpId o) {
     task_.apply(s, o, child_);
@@ -914,7 +919,10 @@ Searcher::Outcome Searcher::neighbourhood(const std::vector<OpId>& plan, std::si
     if (nodes_[id].closed || g > nodes_[id].g) continue;
     extra_bytes_ = open.bytes();
     peak_search_bytes_ = std::max(peak_search_bytes_, memory());
-    if (limit(why_)) return Outcome::kLimit;
+    if (limit(why_)) {
+      complete = false;
+      return Outcome::kLimit;
+    }
     // g < bound: only a strictly cheaper plan counts (the start itself, with a bound of 0, does not).
     if (g < bound && task_.satisfies(reg_->get(id), goal_)) {
       out = trace(id);
@@ -950,8 +958,8 @@ NeighbourhoodResult Searcher::improve_in_neighbourhood(const std::vector<OpId>& 
     }
     successor(cur.words().data(), plan[k]);
     std::swap(cur, child_);
-    r.cost += op_cost(plan[k]);
   }
+  r.cost = path_cost(plan);
   if (!task_.satisfies(cur.words().data(), goal_)) {
     throw std::invalid_argument("plan_neighbourhood_search: the plan does not reach the goal");
   }
@@ -963,10 +971,8 @@ NeighbourhoodResult Searcher::improve_in_neighbourhood(const std::vector<OpId>& 
   if (o == Outcome::kFound) {
     r.improved = true;
     r.plan.swap(found);
-    r.cost = 0.0;
-    for (OpId op : r.plan) r.cost += op_cost(op);
+    r.cost = path_cost(r.plan);
   }
-  if (r.stopped) r.complete = false;
   r.stats = stats_;
   r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.stats.search_memory_bytes = peak_search_bytes_;
@@ -1082,8 +1088,7 @@ SearchResult Searcher::run() {
       Outcome last = Outcome::kExhausted;
       auto improved = [&](std::vector<OpId>& p) {
         eliminate_actions(p);
-        double g = 0.0;
-        for (OpId o : p) g += op_cost(o);
+        const double g = path_cost(p);
         if (have_best && !(g < best_g)) return false;
         have_best = true;
         best_g = g;
@@ -1264,6 +1269,16 @@ SearchResult Searcher::run() {
   return finish(res);
 }
 
+// A start state and goal given with a grounded task: as many bits as it has facts, goal facts its own.
+void check_view(const GroundTask& task, const State& init, const Goal& goal) {
+  if (static_cast<int>(init.words().size()) * 64 < task.num_facts()) {
+    throw std::invalid_argument("initial state has fewer bits than the task has facts");
+  }
+  for (FactId f : goal.pos) {
+    if (f < 0 || f >= task.num_facts()) throw std::invalid_argument("goal fact id out of range");
+  }
+}
+
 }  // namespace
 
 double eliminate_redundant_actions(const GroundTask& task, const State& init, const Goal& goal,
@@ -1347,12 +1362,7 @@ SearchResult search(const GroundTask& task, const State& init, const Goal& goal,
 NeighbourhoodResult plan_neighbourhood_search(const GroundTask& task, const State& init, const Goal& goal,
                                               const std::vector<OpId>& plan, std::size_t max_states,
                                               const SearchOptions& options) {
-  if (static_cast<int>(init.words().size()) * 64 < task.num_facts()) {
-    throw std::invalid_argument("initial state has fewer bits than the task has facts");
-  }
-  for (FactId f : goal.pos) {
-    if (f < 0 || f >= task.num_facts()) throw std::invalid_argument("goal fact id out of range");
-  }
+  check_view(task, init, goal);
   SearchOptions o = options;
   o.algorithm = SearchAlgorithm::kAnytime;
   Searcher s(task, init, goal, o);
@@ -1364,12 +1374,7 @@ SearchResult search(const GroundTask& task, const SearchOptions& options) {
 }
 
 std::vector<std::vector<FactId>> goal_agenda(const GroundTask& task, const State& init, const Goal& goal) {
-  if (static_cast<int>(init.words().size()) * 64 < task.num_facts()) {
-    throw std::invalid_argument("initial state has fewer bits than the task has facts");
-  }
-  for (FactId f : goal.pos) {
-    if (f < 0 || f >= task.num_facts()) throw std::invalid_argument("goal fact id out of range");
-  }
+  check_view(task, init, goal);
   return compute_goal_agenda(task, init.words().data(), goal.pos);
 }
 
