@@ -4,11 +4,13 @@
 ; Costs are efforts (seconds of execution): the TAMP engine replaces the static
 ; cost functions by the durations of the planned trajectories.
 (define (domain mobile-manipulator)
-  (:requirements :strips :typing :negative-preconditions :existential-preconditions :action-costs)
+  (:requirements :strips :typing :negative-preconditions :existential-preconditions :universal-preconditions
+                 :conditional-effects :action-costs)
   (:types
     base-pose place - object      ; where the base can stand / where an object can rest
     arm-conf - object             ; named arm configurations
-    item - object)                ; movable objects
+    item - object                 ; movable objects
+    surface - object)             ; a table top or a region objects rest on
   (:constants tucked extended - arm-conf)
   (:predicates
     (robot-at ?b - base-pose)
@@ -18,7 +20,9 @@
     (item-at ?o - item ?p - place)
     (place-free ?p - place)
     (reachable ?p - place ?b - base-pose)     ; the arm reaches ?p from ?b (IK found)
-    (occludes ?q - place ?p - place))         ; an item at ?q blocks every grasp at ?p
+    (occludes ?q - place ?p - place)          ; an item at ?q blocks every grasp at ?p
+    (in-region ?p - place ?s - surface)       ; place ?p lies on surface ?s
+    (on ?o - item ?s - surface))              ; ?o rests on ?s (a goal fluent)
   (:functions
     (total-cost) - number
     (drive-cost ?from ?to - base-pose) - number
@@ -43,10 +47,12 @@
     :precondition (and (robot-at ?b) (arm-at extended) (hand-empty) (item-at ?o ?p) (reachable ?p ?b)
                        (not (exists (?x - item ?q - place) (and (item-at ?x ?q) (occludes ?q ?p)))))
     :effect (and (not (item-at ?o ?p)) (not (hand-empty)) (holding ?o) (place-free ?p)
+                 (forall (?s - surface) (not (on ?o ?s)))
                  (increase (total-cost) (grasp-cost ?p))))
 
   (:action place
     :parameters (?o - item ?p - place ?b - base-pose)
     :precondition (and (robot-at ?b) (arm-at extended) (holding ?o) (place-free ?p) (reachable ?p ?b))
     :effect (and (item-at ?o ?p) (not (place-free ?p)) (hand-empty) (not (holding ?o))
+                 (forall (?s - surface) (when (in-region ?p ?s) (on ?o ?s)))
                  (increase (total-cost) (release-cost ?p)))))

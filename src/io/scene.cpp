@@ -531,7 +531,11 @@ TaskSpec read_task(const Reader& r, const YAML::Node& node) {
   const MapView m(r, node, "task", {"domain", "goal"});
   TaskSpec task;
   task.domain = r.existing_file(m.need("domain"), m.at("domain"));
-  task.goal = r.string(m.need("goal"), m.at("goal"));
+  const YAML::Node goal = m.need("goal");
+  task.goal = r.string(goal, m.at("goal"));
+  // Plain and quoted scalars: the goal's text starts one column later when quoted.
+  task.goal_line = goal.Mark().line + 1;
+  task.goal_column = goal.Mark().column + 1;
   return task;
 }
 

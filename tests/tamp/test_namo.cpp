@@ -73,17 +73,18 @@ TEST(Namo, UnsupportedGoalsAndBudgetsAreReported) {
   const tamp::Solution s = tamp::solve(ls, test_support::scaled(opt));
   EXPECT_NE(s.status, tamp::Status::kSolved);
   EXPECT_NE(s.message.find("Tried:"), std::string::npos) << s.message;
-  ls.scene.task.goal = "(item-at board p)";
-  const tamp::Solution g = tamp::solve(ls, opt);
-  EXPECT_EQ(g.status, tamp::Status::kUnsolvable);
-  EXPECT_NE(g.message.find("only goals of the form (robot-at LOCATION)"), std::string::npos) << g.message;
-  // A goal that does not parse is bad input, named by its key.
-  ls.scene.task.goal = "(robot-at goal";
-  try {
-    tamp::solve(ls, opt);
-    ADD_FAILURE() << "an unbalanced goal was accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("task.goal: unbalanced parentheses"), std::string::npos) << e.what();
+  // A fluent no skill reaches, and a goal that does not parse: bad input, named by its key.
+  for (const char* goal : {"(item-at board p)", "(robot-at goal"}) {
+    ls.scene.task.goal = goal;
+    try {
+      tamp::solve(ls, opt);
+      ADD_FAILURE() << "the goal " << goal << " was accepted";
+    } catch (const io::SceneError& e) {
+      EXPECT_EQ(e.key_path(), "task.goal");
+      EXPECT_NE(e.message().find(goal[1] == 'i' ? "no skill that reaches (item-at" : "unbalanced parentheses"),
+                std::string::npos)
+          << e.what();
+    }
   }
 }
 

@@ -94,6 +94,7 @@ struct ActionDurations {
 struct TaskSpec {
   std::string domain;  ///< resolved path
   std::string goal;    ///< a PDDL goal description
+  int goal_line = 0, goal_column = 0;  ///< where the goal's value starts in the file (1-based; 0: unknown)
 };
 
 /// A contemplated event (the paper's conditional planning): the executor

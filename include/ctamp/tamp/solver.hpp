@@ -9,6 +9,7 @@
 /// detour and every manipulation are costed by effort; the cheapest complete
 /// plan wins. The baseline mode relocates an object only when no detour exists.
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -97,6 +98,14 @@ struct KTreeNode {
   bool on_solution = false;
 };
 
+/// Where everything is when the plan ends, so that a reader can check the goal.
+struct FinalState {
+  double x = 0, y = 0, yaw = 0;                          ///< the base (m, rad)
+  std::map<std::string, std::array<double, 4>> objects;  ///< every movable object: x, y, z (m), yaw (rad)
+  std::string held;                                      ///< the object in the gripper; "" when empty
+  Eigen::VectorXd q;                                     ///< the robot's full configuration
+};
+
 struct Solution {
   Status status = Status::kLimitReached;
   std::vector<SolvedAction> actions;
@@ -105,9 +114,12 @@ struct Solution {
   SolverStats stats;
   std::string message;                     ///< why, when not solved; what was tried
   std::vector<KTreeNode> ktree;
+  FinalState final_state;                  ///< set when solved
 };
 
-/// Solves the scene's task (its goal names a location or an object placement).
+/// Solves the scene's task: its goal (task.goal, a conjunction read by
+/// parse_goal) from the scene's start. Throws io::SceneError for a goal with
+/// a bad name, std::invalid_argument for a domain without the skills' actions.
 Solution solve(const io::LoadedScene& scene, const SolverOptions& options);
 
 std::string to_string(Status s);

@@ -1,0 +1,319 @@
+// The engine's common steps: TP calls, the refinement of a symbolic
+// relocation plan, tucking the arm, and the run from the start state.
+#include "engine.hpp"
+
+namespace ctamp::tamp::detail {
+
+Engine::Engine(const io::LoadedScene& sc, const SolverOptions& opt) : sc_(sc), opt_(opt), rng_(opt.seed) {
+  deadline_ = opt.stop.sub(opt.time_limit);
+  motion::ActionTimes times;
+  times.grasp = sc.scene.durations.grasp;
+  times.release = sc.scene.durations.release;
+  const int channels = 3 + static_cast<int>(sc.groups.arm_joints.size());
+  effort_ = motion::make_effort_model(opt.effort, channels, times);
+  limits_.base_linear_velocity = sc.scene.robot.base_linear_velocity;
+  limits_.base_angular_velocity = sc.scene.robot.base_angular_velocity;
+  limits_.base_linear_acceleration = sc.scene.robot.base_linear_acceleration;
+  limits_.base_angular_acceleration = sc.scene.robot.base_angular_acceleration;
+  // Per-joint velocity overrides of the scene replace the URDF limits of the arm.
+  if (!sc.scene.robot.velocity_limits.empty()) {
+    const Eigen::VectorXd urdf = sc.model->velocity_limits();
+    for (int j : sc.groups.arm_joints) {
+      const robot::Joint& joint = sc.model->joints()[j];
+      const auto it = sc.scene.robot.velocity_limits.find(joint.name);
+      limits_.arm_velocity_override.push_back(it != sc.scene.robot.velocity_limits.end() ? it->second
+                                                                                       : urdf[joint.q_index]);
+    }
+  }
+  domain_ = pddl::parse_domain_file(sc.scene.task.domain);
+  for (const char* a : {"move-base", "move-arm", "pick", "place"}) {
+    if (domain_.find_action(a) < 0) {
+      throw std::invalid_argument(sc.scene.task.domain + ": the domain has no action '" + a +
+                                  "' (the skills are bound by name: move-base, move-arm, pick, place)");
+    }
+  }
+  // Bad names in the goal are bad input, found before any planning.
+  goal_ = parse_goal(sc.scene, domain_);
+  for (const auto& o : sc.scene.objects) {
+    if (o.movable) start_.poses[o.name] = o.pose;
+  }
+  start_.q = sc.q_start;
+  start_.held = opt.held_object;
+  if (!start_.held.empty()) {
+    const io::SceneObject* h = sc.scene.find_object(start_.held);
+    if (!h || !h->movable) throw std::invalid_argument("held object '" + start_.held + "' is not a movable object of the scene");
+  }
+  tucked_ = opt.tucked.size() == sc.q_start.size() ? opt.tucked : sc.q_start;
+  for (int l = 0; l < sc.model->num_links(); ++l) {
+    const std::string& n = sc.model->links()[l].name;
+    if (n.find("finger") != std::string::npos || n.find("palm") != std::string::npos) touch_links_.push_back(l);
+  }
+}
+
+std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(const std::string& text) {
+  ++sol_.stats.task_planner_calls;
+  const auto t0 = Clock::now();
+  const pddl::Problem p = pddl::parse_problem_string(domain_, text, "<tamp problem>");
+  task::GroundingOptions go;
+  go.termination = deadline_.sub(5.0);
+  std::shared_ptr<const task::GroundTask> task;
+  try {
+    task = task::GroundTask::ground(domain_, p, go);
+  } catch (const task::GroundingStopped&) {
+    // The deadline, a stop request or this call's 5 s cap: no plan, as for a
+    // search cut short (a caller that finds the budget left reports no plan).
+    sol_.stats.task_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    return {};
+  }
+  task::SearchOptions so;
+  so.algorithm = task::SearchAlgorithm::kAStar;  // the symbolic problems are small: take the optimum
+  so.heuristic = task::HeuristicKind::kLmCut;
+  so.termination = deadline_.sub(5.0);
+  const auto r = task::search(*task, so);
+  sol_.stats.task_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+  std::vector<std::pair<std::string, std::vector<std::string>>> out;
+  if (r.status != task::SearchStatus::kSolved) return out;
+  for (task::OpId o : r.plan) {
+    const auto& op = task->op(o);
+    std::vector<std::string> args;
+    for (int a : op.args) args.push_back(p.objects[a].name);
+    out.emplace_back(domain_.actions[op.action].name, args);
+  }
+  return out;
+}
+
+// The symbolic problem of relocating `object` from place p-old to p-new: picked
+// from `pick_base`, placed from `place_base`; bases[0] is where the robot is.
+// Drive costs are the straight-line bounds, arm and hand costs estimates: the
+// refinement measures the real ones.
+std::string Engine::relocation_problem(const std::string& object,
+                                       const std::vector<std::pair<std::string, Eigen::VectorXd>>& bases,
+                                       const std::string& pick_base, const std::string& place_base) const {
+  constexpr double kArmEstimate = 2.0;  // s, tucked <-> extended
+  std::ostringstream pr;
+  pr << "(define (problem relocate) (:domain " << domain_.name << ")\n(:objects";
+  for (const auto& b : bases) pr << " " << b.first;
+  pr << " - base-pose p-old p-new - place " << object << " - item)\n(:init (robot-at " << bases.front().first
+     << ") (arm-at tucked) (hand-empty) (item-at " << object << " p-old) (place-free p-new) (reachable p-old " << pick_base
+     << ") (reachable p-new " << place_base << ")\n";
+  for (const auto& [na, qa] : bases) {
+    for (const auto& [nb, qb] : bases) pr << " (= (drive-cost " << na << " " << nb << ") " << fmt(base_bound(qa, qb)) << ")";
+  }
+  pr << " (= (arm-cost tucked extended) " << kArmEstimate << ") (= (arm-cost extended tucked) " << kArmEstimate
+     << ") (= (arm-cost tucked tucked) 0) (= (arm-cost extended extended) 0)";
+  for (const char* p : {"p-old", "p-new"}) {
+    pr << " (= (grasp-cost " << p << ") " << fmt(effort_->action(motion::DiscreteAction::kGrasp)) << ") (= (release-cost "
+       << p << ") " << fmt(effort_->action(motion::DiscreteAction::kRelease)) << ")";
+  }
+  pr << ")\n(:goal (and (item-at " << object << " p-new) (arm-at tucked) (hand-empty)))\n(:metric minimize (total-cost)))";
+  return pr.str();
+}
+
+
+// Refines a symbolic relocation plan: move-base by full queries, move-arm to the
+// IK answer of the next pick or place (or back to tucked), pick attaches, place
+// detaches. Where the arm is not yet at the configuration a pick or place
+// needs (both are "extended" symbolically), an arm motion is inserted.
+bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<std::string>>>& plan,
+                         const std::map<std::string, Eigen::VectorXd>& bases, const Eigen::VectorXd& pick_q,
+                         const Eigen::VectorXd& place_q, const std::string& object, motion::RobotMotion& rm,
+                         Eigen::VectorXd& q, Branch& b, std::vector<SharedMotion>* shared,
+                         const RefineLimits& limits) {
+  const io::SceneObject* so = sc_.scene.find_object(object);
+  double carried = 0.0;
+  b.cost = 0.0;
+  bool placed = false, held = false, carried_to = false;  // carried_to: driven with the object
+  // A full query, or the same one planned by an earlier refinement sharing `shared`.
+  auto planned = [&](motion::Group g, const Eigen::VectorXd& goal, bool ignore_object) {
+    // The short look is for the place's arm motions only: the pick's are the
+    // same for every placement, and cutting them short would lose them all.
+    const double seconds = g == motion::Group::kArm && (carried_to || placed) ? limits.arm_seconds : -1.0;
+    // A drive before the place: `tail` is still to come after it.
+    const double max_effort = g == motion::Group::kBase && !placed ? limits.cap - b.cost - limits.tail : kInf;
+    const bool share = shared && !placed;
+    if (share) {
+      for (const SharedMotion& m : *shared) {
+        if (m.group == g && m.ignore_object == ignore_object && m.held == held && m.from.size() == q.size() &&
+            m.goal.size() == goal.size() &&
+            (m.from - q).norm() < 1e-12 && (m.goal - goal).norm() < 1e-12) {
+          return m.result;
+        }
+      }
+    }
+    motion::RobotMotionResult r;
+    if (ignore_object) {
+      motion::RobotMotion without(sc_.model, sc_.groups, rm.world(), limits_);
+      without.world().remove_object(object);
+      r = query(without, g, q, goal, CheckMode::kAll, carried, seconds, max_effort);
+    } else {
+      r = query(rm, g, q, goal, CheckMode::kAll, carried, seconds, max_effort);
+    }
+    if (share && r.exact()) shared->push_back({g, q, goal, ignore_object, held, r});
+    return r;
+  };
+  auto arm_to = [&](const Eigen::VectorXd& goal_q, bool ignore_object, const std::string& from,
+                    const std::string& to) -> bool {
+    if ((rm.extract(motion::Group::kArm, q) - rm.extract(motion::Group::kArm, goal_q)).norm() < 1e-9) return true;
+    const motion::RobotMotionResult r = planned(motion::Group::kArm, rm.extract(motion::Group::kArm, goal_q), ignore_object);
+    if (!r.exact()) {
+      failures_.push_back(object + ": no arm motion to " + to + " (" + motion::to_string(r.status) + ")");
+      return false;
+    }
+    SolvedAction act{"move-arm", {from, to}, r.trajectory.duration(), r.effort, r.path, r.trajectory, {}, Isometry::Identity()};
+    b.cost += act.effort;
+    b.actions.push_back(std::move(act));
+    q = r.path.back();
+    return true;
+  };
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    const auto& [name, args] = plan[k];
+    if (name == "move-base") {
+      const auto it = bases.find(args[1]);
+      if (it == bases.end()) return false;
+      const Eigen::VectorXd target = it->second.head<3>();
+      if ((q.head<3>() - target).norm() < 1e-9) continue;
+      const motion::RobotMotionResult r = planned(motion::Group::kBase, target, false);
+      if (!r.exact()) {
+        if (r.status == motion::MotionStatus::kTooLong) {
+          trace("relocation of %s stopped: the drive to %s is too long to beat c*", object.c_str(), args[1].c_str());
+          ++sol_.stats.branches_pruned;
+          return false;
+        }
+        failures_.push_back(object + ": no collision-free base motion to " + args[1]);
+        return false;
+      }
+      SolvedAction act{"move-base", args, r.trajectory.duration(), r.effort, r.path, r.trajectory, {}, Isometry::Identity()};
+      b.cost += act.effort;
+      b.actions.push_back(std::move(act));
+      q = r.path.back();
+      carried_to = carried_to || held;
+      // With the arm tucked, before the place: all of `tail` (out to the place,
+      // the release, back to tucked, which the problem's goal asks) is to come.
+      const bool tucked_now =
+          (rm.extract(motion::Group::kArm, q) - rm.extract(motion::Group::kArm, tucked_)).norm() < 1e-9;
+      if (!placed && tucked_now && b.cost + limits.tail >= limits.cap) {
+        trace("relocation of %s stopped after the drive to %s (%.2f + %.2f to come >= %.2f)", object.c_str(),
+              args[1].c_str(), b.cost, limits.tail, limits.cap);
+        ++sol_.stats.branches_pruned;
+        return false;
+      }
+    } else if (name == "move-arm") {
+      // Extended means the IK answer of the next pick or place; tucked the start arm.
+      Eigen::VectorXd goal_q = tucked_;
+      bool next_pick = false;
+      if (args[1] == "extended") {
+        for (std::size_t j = k + 1; j < plan.size(); ++j) {
+          if (plan[j].first == "pick") goal_q = pick_q, next_pick = true;
+          if (plan[j].first == "place") goal_q = place_q;
+          if (plan[j].first == "pick" || plan[j].first == "place") break;
+        }
+      }
+      goal_q.head<3>() = q.head<3>();
+      // The fingers close on the object: the approach before a pick and the
+      // retreat after a place may touch it, so those motions ignore it.
+      const bool retreat = args[1] == "tucked" && k > 0 && plan[k - 1].first == "place";
+      if (!arm_to(goal_q, next_pick || retreat, args[0], args[1])) return false;
+    } else if (name == "pick" || name == "place") {
+      const bool pick = name == "pick";
+      Eigen::VectorXd need = pick ? pick_q : place_q;
+      need.head<3>() = q.head<3>();
+      if (!arm_to(need, pick, "extended", "extended")) return false;
+      robot::KinematicsData data = sc_.model->make_data();
+      robot::forward_kinematics(*sc_.model, q, data);
+      SolvedAction act;
+      act.name = name;
+      act.args = args;
+      act.object = object;
+      if (pick) {
+        rm.world().attach(object, sc_.groups.tool_link, data.link_poses, touch_links_);
+        held = true;
+        carried = so ? so->mass : 0.0;
+        act.duration = sc_.scene.durations.grasp;
+        act.effort = effort_->action(motion::DiscreteAction::kGrasp);
+      } else {
+        rm.world().detach(object, data.link_poses);
+        carried = 0.0;
+        placed = true;
+        act.object_pose = rm.world().pose(object);
+        act.duration = sc_.scene.durations.release;
+        act.effort = effort_->action(motion::DiscreteAction::kRelease);
+      }
+      b.cost += act.effort;
+      b.actions.push_back(std::move(act));
+    }
+  }
+  return true;
+}
+
+
+// Replanning may start with the arm out (an action was interrupted): tuck it
+// before anything else, as every skill starts from the tucked arm.
+Branch Engine::tuck(const State& s) {
+  Branch b;
+  auto rm = motion_for(s);
+  // An interrupted action may leave the hand against an object (one just
+  // dropped or missed): the retreat may touch it, as after a place.
+  {
+    robot::KinematicsData data = sc_.model->make_data();
+    robot::forward_kinematics(*sc_.model, s.q, data);
+    for (const auto& name : rm->world().touching_movables(data.link_poses)) rm->world().remove_object(name);
+  }
+  Eigen::VectorXd goal_q = tucked_;
+  goal_q.head<3>() = s.q.head<3>();
+  auto r = query(*rm, motion::Group::kArm, s.q, rm->extract(motion::Group::kArm, goal_q), CheckMode::kAll);
+  if (!r.exact()) {
+    failures_.push_back("no arm motion back to tucked from the start configuration");
+    return b;
+  }
+  b.cost = r.effort;
+  b.actions.push_back({"move-arm", {"current", "tucked"}, r.trajectory.duration(), r.effort, r.path, r.trajectory, {}, Isometry::Identity()});
+  b.end = s;
+  b.end.q = r.path.back();
+  return b;
+}
+
+
+Solution Engine::run() {
+  const auto t0 = Clock::now();
+  Branch prefix;
+  prefix.cost = 0.0;
+  prefix.end = start_;
+  for (const auto& [name, pose] : start_.poses) {
+    for (const GoalAtom& a : goal_.atoms) {
+      if (a.kind != GoalAtom::Kind::kOn || a.object != name || name == start_.held) continue;
+      for (const io::Surface& sf : sc_.scene.surfaces) {
+        if (sf.name == a.surface && rests_on(sc_.scene.find_object(name)->shape, pose, sf)) placed_for_goal_.push_back(name);
+      }
+    }
+  }
+  const std::vector<std::string> placed = goal_.placed_objects();
+  const bool keep_held = !start_.held.empty() && (goal_.held_object() == start_.held ||
+                                                  std::find(placed.begin(), placed.end(), start_.held) != placed.end());
+  if (keep_held) {
+    // The goal wants it in the hand or somewhere else: carried, not put down here.
+    prefix = stow(start_, -1);
+  } else if (!start_.held.empty()) {
+    prefix = put_down(start_);
+  } else {
+    const Eigen::VectorXd arm = start_.q - tucked_;
+    bool out = false;
+    for (int j : sc_.groups.arm_joints) out = out || std::fabs(arm[sc_.model->joints()[j].q_index]) > 1e-6;
+    if (out) prefix = tuck(start_);
+  }
+  if (prefix.cost == kInf) {
+    std::string why;
+    return finish(out_of_budget(why) ? Status::kLimitReached : Status::kUnsolvable,
+                  "the robot cannot get ready from its start configuration", t0);
+  }
+  sol_.ktree.clear();  // stow may have added a node before the root
+  start_ = prefix.end;
+  Solution s = run_plan(start_, t0);
+  if (!prefix.actions.empty()) {
+    s.actions.insert(s.actions.begin(), prefix.actions.begin(), prefix.actions.end());
+    s.moved_objects.insert(s.moved_objects.begin(), prefix.moved.begin(), prefix.moved.end());
+    if (s.status == Status::kSolved) s.total_effort += prefix.cost;
+  }
+  return s;
+}
+
+}  // namespace ctamp::tamp::detail

@@ -1,0 +1,309 @@
+#pragma once
+// The engine's internals, shared by the files of src/tamp/: the state a
+// branch reaches, a branch, and the Engine that holds one solve's model and
+// data. Not installed: the public face is ctamp/tamp/solver.hpp.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <optional>
+#include <random>
+#include <sstream>
+
+#include "ctamp/motion/effort.hpp"
+#include "ctamp/motion/robot_motion.hpp"
+#include "ctamp/pddl/parser.hpp"
+#include "ctamp/robot/kinematics.hpp"
+#include "ctamp/tamp/goal.hpp"
+#include "ctamp/tamp/solver.hpp"
+#include "ctamp/task/search.hpp"
+
+namespace ctamp::tamp::detail {
+using geometry::CheckMode;
+using geometry::Isometry;
+using Clock = std::chrono::steady_clock;
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+// The farthest a base pose stands from an object it picks or places (m).
+inline constexpr double kPickRadius = 1.1;
+// Exploratory queries (choosing a pick base, trying an approach, the way on
+// from a placement) get this fraction of SolverOptions::query_time: enough for
+// the grid or a clear approach, and a candidate that needs more is not worth
+// the whole budget. A fraction, so that a caller scaling query_time (a slow
+// machine, a sanitizer build) scales them too.
+inline constexpr double kShortLook = 0.2;
+
+struct State {
+  Eigen::VectorXd q;
+  std::map<std::string, Isometry> poses;  // movable objects
+  std::string held;                       // in the gripper (only at a replanning start)
+};
+
+// Where a refinement stops early: once its cost so far plus `tail` (what
+// is still to come after a drive with the arm tucked, before the place)
+// reaches `cap`; arm motions planned for at most `arm_seconds` (s; <= 0:
+// the query time).
+struct RefineLimits {
+  double cap = kInf;
+  double tail = 0.0;
+  double arm_seconds = -1.0;
+};
+
+struct Branch {
+  double cost = kInf;
+  std::vector<SolvedAction> actions;
+  State end;
+  std::vector<std::string> moved;
+  int node = -1;
+};
+
+// The turn about the vertical (rad) that maps an upright shape onto itself; 0
+// for any turn (a cylinder), 2 pi for none known (a mesh).
+inline double symmetry_period(const geometry::Shape& shape) {
+  switch (shape.type) {
+    case geometry::Shape::Type::kBox:
+      return std::abs(shape.box_size.x() - shape.box_size.y()) < 1e-9 ? M_PI / 2 : M_PI;
+    case geometry::Shape::Type::kCylinder:
+    case geometry::Shape::Type::kSphere:
+      return 0.0;
+    default:
+      return 2.0 * M_PI;
+  }
+}
+
+// Distance (m) in the plane from p to the polyline of the base path's (x, y).
+inline double distance_to_path(const std::vector<Eigen::VectorXd>& path, const Eigen::Vector2d& p) {
+  double best = kInf;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const Eigen::Vector2d a = path[i].head<2>();
+    if (i + 1 == path.size()) {
+      best = std::min(best, (p - a).norm());
+      break;
+    }
+    const Eigen::Vector2d b = path[i + 1].head<2>(), ab = b - a;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    best = std::min(best, (p - (a + t * ab)).norm());
+  }
+  return best;
+}
+
+inline std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << std::fixed << v;
+  return s.str();
+}
+
+// The state's geometric facts as the solution reports them.
+inline FinalState final_state_of(const State& s) {
+  FinalState f;
+  f.x = s.q[0], f.y = s.q[1], f.yaw = s.q[2];
+  f.q = s.q;
+  f.held = s.held;
+  for (const auto& [name, pose] : s.poses) {
+    const Eigen::Vector3d p = pose.translation();
+    f.objects[name] = {p.x(), p.y(), p.z(), std::atan2(pose.linear()(1, 0), pose.linear()(0, 0))};
+  }
+  return f;
+}
+
+class Engine {
+ public:
+  Engine(const io::LoadedScene& sc, const SolverOptions& opt);
+
+  Solution run();
+
+ private:
+  // The root plan TP(s, goal) and the refinement of each of its actions.
+  Solution run_plan(const State& s, Clock::time_point t0);
+  // The symbolic problem of the goal from `s` (the bridge: objects, places,
+  // stances and their cost bounds); `names` decodes its objects.
+  std::string goal_problem(const State& s, std::map<std::string, std::string>& names) const;
+  // The skills the root plan's actions are refined by.
+  Branch fetch(const State& s, const std::string& target, int parent);
+  Branch stow(const State& s, int parent);
+  Branch place_on(const State& s, const std::string& surface, int parent);
+  Branch drive_to(const State& s, const std::string& location, int parent);
+  // `s` with the robot at q: a held object moves with the hand.
+  State moved_to(const State& s, const Eigen::VectorXd& q) const;
+  double carried_mass(const State& s) const;
+  Solution finish(Status st, const std::string& msg, Clock::time_point t0);
+  Branch put_down(const State& s);
+  // `only`: every place on that surface; else on any surface or the floor.
+  Branch carry_and_put_down(const State& s, const Isometry& obj_in_tool, const io::Surface* only = nullptr);
+  // From q (the object held, attached in rm's world): the arm out to place_q,
+  // the release, the arm back to tucked. Appends to b; false (with `why`) if
+  // an arm motion fails.
+  bool place_held(motion::RobotMotion& rm, const std::string& obj, const Eigen::VectorXd& q, const Eigen::VectorXd& place_q,
+                  const std::string& on, Branch& b, std::string& why);
+  Branch tuck(const State& s);
+  template <typename... Args>
+  void trace(const char* format, Args... args) const {
+    if (!opt_.trace) return;
+    std::string line(static_cast<std::size_t>(std::max(0, std::snprintf(nullptr, 0, format, args...))), '\0');
+    std::snprintf(line.data(), line.size() + 1, format, args...);
+    opt_.trace(line);
+  }
+  bool out_of_budget(std::string& why) const {
+    if (opt_.stop.stop_requested()) return why = "stopped on request", true;
+    if (deadline_.should_stop()) return why = "time limit reached", true;
+    if (queries_ >= opt_.max_attempts) return why = "maximum number of motion queries reached", true;
+    return false;
+  }
+
+  // A motion layer whose world has the state's object poses.
+  std::unique_ptr<motion::RobotMotion> motion_for(const State& s) const {
+    geometry::CollisionWorld w = sc_.world;
+    for (const auto& [name, pose] : s.poses) w.set_pose(name, pose);
+    if (!s.held.empty()) {
+      robot::KinematicsData data = sc_.model->make_data();
+      robot::forward_kinematics(*sc_.model, s.q, data);
+      w.attach(s.held, sc_.groups.tool_link, data.link_poses, touch_links_);
+    }
+    auto m = std::make_unique<motion::RobotMotion>(sc_.model, sc_.groups, std::move(w), limits_);
+    m->set_base_bounds(sc_.scene.x_min, sc_.scene.x_max, sc_.scene.y_min, sc_.scene.y_max);
+    return m;
+  }
+
+  motion::RobotMotionResult query(const motion::RobotMotion& m, motion::Group g, const Eigen::VectorXd& from,
+                                  const Eigen::VectorXd& goal, CheckMode mode, double carried = 0.0,
+                                  double seconds = -1.0, double max_effort = kInf) {
+    ++queries_;
+    ++sol_.stats.motion_queries;
+    if (mode == CheckMode::kStaticOnly) ++sol_.stats.lazy_queries;
+    motion::MotionQuery q;
+    q.planner = opt_.planner;
+    q.termination = deadline_.sub(seconds > 0 ? std::min(seconds, opt_.query_time) : opt_.query_time);
+    // Under the time effort a base motion longer than `max_effort` times the
+    // top speed cannot cost less than `max_effort`: the grid may prove every path so.
+    if (g == motion::Group::kBase && opt_.effort == "time" && max_effort < kInf) {
+      q.max_length = std::max(0.0, max_effort) * limits_.base_linear_velocity;
+    }
+    const auto t0 = Clock::now();
+    auto r = m.plan(g, from, goal, mode, q, *effort_, {carried});
+    sol_.stats.motion_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    trace("query %s %s: %s, effort %.2f, %.2f s", g == motion::Group::kBase ? "base" : g == motion::Group::kArm ? "arm" : "body",
+          mode == CheckMode::kAll ? "full" : "lazy", motion::to_string(r.status).c_str(), r.effort,
+          std::chrono::duration<double>(Clock::now() - t0).count());
+    sol_.stats.collision_checks += r.validity_checks;
+    // Refused before any planning (a start or goal in collision, found by two
+    // checks): not an attempt. In clutter most grasps are first tried this
+    // way, and 20 cups round a can spent an eighth of the attempts on them.
+    if (r.status == motion::MotionStatus::kInvalidStart || r.status == motion::MotionStatus::kInvalidGoal) --queries_;
+    return r;
+  }
+
+  double base_bound(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    return motion::base_motion_lower_bound(a.head<3>(), b.head<3>(),
+                                           motion::TimingModel::planar_base(limits_.base_linear_velocity,
+                                                                            limits_.base_linear_acceleration,
+                                                                            limits_.base_angular_velocity,
+                                                                            limits_.base_angular_acceleration));
+  }
+
+  // True if `p` lies in the scene's workspace, at least `margin` (m) inside its edges.
+  bool in_workspace(const Eigen::Vector3d& p, double margin) const {
+    return p.x() >= sc_.scene.x_min + margin && p.x() <= sc_.scene.x_max - margin && p.y() >= sc_.scene.y_min + margin &&
+           p.y() <= sc_.scene.y_max - margin;
+  }
+
+  // An admissible bound of the effort of a base motion, for pruning: the
+  // straight-line time under the time effort; no bound (0) under energy.
+  double effort_bound(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    return opt_.effort == "time" ? base_bound(a, b) : 0.0;
+  }
+
+  // Admissible, for pruning: the arm's straight joint-space motion at its
+  // limits, under the time effort (any path between the two is no faster);
+  // 0 under energy.
+  double arm_bound(const motion::RobotMotion& m, const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    if (opt_.effort != "time") return 0.0;
+    const Eigen::VectorXd from = m.extract(motion::Group::kArm, a);
+    Eigen::VectorXd to = m.extract(motion::Group::kArm, b);
+    for (std::size_t k = 0; k < sc_.groups.arm_joints.size() && static_cast<Eigen::Index>(k) < to.size(); ++k) {
+      const auto i = static_cast<Eigen::Index>(k);
+      if (sc_.model->joints()[sc_.groups.arm_joints[k]].type == robot::Joint::Type::kContinuous) {
+        to[i] = from[i] + std::remainder(to[i] - from[i], 2.0 * M_PI);  // the short way round
+      }
+    }
+    return motion::time_parameterize({from, to}, m.timing(motion::Group::kArm)).duration();
+  }
+
+  // Admissible: driving `d` metres in a straight line at the base's limits.
+  double drive_bound(double d) const {
+    if (!(d > 0.0)) return 0.0;
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(3), b = Eigen::VectorXd::Zero(3);
+    b[0] = d;
+    return effort_bound(a, b);
+  }
+
+  int add_node(const std::string& label, double cost, int parent, const std::string& edge) {
+    KTreeNode n;
+    n.id = static_cast<int>(sol_.ktree.size());
+    n.label = label;
+    n.cost = cost;
+    if (parent >= 0) n.parents.push_back(parent);
+    n.edge = edge;
+    sol_.ktree.push_back(n);
+    return n.id;
+  }
+
+  std::vector<std::pair<std::string, std::vector<std::string>>> task_plan(const std::string& problem);
+  Branch refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,
+                     const std::string& target_name);
+  std::vector<Branch> relocate(const State& s, const std::string& object, const std::vector<Eigen::VectorXd>& lazy_path,
+                               int parent, const Eigen::VectorXd& target, double cost_so_far);
+  bool grasp_from(const std::string& target, const robot::BaseSample& cand, Branch& total);
+  std::string relocation_problem(const std::string& object,
+                                 const std::vector<std::pair<std::string, Eigen::VectorXd>>& bases,
+                                 const std::string& pick_base, const std::string& place_base) const;
+  Branch clear_on_surface(const State& s, const std::string& blocker, const std::string& target,
+                          const std::vector<Eigen::VectorXd>& arm_path, int parent,
+                          std::vector<std::string>* approach_blocked_by = nullptr);
+  // The motions a relocation's refinements share: every placement of one
+  // object from one pick stance starts with the same drive to the pick, arm
+  // motion out and retreat with the object; planned once, not per placement.
+  // Only motions before the place are kept (the world is the same up to it).
+  struct SharedMotion {
+    motion::Group group;
+    Eigen::VectorXd from, goal;
+    bool ignore_object;
+    bool held;  // after the pick: the object moves with the hand
+    motion::RobotMotionResult result;
+  };
+  bool refine_plan(const std::vector<std::pair<std::string, std::vector<std::string>>>& plan,
+                   const std::map<std::string, Eigen::VectorXd>& bases, const Eigen::VectorXd& pick_q,
+                   const Eigen::VectorXd& place_q, const std::string& object, motion::RobotMotion& rm,
+                   Eigen::VectorXd& q, Branch& b, std::vector<SharedMotion>* shared = nullptr,
+                   const RefineLimits& limits = {});
+
+  const io::LoadedScene& sc_;
+  SolverOptions opt_;
+  std::mt19937_64 rng_;
+  // Pick stances sampled for an object at a pose, the arm as it drove there.
+  struct PickStances {
+    std::string object;
+    Isometry pose;
+    Eigen::VectorXd arm;
+    std::vector<robot::BaseSample> samples;
+  };
+  std::vector<PickStances> pick_cache_;
+  Termination deadline_;
+  std::unique_ptr<motion::EffortModel> effort_;
+  motion::MotionLimits limits_;
+  pddl::Domain domain_;
+  State start_;
+  Eigen::VectorXd tucked_;
+  std::vector<int> touch_links_;
+  int queries_ = 0;
+  Solution sol_;
+  double incumbent_ = kInf;  // c*: best complete plan of the edge being refined
+  Goal goal_;
+  // Objects resting where the goal wants them (placed by the plan, or so at
+  // the start): no alternative moves them again.
+  std::vector<std::string> placed_for_goal_;
+  std::vector<std::string> failures_;
+};
+
+}  // namespace ctamp::tamp::detail

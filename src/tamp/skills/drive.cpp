@@ -1,0 +1,118 @@
+// The move-base skill as Traverse refines it: the lazy query bounds the
+// edge and names the movables in its way; the full query is the detour;
+// each blocker opens relocation branches, each refined again from its state.
+#include "../engine.hpp"
+
+namespace ctamp::tamp::detail {
+
+Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,
+                           const std::string& target_name) {
+  Branch best;
+  std::string why;
+  if (out_of_budget(why)) {
+    failures_.push_back(why);
+    return best;
+  }
+  auto m = motion_for(s);
+  const double carried = carried_mass(s);
+  auto lazy = query(*m, motion::Group::kBase, s.q, target, CheckMode::kStaticOnly, carried);
+  if (!lazy.exact()) {
+    failures_.push_back("no path to " + target_name + " even ignoring movable objects (" + motion::to_string(lazy.status) + ")");
+    return best;
+  }
+  // Prune: even the optimistic path cannot beat the incumbent.
+  if (cost_so_far + lazy.effort >= incumbent_) {
+    trace("depth %d: prune edge (%.2f + lazy %.2f >= c* %.2f)", depth, cost_so_far, lazy.effort, incumbent_);
+    ++sol_.stats.branches_pruned;
+    return best;
+  }
+  const bool blocked_by_movables = !lazy.blocking.empty();
+  if (!blocked_by_movables) {
+    // The lazy path touches no movable object: it is the real path.
+    best.cost = lazy.effort;
+    SolvedAction a{"move-base", {"current", target_name}, lazy.trajectory.duration(), lazy.effort, lazy.path, lazy.trajectory, {}, Isometry::Identity()};
+    best.actions.push_back(std::move(a));
+    best.end = moved_to(s, lazy.path.back());
+    best.node = add_node("at " + target_name, cost_so_far + best.cost, parent, "move-base");
+    incumbent_ = std::min(incumbent_, cost_so_far + best.cost);
+    return best;
+  }
+  // The detour, with full collision checking. In effort mode one that cannot
+  // beat c* is not wanted (the baseline needs to know whether one exists).
+  auto full = query(*m, motion::Group::kBase, s.q, target, CheckMode::kAll, carried, -1.0,
+                    opt_.mode == Mode::kBlockedOnly ? kInf : incumbent_ - cost_so_far);
+  if (full.exact()) {
+    best.cost = full.effort;
+    SolvedAction a{"move-base", {"current", target_name}, full.trajectory.duration(), full.effort, full.path, full.trajectory, {}, Isometry::Identity()};
+    best.actions.push_back(std::move(a));
+    best.end = moved_to(s, full.path.back());
+    best.node = add_node("at " + target_name + " (detour)", cost_so_far + best.cost, parent, "move-base");
+    incumbent_ = std::min(incumbent_, cost_so_far + best.cost);
+  } else if (full.status == motion::MotionStatus::kTooLong) {
+    trace("depth %d: prune the detour (every path is too long to beat c* %.2f)", depth, incumbent_);
+    ++sol_.stats.branches_pruned;
+  } else {
+    failures_.push_back("no detour to " + target_name + " (" + motion::to_string(full.status) + ")");
+  }
+  // Manipulation branches: in effort mode always (the paper's point), in the
+  // baseline only when the detour failed.
+  if (opt_.mode == Mode::kBlockedOnly && full.exact()) return best;
+  if (depth >= opt_.max_relocations) return best;
+  if (!s.held.empty()) {
+    // The hand is full: nothing in the way can be picked up.
+    failures_.push_back("carrying " + s.held + " to " + target_name + ": no relocation of what is in the way with the hand full");
+    return best;
+  }
+  // The first object along the path that can be relocated; each of its
+  // placements is a branch, most promising first (its cost plus the straight
+  // line on to the target).
+  std::vector<Branch> moves;
+  for (const auto& contact : lazy.blocking) {
+    // Before sampling anything: relocating it costs at least a grasp and a
+    // release, and a drive that passes within reach of it (1.1 m) on the way.
+    const Eigen::Vector2d a = s.q.head<2>(), o = s.poses.at(contact.object).translation().head<2>(), t = target.head<2>();
+    double bound = effort_->action(motion::DiscreteAction::kGrasp) + effort_->action(motion::DiscreteAction::kRelease);
+    if (opt_.effort == "time") {
+      const double via = (o - a).norm() + (t - o).norm() - 2.0 * kPickRadius;
+      bound += std::max(base_bound(s.q, target), via / limits_.base_linear_velocity);
+    }
+    if (cost_so_far + bound >= incumbent_) {
+      trace("depth %d: prune relocating %s before sampling (%.2f + bound %.2f >= c* %.2f)", depth, contact.object.c_str(),
+            cost_so_far, bound, incumbent_);
+      ++sol_.stats.branches_pruned;
+      continue;
+    }
+    moves = relocate(s, contact.object, lazy.path, parent, target, cost_so_far);
+    if (!moves.empty()) break;
+  }
+  std::sort(moves.begin(), moves.end(), [&](const Branch& a, const Branch& b) {
+    return a.cost + base_bound(a.end.q, target) < b.cost + base_bound(b.end.q, target);
+  });
+  for (Branch& moved : moves) {
+    if (cost_so_far + moved.cost + effort_bound(moved.end.q, target) >= incumbent_) {
+      trace("depth %d: prune relocation (%.2f + %.2f + bound %.2f >= c* %.2f)", depth, cost_so_far, moved.cost,
+            effort_bound(moved.end.q, target), incumbent_);
+      ++sol_.stats.branches_pruned;
+      continue;
+    }
+    Branch rest = refine_move(moved.end, target, depth + 1, cost_so_far + moved.cost, moved.node, target_name);
+    trace("depth %d: relocation %.2f then the rest %.2f (c* %.2f)", depth, moved.cost, rest.cost, incumbent_);
+    if (rest.cost == kInf) continue;
+    const double total = moved.cost + rest.cost;
+    if (total < best.cost) {
+      Branch b;
+      b.cost = total;
+      b.actions = moved.actions;
+      b.actions.insert(b.actions.end(), rest.actions.begin(), rest.actions.end());
+      b.end = rest.end;
+      b.moved = moved.moved;
+      b.moved.insert(b.moved.end(), rest.moved.begin(), rest.moved.end());
+      b.node = rest.node;
+      best = std::move(b);
+    }
+  }
+  return best;
+}
+
+
+}  // namespace ctamp::tamp::detail
