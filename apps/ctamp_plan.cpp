@@ -295,6 +295,14 @@ int main(int argc, char** argv) {
       ja["path"] = path;
       j["actions"].push_back(ja);
     }
+    if (sol.status == tamp::Status::kSolved) {
+      const tamp::FinalState& f = sol.final_state;
+      nlohmann::json objects = nlohmann::json::object();
+      for (const auto& [name, p] : f.objects) objects[name] = std::vector<double>(p.begin(), p.end());
+      j["final_state"] = {{"base", {f.x, f.y, f.yaw}},
+                          {"objects", objects},
+                          {"held", f.held.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.held)}};
+    }
     j["stats"] = {{"task_planner_calls", sol.stats.task_planner_calls}, {"motion_queries", sol.stats.motion_queries},
                   {"lazy_queries", sol.stats.lazy_queries}, {"collision_checks", sol.stats.collision_checks},
                   {"ktree_nodes", sol.stats.ktree_nodes}, {"branches_pruned", sol.stats.branches_pruned},

@@ -88,7 +88,7 @@ if(TARGET ctamp::tamp)
   # the others run out of their wall-clock budgets there (docs/robustness.md).
   ctamp_add_gtest(test_goal SOURCES tamp/test_goal.cpp LIBS ctamp::tamp)
   target_compile_definitions(test_goal PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-  ctamp_add_gtest(test_tamp SOURCES tamp/test_namo.cpp LIBS ctamp::tamp LABEL integration)
+  ctamp_add_gtest(test_tamp SOURCES tamp/test_namo.cpp tamp/test_goals_plan.cpp LIBS ctamp::tamp LABEL integration)
   target_compile_definitions(test_tamp PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
   ctamp_add_gtest(test_execution SOURCES execution/test_execution.cpp LIBS ctamp::execution LABEL integration)
   target_compile_definitions(test_execution PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
@@ -96,5 +96,9 @@ if(TARGET ctamp::tamp)
            -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_execute
            -P ${CMAKE_CURRENT_SOURCE_DIR}/execution/cli_execute.cmake)
   set_tests_properties(cli_execute PROPERTIES LABELS integration)
+  add_test(NAME cli_plan COMMAND ${CMAKE_COMMAND} -DPLAN=$<TARGET_FILE:ctamp-plan>
+           -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_plan
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/tamp/cli_plan.cmake)
+  set_tests_properties(cli_plan PROPERTIES LABELS integration)
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/leakcheck.cmake)

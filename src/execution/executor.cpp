@@ -7,7 +7,9 @@
 #include <sstream>
 
 #include "ctamp/motion/robot_motion.hpp"
+#include "ctamp/pddl/parser.hpp"
 #include "ctamp/robot/kinematics.hpp"
+#include "ctamp/tamp/goal.hpp"
 
 namespace ctamp::execution {
 
@@ -278,22 +280,17 @@ bool Executor::replan(const std::string& reason, std::size_t idx) {
 }
 
 std::string Executor::goal_problem() const {
-  const std::string& goal = scene_.scene.task.goal;
-  const std::string hk = "(holding ", rk = "(robot-at ";
-  if (auto h = goal.find(hk); h != std::string::npos) {
-    const std::string obj = goal.substr(h + hk.size(), goal.find(')', h) - h - hk.size());
-    if (belief_.held != obj) return "the goal wants " + obj + " in the gripper";
+  const tamp::Goal goal = tamp::parse_goal(scene_.scene, pddl::parse_domain_file(scene_.scene.task.domain));
+  tamp::GoalCheckState st;
+  st.x = belief_.q[0];
+  st.y = belief_.q[1];
+  st.held = belief_.held;
+  for (const auto& o : belief_.objects) {
+    if (o.movable) st.poses[o.name] = o.pose;
   }
-  if (auto r = goal.find(rk); r != std::string::npos) {
-    const std::string loc = goal.substr(r + rk.size(), goal.find(')', r) - r - rk.size());
-    for (const auto& l : scene_.scene.locations) {
-      if (l.name == loc && l.base) {
-        const double d = std::hypot(belief_.q[0] - l.base->x, belief_.q[1] - l.base->y);
-        if (d > 0.1) return "the robot is " + std::to_string(d).substr(0, 4) + " m from " + loc;
-      }
-    }
-  }
-  return "";
+  std::string why;
+  for (const std::string& m : tamp::unmet(goal, scene_.scene, st)) why += (why.empty() ? "" : "; ") + m;
+  return why;
 }
 
 ExecutionReport Executor::run() {

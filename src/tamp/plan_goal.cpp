@@ -145,6 +145,7 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
     GoalCheckState now{start.q[0], start.q[1], start.poses, start.held};
     if (unmet(goal_, sc_.scene, now).empty()) {
       sol_.final_state = final_state_of(start);
+      sol_.total_effort = 0.0;
       return finish(Status::kSolved, "the goal holds at the start", t0);
     }
     if (out_of_budget(why)) return finish(Status::kLimitReached, "no task plan for the goal yet: " + why, t0);

@@ -1,0 +1,118 @@
+// Whole planning runs on goals beyond a single fluent: an object carried from
+// table to table past the ring of cups round it, several objects rearranged
+// then a drive back, the goal already true, and a goal that can be posed but
+// not reached. Every solved plan's final state is checked against the goal.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "../common/time_scale.hpp"
+#include "ctamp/pddl/parser.hpp"
+#include "ctamp/tamp/goal.hpp"
+#include "ctamp/tamp/solver.hpp"
+
+namespace ctamp {
+namespace {
+
+io::LoadedScene load(const std::string& file, const std::string& goal = "") {
+  io::Scene sc = io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/" + file);
+  if (!goal.empty()) sc.task.goal = goal;
+  return io::build_scene(sc);
+}
+
+// The goal's atoms that the solution's final state misses.
+std::vector<std::string> missed(const io::LoadedScene& ls, const tamp::Solution& s) {
+  const tamp::Goal g = tamp::parse_goal(ls.scene, pddl::parse_domain_file(ls.scene.task.domain));
+  tamp::GoalCheckState st{s.final_state.x, s.final_state.y, {}, s.final_state.held};
+  for (const auto& [name, p] : s.final_state.objects) {
+    geometry::Isometry pose = geometry::Isometry::Identity();
+    pose.translation() << p[0], p[1], p[2];
+    pose.linear() = Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    st.poses[name] = pose;
+  }
+  return tamp::unmet(g, ls.scene, st);
+}
+
+double sum_of_actions(const tamp::Solution& s) {
+  double total = 0.0;
+  for (const auto& a : s.actions) total += a.effort;
+  return total;
+}
+
+TEST(GoalsPlan, TransportCarriesTheCanPastItsRingAndDrivesBack) {
+  for (tamp::Mode m : {tamp::Mode::kEffort, tamp::Mode::kBlockedOnly}) {
+    const io::LoadedScene ls = load("transport/transport.yaml");
+    tamp::SolverOptions opt;
+    opt.mode = m;
+    const tamp::Solution s = tamp::solve(ls, test_support::scaled(opt));
+    ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
+    EXPECT_TRUE(missed(ls, s).empty()) << missed(ls, s).front();
+    EXPECT_NEAR(s.total_effort, sum_of_actions(s), 1e-9);
+    // The cup in front hides every side grasp of the can from the robot's side.
+    EXPECT_NE(std::find(s.moved_objects.begin(), s.moved_objects.end(), "cup_front"), s.moved_objects.end());
+    // The distractors are in nobody's way.
+    for (const char* d : {"mug1", "mug2"}) {
+      const auto& p = s.final_state.objects.at(d);
+      const auto& start = ls.scene.find_object(d)->pose.translation();
+      EXPECT_NEAR(p[0], start.x(), 1e-9) << d;
+      EXPECT_NEAR(p[1], start.y(), 1e-9) << d;
+    }
+    EXPECT_EQ(s.actions.back().name, "move-base");
+  }
+}
+
+TEST(GoalsPlan, RearrangeMovesOnlyWhatIsNotWhereTheGoalWantsIt) {
+  const io::LoadedScene ls = load("rearrange/rearrange.yaml");
+  tamp::SolverOptions opt;
+  const tamp::Solution s = tamp::solve(ls, test_support::scaled(opt));
+  ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
+  EXPECT_TRUE(missed(ls, s).empty()) << missed(ls, s).front();
+  int picks = 0;
+  for (const auto& a : s.actions) {
+    if (a.name == "pick") {
+      ++picks;
+      EXPECT_NE(a.object, "red") << "red rests on its goal surface already";
+    }
+  }
+  EXPECT_EQ(picks, 3);
+  const auto& red = s.final_state.objects.at("red");
+  EXPECT_NEAR(red[0], ls.scene.find_object("red")->pose.translation().x(), 1e-9);
+  EXPECT_NEAR(s.total_effort, sum_of_actions(s), 1e-9);
+}
+
+TEST(GoalsPlan, AGoalTrueAtTheStartNeedsNoAction) {
+  const io::LoadedScene ls = load("rearrange/rearrange.yaml", "(and (on red right_top) (hand-empty))");
+  const tamp::Solution s = tamp::solve(ls, tamp::SolverOptions{});
+  ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
+  EXPECT_TRUE(s.actions.empty());
+  EXPECT_EQ(s.total_effort, 0.0);
+  EXPECT_TRUE(missed(ls, s).empty());
+}
+
+TEST(GoalsPlan, HoldingAndALocationCarriesTheObjectThere) {
+  const io::LoadedScene ls = load("rearrange/rearrange.yaml", "(and (holding green) (robot-at start))");
+  tamp::SolverOptions opt;
+  const tamp::Solution s = tamp::solve(ls, test_support::scaled(opt));
+  ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
+  EXPECT_EQ(s.final_state.held, "green");
+  EXPECT_TRUE(missed(ls, s).empty()) << missed(ls, s).front();
+  EXPECT_EQ(s.actions.back().name, "move-base");
+}
+
+TEST(GoalsPlan, ASurfaceTooSmallForTheObjectIsUnsolvableWithTheReason) {
+  io::Scene sc = io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/rearrange/rearrange.yaml");
+  io::Surface tiny;
+  tiny.name = "coaster";
+  tiny.x_min = 1.7, tiny.x_max = 1.72, tiny.y_min = 0.5, tiny.y_max = 0.52, tiny.z = 0.7;
+  sc.surfaces.push_back(tiny);
+  sc.task.goal = "(on green coaster)";
+  const io::LoadedScene ls = io::build_scene(sc);
+  tamp::SolverOptions opt;
+  const tamp::Solution s = tamp::solve(ls, test_support::scaled(opt));
+  EXPECT_EQ(s.status, tamp::Status::kUnsolvable) << s.message;
+  EXPECT_NE(s.message.find("no refinement of place green on coaster"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("no place to carry green"), std::string::npos) << s.message;
+}
+
+}  // namespace
+}  // namespace ctamp
