@@ -24,7 +24,7 @@ if(TARGET ctamp::motion)
 endif()
 
 if(TARGET ctamp::tamp)
-  add_executable(tamp_bench tamp_bench.cpp)
+  add_executable(tamp_bench tamp_bench.cpp tamp_bench_scenes.cpp)
   target_link_libraries(tamp_bench PRIVATE ctamp::tamp CLI11::CLI11 ctamp_build_flags)
   target_compile_definitions(tamp_bench PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 endif()

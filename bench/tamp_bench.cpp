@@ -1,17 +1,12 @@
-// tamp_bench: the TAMP engine (tamp::solve) on generated NAMO scene families,
+// tamp_bench: the TAMP engine (tamp::solve) on generated scene families
+// (tamp_bench_scenes.hpp: corridor, rooms, table, transport, rearrange),
 // effort mode against the "relocate only when blocked" baseline.
-//   corridor: k = 1, 2, 3 gates (parallel walls across the room at different x)
-//             whose openings on the direct line y = 0 are each blocked by a board,
-//             and a second opening through every gate at a height chosen so that
-//             the detour is about 1, 1.5, 2 or 3 times the direct route;
-//   rooms:    a room with a few static walls and 1, 5, 10, 20 boards at random poses;
-//   table:    a can on a table with 1, 5, 10, 20 cups around it, goal (holding can).
 // Per family and size over N seeds: success rates, median and worst planning
 // time, median effort of both modes and the median per-seed ratio. On the
 // corridor instances also an (approximate) exhaustive optimum, see the header
 // printed on stdout. Progress goes to stderr, the table to stdout, rows to --csv,
 // a plot to --svg. Scenes where the engine looks wrong are written to --dump.
-//   tamp_bench [--seeds 20] [--time-limit 60] [--families corridor,rooms,table] [--csv F] [--svg F] [--dump DIR]
+//   tamp_bench [--seeds 20] [--time-limit 60] [--families corridor,rooms,table,transport,rearrange] [--csv F] [--svg F] [--dump DIR]
 #include <CLI/CLI.hpp>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -33,9 +28,20 @@
 #include "ctamp/io/scene.hpp"
 #include "ctamp/io/world_builder.hpp"
 #include "ctamp/motion/robot_motion.hpp"
+#include "ctamp/pddl/parser.hpp"
+#include "ctamp/tamp/goal.hpp"
 #include "ctamp/tamp/solver.hpp"
+#include "tamp_bench_scenes.hpp"
 
 using namespace ctamp;
+using bench::Box;
+using bench::Instance;
+using bench::make_corridor;
+using bench::make_rearrange;
+using bench::make_room;
+using bench::make_table;
+using bench::make_transport;
+using bench::to_yaml;
 
 namespace {
 
@@ -59,236 +65,6 @@ std::string num(double v, int prec = 3) {
 std::string cell(double v, int prec = 2) {
   const std::string s = num(v, prec);
   return s.empty() ? "-" : s;
-}
-
-// ---------------------------------------------------------------- scenes as YAML
-
-struct Box {
-  std::string name;
-  double sx, sy, sz, x, y, z, yaw;
-  bool movable;
-  double mass;
-  bool cylinder = false;  // then sx is the radius and sz the length
-};
-
-struct Instance {
-  std::string family;  // "corridor", "rooms" or "table"
-  std::string target;  // table: the object to fetch
-  int size = 0;        // k boards in the corridor / n boards in the room
-  double ratio_target = 0, ratio_geom = 0;  // corridor only
-  std::uint64_t seed = 0;
-  double sx = 0, sy = 0, gx = 0, gy = 0;
-  double x_min = -5, x_max = 5, y_min = -5, y_max = 5;
-  std::vector<Box> boxes;
-  std::vector<Box> closed_boxes;  // corridor: the same scene with the detour opening closed
-  bool detour_exists = false;     // known by construction
-  std::string key() const {
-    std::ostringstream s;
-    if (family == "corridor") {
-      s << "corridor k=" << size << " r=" << ratio_target;
-    } else if (family == "rooms") {
-      s << "rooms n=" << size;
-    } else {
-      s << "table n=" << size;
-    }
-    return s.str();
-  }
-};
-
-std::string to_yaml(const Instance& in, const std::vector<Box>& boxes) {
-  std::ostringstream y;
-  y.precision(4);
-  y << std::fixed;
-  y << "# tamp_bench " << in.key() << " seed " << in.seed << "\n"
-    << "robot:\n"
-    << "  urdf: robots/mobile_manipulator/mobile_manipulator.urdf\n"
-    << "  base: [" << in.sx << ", " << in.sy << ", 0]\n"
-    << "  arm_root: arm_base_link\n  tool: tool_link\n  gripper: [left_finger_joint]\n"
-    << "  base_velocity: {linear: 0.5, angular: 1.0}\n  base_acceleration: {linear: 0.5, angular: 1.0}\n"
-    << "workspace: {x: [" << in.x_min << ", " << in.x_max << "], y: [" << in.y_min << ", " << in.y_max << "]}\n"
-    << "objects:\n";
-  for (const auto& b : boxes) {
-    y << "  - {name: " << b.name;
-    if (b.cylinder) {
-      y << ", shape: cylinder, radius: " << b.sx << ", length: " << b.sz;
-    } else {
-      y << ", shape: box, size: [" << b.sx << ", " << b.sy << ", " << b.sz << "]";
-    }
-    y << ", pose: [" << b.x << ", " << b.y << ", " << b.z << ", " << b.yaw << "], movable: " << (b.movable ? "true" : "false");
-    if (b.movable) y << ", graspable: true, mass: " << b.mass;
-    y << "}\n";
-  }
-  if (in.family == "table") {
-    y << "surfaces:\n  - {name: table_top, object: table}\n"
-      << "locations:\n  - {name: start, base: [" << in.sx << ", " << in.sy << ", 0]}\n"
-      << "task: {domain: ../pddl/mobile_manipulator/domain.pddl, goal: \"(holding " << in.target << ")\"}\n";
-  } else {
-    y << "locations:\n  - {name: start, base: [" << in.sx << ", " << in.sy << ", 0]}\n  - {name: goal, base: [" << in.gx
-      << ", " << in.gy << ", 0]}\n"
-      << "task: {domain: ../pddl/mobile_manipulator/domain.pddl, goal: \"(robot-at goal)\"}\n";
-  }
-  y << "durations: {grasp: 2.0, release: 1.5}\n";
-  return y.str();
-}
-
-// A wall segment across the room at x, from y0 to y1 (static).
-Box wall_y(const std::string& name, double x, double y0, double y1, double t = 0.2) {
-  return Box{name, t, y1 - y0, 1.0, x, 0.5 * (y0 + y1), 0.5, 0.0, false, 0.0};
-}
-
-// Corridor: gates at x_i; the opening |y| < 0.6 of every gate holds a board
-// 0.08 x 1.1 m; the detour opening (1.3 m wide) is centred at y = yd.
-Instance make_corridor(int k, double ratio, std::uint64_t seed) {
-  Instance in;
-  in.family = "corridor";
-  in.size = k;
-  in.ratio_target = ratio;
-  in.seed = seed;
-  in.detour_exists = true;
-  std::mt19937_64 rng(seed * 7919 + static_cast<std::uint64_t>(k) * 131 + static_cast<std::uint64_t>(ratio * 10));
-  std::uniform_real_distribution<double> jit(-1.0, 1.0);
-  in.sx = -3.5;
-  in.gx = 3.5;
-  in.x_min = -5;
-  in.x_max = 5;
-  std::vector<double> xs;
-  // Gates 2 m apart, centred: k = 1 at 0, k = 2 at -1, 1, k = 3 at -2, 0, 2 (each +- 0.15).
-  for (int i = 0; i < k; ++i) xs.push_back(-(k - 1) + 2.0 * i + 0.15 * jit(rng));
-  const double half_open = 0.6, detour_half = 0.65, clearance = 0.4;  // robot half width ~0.35
-  // Detour polyline (robot centre crossing the gates at y_eff = yd - half + clearance).
-  const double direct = in.gx - in.sx;
-  auto detour_len = [&](double y_eff) {
-    return std::hypot(xs.front() - in.sx, y_eff) + (xs.back() - xs.front()) + std::hypot(in.gx - xs.back(), y_eff);
-  };
-  const double yd_min = half_open + 0.3 + detour_half;  // a 0.3 m post between the openings
-  double lo = yd_min - detour_half + clearance, hi = 40.0;
-  if (detour_len(lo) / direct < ratio) {
-    for (int it = 0; it < 80; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (detour_len(mid) / direct < ratio ? lo : hi) = mid;
-    }
-  }
-  const double yd = lo + detour_half - clearance;
-  in.ratio_geom = detour_len(lo) / direct;
-  in.y_min = -3.0;
-  in.y_max = std::max(3.0, yd + detour_half + 1.5);
-  const double w0 = in.y_min - 0.3, w1 = in.y_max + 0.3;  // walls reach past the workspace
-  std::uniform_real_distribution<double> umass(1.0, 2.5);
-  for (int i = 0; i < k; ++i) {
-    const std::string g = "gate" + std::to_string(i);
-    in.boxes.push_back(wall_y(g + "_south", xs[i], w0, -half_open));
-    in.boxes.push_back(wall_y(g + "_mid", xs[i], half_open, yd - detour_half));
-    in.boxes.push_back(wall_y(g + "_north", xs[i], yd + detour_half, w1));
-    in.closed_boxes.push_back(wall_y(g + "_south", xs[i], w0, -half_open));
-    in.closed_boxes.push_back(wall_y(g + "_north", xs[i], half_open, w1));
-  }
-  for (int i = 0; i < k; ++i) {
-    Box b{"board" + std::to_string(i), 0.08, 1.1, 0.5, xs[i] + 0.02 * jit(rng), 0.02 * jit(rng), 0.251, 0.015 * jit(rng),
-          true, umass(rng)};
-    in.boxes.push_back(b);
-    in.closed_boxes.push_back(b);
-  }
-  return in;
-}
-
-// Oriented rectangles overlap (separating axes), each inflated by `margin`.
-bool rects_overlap(const Box& a, const Box& b, double margin) {
-  auto axes = [](const Box& r) {
-    return std::vector<Eigen::Vector2d>{{std::cos(r.yaw), std::sin(r.yaw)}, {-std::sin(r.yaw), std::cos(r.yaw)}};
-  };
-  std::vector<Eigen::Vector2d> all = axes(a);
-  for (const auto& v : axes(b)) all.push_back(v);
-  const Eigen::Vector2d d(b.x - a.x, b.y - a.y);
-  auto radius = [&](const Box& r, const Eigen::Vector2d& n) {
-    const auto ax = axes(r);
-    return (0.5 * r.sx + margin) * std::abs(ax[0].dot(n)) + (0.5 * r.sy + margin) * std::abs(ax[1].dot(n));
-  };
-  for (const auto& n : all) {
-    if (std::abs(d.dot(n)) > radius(a, n) + radius(b, n)) return false;
-  }
-  return true;
-}
-
-Instance make_room(int n, std::uint64_t seed) {
-  Instance in;
-  in.family = "rooms";
-  in.size = n;
-  in.seed = seed;
-  in.sx = -4;
-  in.gx = 4;
-  in.x_min = -5;
-  in.x_max = 5;
-  in.y_min = -3.5;
-  in.y_max = 3.5;
-  std::mt19937_64 rng(seed * 104729 + static_cast<std::uint64_t>(n));
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
-  auto far_from_ends = [&](const Box& b, double keep) {
-    const double r = 0.5 * std::hypot(b.sx, b.sy);
-    return std::hypot(b.x - in.sx, b.y - in.sy) - r > keep && std::hypot(b.x - in.gx, b.y - in.gy) - r > keep;
-  };
-  // Three short static walls, axis aligned.
-  for (int w = 0, tries = 0; w < 3 && tries < 1000; ++tries) {
-    const double len = 1.0 + 1.5 * u01(rng);
-    const bool vertical = u01(rng) < 0.5;
-    Box b{"wall" + std::to_string(w), vertical ? 0.2 : len, vertical ? len : 0.2, 1.0, -2.8 + 5.6 * u01(rng),
-          -2.6 + 5.2 * u01(rng), 0.5, 0.0, false, 0.0};
-    if (!far_from_ends(b, 1.0)) continue;
-    bool clash = false;
-    for (const auto& o : in.boxes) clash = clash || rects_overlap(o, b, 0.5);
-    if (clash) continue;
-    in.boxes.push_back(b);
-    ++w;
-  }
-  for (int i = 0, tries = 0; i < n && tries < 20000; ++tries) {
-    Box b{"board" + std::to_string(i), 0.08, 0.6 + 0.6 * u01(rng), 0.5, -3.3 + 6.6 * u01(rng), -2.6 + 5.2 * u01(rng),
-          0.251, -M_PI + 2 * M_PI * u01(rng), true, 1.0 + 1.5 * u01(rng)};
-    if (!far_from_ends(b, 0.8)) continue;
-    bool clash = false;
-    for (const auto& o : in.boxes) clash = clash || rects_overlap(o, b, 0.05);
-    if (clash) continue;
-    in.boxes.push_back(b);
-    ++i;
-  }
-  return in;
-}
-
-// A table (0.8 x 1.2 m, 0.7 m high) with a can and n cups around it, nearest
-// first; cans and cups are grasped from the side only, so the cups between the
-// robot and the can must go first. The robot starts 2.5 m from the table.
-Instance make_table(int n, std::uint64_t seed) {
-  Instance in;
-  in.family = "table";
-  in.size = n;
-  in.seed = seed;
-  in.target = "can";
-  in.sx = -1.2;
-  in.sy = 0.0;
-  in.x_min = -2.5;
-  in.x_max = 3.0;
-  in.y_min = -2.0;
-  in.y_max = 2.0;
-  std::mt19937_64 rng(seed * 15485863 + static_cast<std::uint64_t>(n) * 17);
-  std::uniform_real_distribution<double> u01(0.0, 1.0);
-  const double tx0 = 1.1, tx1 = 1.9, ty0 = -0.6, ty1 = 0.6, top = 0.7;
-  in.boxes.push_back({"table", tx1 - tx0, ty1 - ty0, top, 0.5 * (tx0 + tx1), 0.0, 0.5 * top, 0.0, false, 0.0});
-  std::vector<Box> round;
-  Box can{"can", 0.033, 0.0, 0.12, tx0 + 0.2 + 0.25 * u01(rng), -0.3 + 0.6 * u01(rng), top + 0.061, 0.0, true, 0.35, true};
-  round.push_back(can);
-  for (int i = 0, tries = 0; i < n && tries < 20000; ++tries) {
-    // Around the can, spreading out as the count grows.
-    const double spread = 0.12 + 0.05 * std::sqrt(static_cast<double>(n));
-    const double r = 0.09 + spread * std::sqrt(u01(rng)), a = 2 * M_PI * u01(rng);
-    Box c{"cup" + std::to_string(i), 0.035 + 0.01 * u01(rng), 0.0, 0.1, can.x + r * std::cos(a), can.y + r * std::sin(a),
-          top + 0.051, 0.0, true, 0.2, true};
-    if (c.x - c.sx < tx0 + 0.03 || c.x + c.sx > tx1 - 0.03 || c.y - c.sx < ty0 + 0.03 || c.y + c.sx > ty1 - 0.03) continue;
-    bool clash = false;
-    for (const auto& o : round) clash = clash || std::hypot(o.x - c.x, o.y - c.y) < o.sx + c.sx + 0.015;
-    if (clash) continue;
-    round.push_back(c);
-    ++i;
-  }
-  for (const auto& c : round) in.boxes.push_back(c);
-  return in;
 }
 
 // ---------------------------------------------------------------- running
@@ -373,6 +149,18 @@ std::vector<std::string> check_solution(const io::LoadedScene& ls, const Instanc
   for (const auto& a : s.actions) sum += a.effort;
   if (std::abs(sum - s.total_effort) > 1e-6 * std::max(1.0, s.total_effort)) {
     out.push_back("total_effort " + num(s.total_effort) + " differs from the sum of the actions' efforts " + num(sum));
+  }
+  if (!in.goal.empty()) {
+    const tamp::Goal goal = tamp::parse_goal(ls.scene, pddl::parse_domain_file(ls.scene.task.domain));
+    tamp::GoalCheckState st{s.final_state.x, s.final_state.y, {}, s.final_state.held};
+    for (const auto& [name, p] : s.final_state.objects) {
+      geometry::Isometry pose = geometry::Isometry::Identity();
+      pose.translation() << p[0], p[1], p[2];
+      pose.linear() = Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      st.poses[name] = pose;
+    }
+    for (const auto& m : tamp::unmet(goal, ls.scene, st)) out.push_back("the final state misses " + m);
+    return out;
   }
   if (in.family == "table") {
     if (s.actions.empty() || s.actions.back().name != "pick" || s.actions.back().object != in.target) {
@@ -491,7 +279,7 @@ Run solve_isolated(const io::LoadedScene& ls, const Instance& in, tamp::Mode mod
     if (r.exception) r.anomalies.push_back(r.message);
     try {
       for (auto& b : check_solution(ls, in, sol, o, mode)) r.anomalies.push_back(b);
-      if (mode == tamp::Mode::kBlockedOnly && r.solved() && r.n_moved > 0 && !in.detour_exists && in.family != "table" && detour_found(ls, in, 10.0)) {
+      if (mode == tamp::Mode::kBlockedOnly && r.solved() && r.n_moved > 0 && !in.detour_exists && (in.family == "corridor" || in.family == "rooms") && detour_found(ls, in, 10.0)) {
         r.anomalies.push_back("the baseline moved [" + r.moved +
                               "] although an independent 10 s RRTConnect query finds a detour");
       }
@@ -656,9 +444,10 @@ int main(int argc, char** argv) {
   int seeds = 20;
   std::uint64_t first_seed = 1;
   Options o;
-  std::string families = "corridor,rooms,table", csv_file, svg_file, dump_dir, scenes_dir;
+  std::string families = "corridor,rooms,table,transport,rearrange", csv_file, svg_file, dump_dir, scenes_dir;
   bool exhaustive = true;
-  std::vector<int> corridor_k{1, 2, 3}, room_n{1, 5, 10, 20, 50}, table_n{1, 5, 10, 20};
+  std::vector<int> corridor_k{1, 2, 3}, room_n{1, 5, 10, 20, 50}, table_n{1, 5, 10, 20},
+      transport_n{0, 10, 20, 40}, rearrange_n{1, 2, 4, 8};
   std::vector<double> ratios{1.0, 1.5, 2.0, 3.0};
   app.add_option("--seeds", seeds, "seeds per family and size")->capture_default_str();
   app.add_option("--first-seed", first_seed, "first seed")->capture_default_str();
@@ -666,11 +455,13 @@ int main(int argc, char** argv) {
   app.add_option("--max-attempts", o.max_attempts, "motion queries per solve")->capture_default_str();
   app.add_option("--query-time", o.query_time, "time per motion query (s)")->capture_default_str();
   app.add_option("--effort", o.effort, "effort model: time or energy")->capture_default_str();
-  app.add_option("--families", families, "comma-separated: corridor, rooms, table")->capture_default_str();
+  app.add_option("--families", families, "comma-separated: corridor, rooms, table, transport, rearrange")->capture_default_str();
   app.add_option("--corridor-k", corridor_k, "boards in the corridor")->delimiter(',')->capture_default_str();
   app.add_option("--ratios", ratios, "target detour/direct length ratios")->delimiter(',')->capture_default_str();
   app.add_option("--room-n", room_n, "boards in the random rooms")->delimiter(',')->capture_default_str();
   app.add_option("--table-n", table_n, "cups around the can on the table")->delimiter(',')->capture_default_str();
+  app.add_option("--transport-n", transport_n, "distractors in the transport scenes")->delimiter(',')->capture_default_str();
+  app.add_option("--rearrange-n", rearrange_n, "objects to rearrange")->delimiter(',')->capture_default_str();
   app.add_flag("!--no-exhaustive", exhaustive, "skip the exhaustive runs on the corridor instances");
   app.add_option("--csv", csv_file, "per-solve rows as CSV");
   app.add_option("--svg", svg_file, "plot of effort ratios and planning times");
@@ -680,6 +471,8 @@ int main(int argc, char** argv) {
   const bool do_corridor = families.find("corridor") != std::string::npos;
   const bool do_rooms = families.find("rooms") != std::string::npos;
   const bool do_table = families.find("table") != std::string::npos;
+  const bool do_transport = families.find("transport") != std::string::npos;
+  const bool do_rearrange = families.find("rearrange") != std::string::npos;
   const std::string base_dir = CTAMP_EXAMPLES_DIR;
 
   std::vector<Instance> instances;
@@ -694,6 +487,12 @@ int main(int argc, char** argv) {
     }
     if (do_table) {
       for (int n : table_n) instances.push_back(make_table(n, s));
+    }
+    if (do_transport) {
+      for (int n : transport_n) instances.push_back(make_transport(n, s));
+    }
+    if (do_rearrange) {
+      for (int n : rearrange_n) instances.push_back(make_rearrange(n, s));
     }
   }
   // Group order: the generation order of the first seed.

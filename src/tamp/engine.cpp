@@ -50,7 +50,7 @@ Engine::Engine(const io::LoadedScene& sc, const SolverOptions& opt) : sc_(sc), o
   }
 }
 
-std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(const std::string& text) {
+std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(const std::string& text, bool optimal) {
   ++sol_.stats.task_planner_calls;
   const auto t0 = Clock::now();
   const pddl::Problem p = pddl::parse_problem_string(domain_, text, "<tamp problem>");
@@ -65,11 +65,32 @@ std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(
     sol_.stats.task_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     return {};
   }
+  // `optimal`: A* on LM-cut first (relocation problems are small), FF's search
+  // when it runs out of expansions. Else FF's search alone (enforced
+  // hill-climbing with helpful actions, best-first search when it fails): on
+  // a root plan over eight objects A* spent 2.7 s where FF took 16 ms, and on
+  // four objects both found plans of the same effort. Budgets in expansions,
+  // so that a loaded machine gets the same plan; the wall clock is only the
+  // outer limit.
+  constexpr std::uint64_t kOptimalExpansions = 5000, kGreedyExpansions = 200000;
   task::SearchOptions so;
-  so.algorithm = task::SearchAlgorithm::kAStar;  // the symbolic problems are small: take the optimum
+  so.algorithm = task::SearchAlgorithm::kAStar;
   so.heuristic = task::HeuristicKind::kLmCut;
   so.termination = deadline_.sub(5.0);
-  const auto r = task::search(*task, so);
+  so.termination.set_max_expansions(kOptimalExpansions);
+  task::SearchResult r;
+  if (optimal) r = task::search(*task, so);
+  if (!optimal || (r.status == task::SearchStatus::kLimitReached && !deadline_.should_stop())) {
+    so.algorithm = task::SearchAlgorithm::kFF;
+    so.heuristic = task::HeuristicKind::kFF;
+    so.termination = deadline_.sub(5.0);
+    so.termination.set_max_expansions(kGreedyExpansions);
+    r = task::search(*task, so);
+    if (optimal) {
+      trace("task plan: the optimum not found within %llu expansions; FF's search: %s",
+            static_cast<unsigned long long>(kOptimalExpansions), r.status == task::SearchStatus::kSolved ? "solved" : "no plan");
+    }
+  }
   sol_.stats.task_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   std::vector<std::pair<std::string, std::vector<std::string>>> out;
   if (r.status != task::SearchStatus::kSolved) return out;

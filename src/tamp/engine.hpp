@@ -249,7 +249,8 @@ class Engine {
     return n.id;
   }
 
-  std::vector<std::pair<std::string, std::vector<std::string>>> task_plan(const std::string& problem);
+  // TP: a plan of the problem text; empty when none was found in budget.
+  std::vector<std::pair<std::string, std::vector<std::string>>> task_plan(const std::string& problem, bool optimal = true);
   Branch refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,
                      const std::string& target_name);
   std::vector<Branch> relocate(const State& s, const std::string& object, const std::vector<Eigen::VectorXd>& lazy_path,

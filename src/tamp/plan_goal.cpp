@@ -137,7 +137,7 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
   std::map<std::string, std::string> names;
   const std::string problem = goal_problem(start, names);
   trace("root problem: %s", problem.c_str());
-  const auto plan = task_plan(problem);
+  const auto plan = task_plan(problem, false);
   const int root = add_node("start", 0.0, -1, "");
   std::string why;
   if (plan.empty()) {
@@ -158,6 +158,7 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
     const auto& [name, args] = plan[k];
     Branch b;
     std::string what;
+    queries_ = 0;  // SolverOptions::max_attempts is per action of the root plan
     if (name == "pick") {
       what = "pick " + names.at(args[0]);
       b = fetch(s, names.at(args[0]), node);

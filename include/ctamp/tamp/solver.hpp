@@ -41,7 +41,7 @@ struct SolverOptions {
   std::string effort = "time";       ///< "time" or "energy"
   std::uint64_t seed = 1;
   double time_limit = 60.0;          ///< wall-clock budget of the whole solve (s)
-  int max_attempts = 200;            ///< motion planner calls allowed before giving up (a query refused at once, its start or goal in collision, is not one)
+  int max_attempts = 200;            ///< motion planner calls allowed per action of the root plan (a pick, a place, a drive to a location) before giving up; a query refused at once, its start or goal in collision, is not one
   int placements_per_object = 3;     ///< placement samples tried per blocking object
   int max_relocations = 3;           ///< depth: objects moved on one branch
   std::string planner = "rrtconnect"; ///< motion planner for every query
