@@ -299,14 +299,6 @@ Solution Engine::run() {
   Branch prefix;
   prefix.cost = 0.0;
   prefix.end = start_;
-  for (const auto& [name, pose] : start_.poses) {
-    for (const GoalAtom& a : goal_.atoms) {
-      if (a.kind != GoalAtom::Kind::kOn || a.object != name || name == start_.held) continue;
-      for (const io::Surface& sf : sc_.scene.surfaces) {
-        if (sf.name == a.surface && rests_on(sc_.scene.find_object(name)->shape, pose, sf)) placed_for_goal_.push_back(name);
-      }
-    }
-  }
   const std::vector<std::string> placed = goal_.placed_objects();
   const bool keep_held = !start_.held.empty() && (goal_.held_object() == start_.held ||
                                                   std::find(placed.begin(), placed.end(), start_.held) != placed.end());

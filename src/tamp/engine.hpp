@@ -17,6 +17,7 @@
 #include "ctamp/robot/kinematics.hpp"
 #include "ctamp/tamp/goal.hpp"
 #include "ctamp/tamp/solver.hpp"
+#include "ctamp/tamp/traverse.hpp"
 #include "ctamp/task/search.hpp"
 
 namespace ctamp::tamp::detail {
@@ -37,8 +38,13 @@ inline constexpr double kShortLook = 0.2;
 struct State {
   Eigen::VectorXd q;
   std::map<std::string, Isometry> poses;  // movable objects
-  std::string held;                       // in the gripper (only at a replanning start)
+  std::string held;                       // in the gripper
+  int export_node = -1;                   // the exported KTree node (Solution::ktree) that reached it
 };
+
+// What identifies a state as a KTree node: base pose, arm, object poses and
+// the held object, to a tenth of a millimetre / milliradian.
+std::string state_key(const State& s);
 
 // Where a refinement stops early: once its cost so far plus `tail` (what
 // is still to come after a drive with the arm tucked, before the place)
@@ -115,8 +121,9 @@ class Engine {
   Solution run();
 
  private:
-  // The root plan TP(s, goal) and the refinement of each of its actions.
+  // Traverse from `s` over the root plan TP(s, goal), each action refined by its skill.
   Solution run_plan(const State& s, Clock::time_point t0);
+  friend class RootRefiner;
   // The symbolic problem of the goal from `s` (the bridge: objects, places,
   // stances and their cost bounds); `names` decodes its objects.
   std::string goal_problem(const State& s, std::map<std::string, std::string>& names) const;
@@ -124,7 +131,10 @@ class Engine {
   Branch fetch(const State& s, const std::string& target, int parent);
   Branch stow(const State& s, int parent);
   Branch place_on(const State& s, const std::string& surface, int parent);
-  Branch drive_to(const State& s, const std::string& location, int parent);
+  // `budget`: no refinement dearer than it is wanted (c* less the cost so far).
+  Branch drive_to(const State& s, const std::string& location, int parent, double budget = kInf);
+  // The base pose (x, y, yaw) of a scene location with one.
+  Eigen::VectorXd location_pose(const std::string& location) const;
   // `s` with the robot at q: a held object moves with the hand.
   State moved_to(const State& s, const Eigen::VectorXd& q) const;
   double carried_mass(const State& s) const;
@@ -301,10 +311,17 @@ class Engine {
   Solution sol_;
   double incumbent_ = kInf;  // c*: best complete plan of the edge being refined
   Goal goal_;
-  // Objects resting where the goal wants them (placed by the plan, or so at
-  // the start): no alternative moves them again.
+  // Objects resting where the goal wants them in the state being refined
+  // (protect_placed): no alternative moves them again.
   std::vector<std::string> placed_for_goal_;
+  void protect_placed(const State& s);
   std::vector<std::string> failures_;
 };
 
 }  // namespace ctamp::tamp::detail
+
+namespace ctamp::tamp {
+// Compiled once, in src/tamp/traverse.cpp.
+extern template TraverseResult traverse<detail::State>(KTree<detail::State>&, int, Refiner<detail::State>&,
+                                                       const TraverseOptions&, double);
+}  // namespace ctamp::tamp

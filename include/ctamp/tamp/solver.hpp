@@ -42,6 +42,9 @@ struct SolverOptions {
   std::uint64_t seed = 1;
   double time_limit = 60.0;          ///< wall-clock budget of the whole solve (s)
   int max_attempts = 200;            ///< motion planner calls allowed per action of the root plan (a pick, a place, a drive to a location) before giving up; a query refused at once, its start or goal in collision, is not one
+  /// Refinements of root-plan actions (a pick, a place, a drive to a location)
+  /// that Traverse may make: MaxAttempts of the root search.
+  int max_refinements = 100;
   int placements_per_object = 3;     ///< placement samples tried per blocking object
   int max_relocations = 3;           ///< depth: objects moved on one branch
   std::string planner = "rrtconnect"; ///< motion planner for every query
