@@ -83,6 +83,7 @@ struct Run {
 struct Options {
   double time_limit = 60, query_time = 5;
   int max_attempts = 200;
+  int root_alternatives = tamp::SolverOptions{}.root_alternatives;
   std::string effort = "time";
 };
 
@@ -100,6 +101,7 @@ Run run_solver(const io::LoadedScene& ls, tamp::Mode mode, int max_rel, std::uin
   opt.seed = seed;
   opt.time_limit = o.time_limit;
   opt.max_attempts = o.max_attempts;
+  opt.root_alternatives = o.root_alternatives;
   opt.query_time = o.query_time;
   opt.max_relocations = max_rel;
   const auto t0 = std::chrono::steady_clock::now();
@@ -452,7 +454,9 @@ int main(int argc, char** argv) {
   app.add_option("--seeds", seeds, "seeds per family and size")->capture_default_str();
   app.add_option("--first-seed", first_seed, "first seed")->capture_default_str();
   app.add_option("--time-limit", o.time_limit, "wall-clock limit per solve (s)")->capture_default_str();
-  app.add_option("--max-attempts", o.max_attempts, "motion queries per solve")->capture_default_str();
+  app.add_option("--max-attempts", o.max_attempts, "motion queries per root-plan action")->capture_default_str();
+  app.add_option("--root-alternatives", o.root_alternatives, "refinements kept per pick and place of the root plan")
+      ->capture_default_str();
   app.add_option("--query-time", o.query_time, "time per motion query (s)")->capture_default_str();
   app.add_option("--effort", o.effort, "effort model: time or energy")->capture_default_str();
   app.add_option("--families", families, "comma-separated: corridor, rooms, table, transport, rearrange")->capture_default_str();
@@ -627,8 +631,8 @@ int main(int argc, char** argv) {
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
 
   // Summary.
-  std::printf("# tamp_bench: %d seed(s) from %llu, time limit %.0f s per solve, max_attempts %d, query time %.1f s, effort = %s\n",
-              seeds, static_cast<unsigned long long>(first_seed), o.time_limit, o.max_attempts, o.query_time,
+  std::printf("# tamp_bench: %d seed(s) from %llu, time limit %.0f s per solve, max_attempts %d, root alternatives %d, query time %.1f s, effort = %s\n",
+              seeds, static_cast<unsigned long long>(first_seed), o.time_limit, o.max_attempts, o.root_alternatives, o.query_time,
               o.effort.c_str());
   std::printf("# succ = solved runs / instances; times are wall clock per solve; effort medians over solved runs;\n"
               "# E/B = median over seeds both modes solved of effort/baseline; r_geom = detour/direct length of the\n"

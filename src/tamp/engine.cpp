@@ -52,6 +52,7 @@ Engine::Engine(const io::LoadedScene& sc, const SolverOptions& opt) : sc_(sc), o
 
 std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(const std::string& text, bool optimal) {
   ++sol_.stats.task_planner_calls;
+  task_limited_ = false;
   const auto t0 = Clock::now();
   const pddl::Problem p = pddl::parse_problem_string(domain_, text, "<tamp problem>");
   task::GroundingOptions go;
@@ -63,6 +64,7 @@ std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(
     // The deadline, a stop request or this call's 5 s cap: no plan, as for a
     // search cut short (a caller that finds the budget left reports no plan).
     sol_.stats.task_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    task_limited_ = true;
     return {};
   }
   // `optimal`: A* on LM-cut first (relocation problems are small), FF's search
@@ -93,6 +95,7 @@ std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(
   }
   sol_.stats.task_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   std::vector<std::pair<std::string, std::vector<std::string>>> out;
+  task_limited_ = r.status == task::SearchStatus::kLimitReached;
   if (r.status != task::SearchStatus::kSolved) return out;
   for (task::OpId o : r.plan) {
     const auto& op = task->op(o);

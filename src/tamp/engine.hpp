@@ -128,9 +128,10 @@ class Engine {
   // stances and their cost bounds); `names` decodes its objects.
   std::string goal_problem(const State& s, std::map<std::string, std::string>& names) const;
   // The skills the root plan's actions are refined by.
-  Branch fetch(const State& s, const std::string& target, int parent);
+  // `alternatives` (if given) receives every branch refined, the best among them.
+  Branch fetch(const State& s, const std::string& target, int parent, std::vector<Branch>* alternatives = nullptr);
   Branch stow(const State& s, int parent);
-  Branch place_on(const State& s, const std::string& surface, int parent);
+  Branch place_on(const State& s, const std::string& surface, int parent, std::vector<Branch>* alternatives = nullptr);
   // `budget`: no refinement dearer than it is wanted (c* less the cost so far).
   Branch drive_to(const State& s, const std::string& location, int parent, double budget = kInf);
   // The base pose (x, y, yaw) of a scene location with one.
@@ -141,7 +142,8 @@ class Engine {
   Solution finish(Status st, const std::string& msg, Clock::time_point t0);
   Branch put_down(const State& s);
   // `only`: every place on that surface; else on any surface or the floor.
-  Branch carry_and_put_down(const State& s, const Isometry& obj_in_tool, const io::Surface* only = nullptr);
+  Branch carry_and_put_down(const State& s, const Isometry& obj_in_tool, const io::Surface* only = nullptr,
+                            std::vector<Branch>* alternatives = nullptr);
   // From q (the object held, attached in rm's world): the arm out to place_q,
   // the release, the arm back to tucked. Appends to b; false (with `why`) if
   // an arm motion fails.
@@ -311,6 +313,7 @@ class Engine {
   Solution sol_;
   double incumbent_ = kInf;  // c*: best complete plan of the edge being refined
   Goal goal_;
+  bool task_limited_ = false;  // the last task_plan call stopped at a limit (not a proof)
   // Objects resting where the goal wants them in the state being refined
   // (protect_placed): no alternative moves them again.
   std::vector<std::string> placed_for_goal_;

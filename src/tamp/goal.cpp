@@ -100,6 +100,13 @@ GoalAtom read_atom(const GoalReader& r, const Sexp& a, const io::Scene& scene, c
   if (args.size() != arity) {
     r.fail(a.offset, "(" + pred + " ...) takes " + std::to_string(arity) + " argument(s), got " + std::to_string(args.size()));
   }
+  // The engine's skills read these fluents with these arities, whatever a
+  // user's domain declares.
+  const std::map<std::string, std::size_t> engine_arity{{"robot-at", 1}, {"holding", 1}, {"on", 2}, {"hand-empty", 0}};
+  if (const auto it = engine_arity.find(pred); it != engine_arity.end() && it->second != args.size()) {
+    r.fail(a.offset, "the engine reads (" + pred + " ...) with " + std::to_string(it->second) + " argument(s), got " +
+                         std::to_string(args.size()));
+  }
   GoalAtom g;
   auto movable = [&](const std::string& name, std::size_t arg) {
     const io::SceneObject* o = scene.find_object(name);
@@ -108,6 +115,7 @@ GoalAtom read_atom(const GoalReader& r, const Sexp& a, const io::Scene& scene, c
                                       names_of(scene.objects, [](const io::SceneObject& x) { return x.movable; }) + ")");
     }
     if (!o->movable) r.fail(a.items[arg].offset, "'" + name + "' is not movable (the scene does not mark it movable)");
+    if (!o->graspable) r.fail(a.items[arg].offset, "'" + name + "' is not graspable (the scene marks it graspable: false)");
   };
   if (pred == "robot-at") {
     g.kind = GoalAtom::Kind::kRobotAt;

@@ -75,26 +75,36 @@ std::string Engine::goal_problem(const State& s, std::map<std::string, std::stri
       goal << (a.kind == GoalAtom::Kind::kHolding ? " (holding " + o + ")" : " (on " + o + " " + symbol(a.surface, "srf") + ")");
     }
   }
-  // Every object the goal names: where it is now, and a slot on each surface it should rest on.
+  // Every object the goal names: where it is now (unless in the hand), and a
+  // slot on each surface it should rest on. `names` maps each place to the
+  // surface it lies on ("floor" for none), for the place skill.
   for (const auto& [key, sym] : id) {
     if (key.rfind("obj:", 0) != 0) continue;
     const std::string& name = names.at(sym);
+    const io::SceneObject* so = sc_.scene.find_object(name);
     objects << " " << sym << " - item";
+    const std::string now = "now-" + sym;
     if (s.held == name) {
       init << " (holding " << sym << ")";
-      continue;
+    } else {
+      const Isometry& pose = s.poses.at(name);
+      objects << " " << now << " - place bp-" << now << " - base-pose";
+      init << " (item-at " << sym << " " << now << ") (reachable " << now << " bp-" << now << ")";
+      poses.push_back({"bp-" + now, pose.translation().head<2>(), kPickRadius});
+      names[now] = "floor";
+      for (const io::Surface& sf : sc_.scene.surfaces) {
+        if (rests_on(so->shape, pose, sf)) names[now] = sf.name;
+      }
     }
-    const Isometry& pose = s.poses.at(name);
-    const std::string now = "now-" + sym;
-    objects << " " << now << " - place bp-" << now << " - base-pose";
-    init << " (item-at " << sym << " " << now << ") (reachable " << now << " bp-" << now << ")";
-    poses.push_back({"bp-" + now, pose.translation().head<2>(), kPickRadius});
     for (const GoalAtom& a : goal_.atoms) {
       if (a.kind != GoalAtom::Kind::kOn || a.object != name) continue;
       const io::Surface* sf = nullptr;
       for (const io::Surface& x : sc_.scene.surfaces) sf = x.name == a.surface ? &x : sf;
       const std::string srf = symbol(a.surface, "srf"), slot = srf + "-" + sym;
-      if (rests_on(sc_.scene.find_object(name)->shape, pose, *sf)) init << " (in-region " << now << " " << srf << ") (on " << sym << " " << srf << ")";
+      names[slot] = a.surface;
+      if (s.held != name && rests_on(so->shape, s.poses.at(name), *sf)) {
+        init << " (in-region " << now << " " << srf << ") (on " << sym << " " << srf << ")";
+      }
       objects << " " << slot << " - place bp-" << slot << " - base-pose";
       init << " (place-free " << slot << ") (in-region " << slot << " " << srf << ") (reachable " << slot << " bp-" << slot << ")";
       // The stance stands within reach of the surface's nearest point.

@@ -40,8 +40,7 @@ class RootRefiner : public Refiner<State> {
         out.push_back({"pick", {names.at(args[0])}});
         held = true;
       } else if (name == "place") {
-        // The slot "srfJ-objK" lies on surface srfJ.
-        out.push_back({"place", {names.at(args[0]), names.at(args[1].substr(0, args[1].find('-')))}});
+        out.push_back({"place", {names.at(args[0]), names.at(args[1])}});  // the place's surface
         held = false;
       } else if (name == "move-arm" && args[1] == "tucked" && held) {
         out.push_back({"stow", {}});
@@ -60,15 +59,46 @@ class RootRefiner : public Refiner<State> {
     return out;
   }
 
-  // The grasps and releases to come, and under the time effort the straight
-  // drive when a drive to a location is all that is left.
+  bool reached(const State& s) override {
+    return unmet(e_.goal_, e_.sc_.scene, {s.q[0], s.q[1], s.poses, s.held}).empty();
+  }
+
+  // Admissible: the grasps and releases to come, and the drives between
+  // them: each leg at least the gap between what the robot must stand near
+  // (an object's position or a surface's region, within the reach, or a
+  // location exactly), as boxes in the plane. An object's position is known
+  // only for the first action: an earlier action may move any object (an
+  // occluder cleared, a blocker relocated), so a later pick stands anywhere.
   double bound(const State& s, const std::vector<TreeAction>& rest) override {
+    struct Area {
+      Eigen::Vector2d lo, hi;
+      double slack;
+    };
+    auto gap = [](const Area& a, const Area& b) {
+      const Eigen::Vector2d d = (b.lo - a.hi).cwiseMax(a.lo - b.hi).cwiseMax(0.0);
+      return std::max(0.0, d.norm() - a.slack - b.slack);
+    };
     double b = 0.0;
+    Area at{s.q.head<2>(), s.q.head<2>(), 0.0};
+    const Area anywhere{{e_.sc_.scene.x_min, e_.sc_.scene.y_min}, {e_.sc_.scene.x_max, e_.sc_.scene.y_max}, 0.0};
     for (const TreeAction& a : rest) {
-      if (a.name == "pick") b += e_.effort_->action(motion::DiscreteAction::kGrasp);
-      if (a.name == "place") b += e_.effort_->action(motion::DiscreteAction::kRelease);
+      Area next = at;
+      if (a.name == "pick") {
+        b += e_.effort_->action(motion::DiscreteAction::kGrasp);
+        const Eigen::Vector2d p = s.poses.at(a.args[0]).translation().head<2>();
+        next = &a == &rest.front() ? Area{p, p, kPickRadius} : anywhere;
+      } else if (a.name == "place") {
+        b += e_.effort_->action(motion::DiscreteAction::kRelease);
+        for (const io::Surface& sf : e_.sc_.scene.surfaces) {
+          if (sf.name == a.args[1]) next = {{sf.x_min, sf.y_min}, {sf.x_max, sf.y_max}, kPickRadius};
+        }
+      } else if (a.name == "move-base") {
+        const Eigen::Vector2d p = e_.location_pose(a.args[0]).head<2>();
+        next = {p, p, 0.0};
+      }
+      b += e_.drive_bound(gap(at, next));
+      at = next;
     }
-    if (rest.size() == 1 && rest[0].name == "move-base") b += e_.effort_bound(s.q, e_.location_pose(rest[0].args[0]));
     return b;
   }
 
@@ -78,12 +108,13 @@ class RootRefiner : public Refiner<State> {
     e_.protect_placed(s);
     Branch b;
     std::string what;
+    std::vector<Branch> alternatives;
     if (a.name == "pick") {
       what = "pick " + a.args[0];
-      b = e_.fetch(s, a.args[0], s.export_node);
+      b = e_.fetch(s, a.args[0], s.export_node, &alternatives);
     } else if (a.name == "place") {
       what = "place " + a.args[0] + " on " + a.args[1];
-      b = e_.place_on(s, a.args[1], s.export_node);
+      b = e_.place_on(s, a.args[1], s.export_node, &alternatives);
     } else if (a.name == "stow") {
       what = "stow " + s.held;
       b = e_.stow(s, s.export_node);
@@ -98,10 +129,16 @@ class RootRefiner : public Refiner<State> {
       reason = e_.out_of_budget(budget_why) ? FailureReason::kBudget : FailureReason::kSampling;
       return {};
     }
-    Refinement<State> r{b.end, state_key(b.end), b.cost, false, static_cast<int>(done.size())};
-    r.state.export_node = b.node;
-    done.push_back(std::move(b));
-    return {r};
+    if (alternatives.empty()) alternatives.push_back(std::move(b));
+    // All of them: Traverse keeps the root_alternatives best by cost plus the bound of what follows.
+    std::vector<Refinement<State>> out;
+    for (Branch& alt : alternatives) {
+      Refinement<State> r{alt.end, state_key(alt.end), alt.cost, false, static_cast<int>(done.size())};
+      r.state.export_node = alt.node;
+      done.push_back(std::move(alt));
+      out.push_back(std::move(r));
+    }
+    return out;
   }
 
  private:
@@ -116,6 +153,7 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
   RootRefiner refiner(*this);
   TraverseOptions to;
   to.max_attempts = opt_.max_refinements;
+  to.max_children = opt_.root_alternatives;
   to.stop = deadline_;
   const TraverseResult r = traverse(tree, root, refiner, to);
   if (!r.solved) {
@@ -123,7 +161,10 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
     const bool budget = r.reason == FailureReason::kBudget || out_of_budget(why);
     std::string msg = r.why;
     if (msg.find("no plan from the start") != std::string::npos) {
-      msg = "the task planner found no plan for the goal " + sc_.scene.task.goal;
+      const bool limited = task_limited_;
+      msg = (limited ? "the task planner found no plan within its budget for the goal " : "the task planner found no plan for the goal ") +
+            sc_.scene.task.goal;
+      return finish(limited || budget ? Status::kLimitReached : Status::kUnsolvable, msg + (why.empty() ? "" : ": " + why), t0);
     }
     return finish(budget ? Status::kLimitReached : Status::kUnsolvable, msg + (why.empty() ? "" : " (" + why + ")"), t0);
   }
@@ -131,12 +172,15 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
     Branch& b = refiner.done[static_cast<std::size_t>(tree.edge(e).tag)];
     for (auto& a : b.actions) sol_.actions.push_back(std::move(a));
     sol_.moved_objects.insert(sol_.moved_objects.end(), b.moved.begin(), b.moved.end());
+    // The exported nodes of this branch: back from where it ended to where it began.
+    const int began = tree.node(tree.edge(e).from).state.export_node;
+    for (int n = b.node; n >= 0 && n != began;) {
+      sol_.ktree[n].on_solution = true;
+      n = sol_.ktree[n].parents.empty() ? -1 : sol_.ktree[n].parents.front();
+    }
   }
+  sol_.ktree[s0.export_node].on_solution = true;
   const State& end = tree.node(r.goal_node).state;
-  for (int n = end.export_node; n >= 0;) {
-    sol_.ktree[n].on_solution = true;
-    n = sol_.ktree[n].parents.empty() ? -1 : sol_.ktree[n].parents.front();
-  }
   sol_.final_state = final_state_of(end);
   const auto missed = unmet(goal_, sc_.scene, {end.q[0], end.q[1], end.poses, end.held});
   if (!missed.empty()) {

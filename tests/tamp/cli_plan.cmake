@@ -1,7 +1,8 @@
 # ctamp-plan on general goals end to end: the transport example's plan and its
 # solution.json final_state (the can on table2's top, the hand empty, the base
-# back at the start), and a misspelt goal name as bad input (exit 2, the scene
-# file, its line, task.goal and the name).
+# back at the start), the same plan from the same seed in two processes, and a
+# misspelt goal name as bad input (exit 2, the scene file, its line, task.goal
+# and the name).
 #   cmake -DPLAN=<ctamp-plan> -DEXAMPLES=<examples dir> -DOUT=<dir> -P cli_plan.cmake
 file(REMOVE_RECURSE "${OUT}")
 execute_process(COMMAND "${PLAN}" "${EXAMPLES}/transport/transport.yaml" --out "${OUT}"
@@ -27,6 +28,18 @@ if(bx GREATER 0.1 OR bx LESS -0.1 OR by GREATER 0.1 OR by LESS -0.1)
 endif()
 if(NOT mug1x EQUAL -2.2)
   message(FATAL_ERROR "a distractor moved: mug1 x ${mug1x}")
+endif()
+# One seed drives every random choice: two processes with the same seed give
+# the same plan (the actions with their arguments, durations and efforts).
+foreach(run a b)
+  execute_process(COMMAND "${PLAN}" "${EXAMPLES}/rearrange/rearrange.yaml" --seed 7 --out "${OUT}/seed7${run}"
+                  RESULT_VARIABLE rc_${run} OUTPUT_QUIET ERROR_QUIET)
+  file(READ "${OUT}/seed7${run}/solution.json" j_${run})
+  string(JSON actions_${run} GET "${j_${run}}" actions)
+  string(JSON effort_${run} GET "${j_${run}}" total_effort)
+endforeach()
+if(NOT rc_a EQUAL 0 OR NOT actions_a STREQUAL actions_b OR NOT effort_a STREQUAL effort_b)
+  message(FATAL_ERROR "seed 7 twice: exit ${rc_a}/${rc_b}, efforts ${effort_a} and ${effort_b}, the actions differ")
 endif()
 # A misspelt surface: bad input naming the file, the key and the name.
 file(READ "${EXAMPLES}/transport/transport.yaml" scene)

@@ -14,6 +14,7 @@ objects:
   - {name: wall, shape: box, size: [0.1, 3, 1], pose: [-2, 0, 0.5, 0]}
   - {name: can, shape: cylinder, radius: 0.03, length: 0.12, pose: [2, 0.2, 0.761, 0], movable: true, mass: 0.3}
   - {name: box1, shape: box, size: [0.06, 0.06, 0.1], pose: [0, 2, 0.05, 0], movable: true, mass: 0.3}
+  - {name: nail, shape: box, size: [0.01, 0.01, 0.05], pose: [0, 3, 0.025, 0], movable: true, graspable: false, mass: 0.01}
 surfaces:
   - {name: table_top, object: table}
 locations:
@@ -38,7 +39,7 @@ class GoalTest : public ::testing::Test {
     } catch (const io::SceneError& e) {
       EXPECT_EQ(e.key_path(), "task.goal") << e.what();
       EXPECT_EQ(e.file(), "scene.yaml");
-      EXPECT_EQ(e.line(), 13) << e.what();
+      EXPECT_EQ(e.line(), 14) << e.what();
       EXPECT_GT(e.column(), 0) << e.what();
       return e.message();
     }
@@ -67,7 +68,7 @@ TEST_F(GoalTest, EveryAtomKindAndTheirConjunction) {
 TEST_F(GoalTest, BadNamesAreBadInputNamingTheName) {
   EXPECT_NE(error("(robot-at kichen)").find("unknown location 'kichen' (locations of the scene: start, kitchen, dock)"),
             std::string::npos);
-  EXPECT_NE(error("(holding cann)").find("unknown object 'cann' (movable objects of the scene: can, box1)"),
+  EXPECT_NE(error("(holding cann)").find("unknown object 'cann' (movable objects of the scene: can, box1, nail)"),
             std::string::npos);
   EXPECT_NE(error("(holding wall)").find("'wall' is not movable"), std::string::npos);
   EXPECT_NE(error("(on can shelf)").find("unknown surface 'shelf' (surfaces of the scene: table_top)"), std::string::npos);
@@ -75,6 +76,7 @@ TEST_F(GoalTest, BadNamesAreBadInputNamingTheName) {
   EXPECT_NE(error("(holding can box1)").find("takes 1 argument(s), got 2"), std::string::npos);
   EXPECT_NE(error("(robot-at dock)").find("is a floor region"), std::string::npos);
   EXPECT_NE(error("(arm-at tucked)").find("no skill that reaches (arm-at"), std::string::npos);
+  EXPECT_NE(error("(holding nail)").find("'nail' is not graspable"), std::string::npos);
 }
 
 TEST_F(GoalTest, MalformedAndContradictoryGoalsAreRefused) {

@@ -99,6 +99,33 @@ TEST(GoalsPlan, HoldingAndALocationCarriesTheObjectThere) {
   EXPECT_EQ(s.actions.back().name, "move-base");
 }
 
+// Replanning mid-carry: the gripper holds green at the start; the goal puts
+// it on the left table. It is carried there, not put down first.
+TEST(GoalsPlan, AnObjectHeldAtTheStartIsCarriedToItsGoalSurface) {
+  io::Scene sc = io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/rearrange/rearrange.yaml");
+  sc.task.goal = "(on green left_top)";
+  io::LoadedScene ls = io::build_scene(sc);
+  // First plan a pick of green, then start from the configuration it ends in.
+  ls.scene.task.goal = "(holding green)";
+  tamp::SolverOptions opt;
+  const tamp::Solution pick = tamp::solve(ls, test_support::scaled(opt));
+  ASSERT_EQ(pick.status, tamp::Status::kSolved) << pick.message;
+  ls.scene.task.goal = "(on green left_top)";
+  ls.q_start = pick.final_state.q;
+  for (auto& o : ls.scene.objects) {
+    if (o.name == "green") {
+      const auto& p = pick.final_state.objects.at("green");
+      o.pose.translation() << p[0], p[1], p[2];
+      ls.world.set_pose("green", o.pose);
+    }
+  }
+  opt.held_object = "green";
+  const tamp::Solution s = tamp::solve(ls, test_support::scaled(opt));
+  ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
+  EXPECT_TRUE(missed(ls, s).empty()) << missed(ls, s).front();
+  for (const auto& a : s.actions) EXPECT_NE(a.name, "pick") << "green is in the hand already";
+}
+
 TEST(GoalsPlan, ASurfaceTooSmallForTheObjectIsUnsolvableWithTheReason) {
   io::Scene sc = io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/rearrange/rearrange.yaml");
   io::Surface tiny;

@@ -47,6 +47,7 @@ class KTree {
     EdgeStatus status = EdgeStatus::kFailed;
     std::string why;         ///< failure or prune reason
     int tag = -1;            ///< the refiner's handle on its refinement (Refinement::tag)
+    bool replan = false;     ///< the refinement did more than the action: the plan on is asked for anew
   };
   struct Node {
     State state;
@@ -57,8 +58,10 @@ class KTree {
     int best_in = -1;            ///< the in-edge of `cost` (-1 at a start)
   };
 
-  /// A node without parents (the start, or an observed state to replan from).
+  /// A node to start a search from (the start, or an observed state to
+  /// replan from); a state the tree holds already is that node.
   int add_root(State s, std::string key) {
+    if (const int known = find(key); known >= 0) return known;
     nodes_.push_back({std::move(s), key, 0.0, {}, {}, -1});
     by_key_[std::move(key)] = static_cast<int>(nodes_.size()) - 1;
     return static_cast<int>(nodes_.size()) - 1;
@@ -68,9 +71,9 @@ class KTree {
   /// state with the key of an existing node joins it (one more parent).
   /// Returns the edge and the node; the node's cost is the caller's to set.
   std::pair<int, int> add_child(int from, State s, std::string key, TreeAction action, double bound, double cost,
-                                int tag = -1) {
+                                int tag = -1, bool replan = false) {
     const int e = static_cast<int>(edges_.size());
-    edges_.push_back({from, -1, std::move(action), bound, cost, EdgeStatus::kRefined, "", tag});
+    edges_.push_back({from, -1, std::move(action), bound, cost, EdgeStatus::kRefined, "", tag, replan});
     nodes_[static_cast<std::size_t>(from)].out_edges.push_back(e);
     int id = find(key);
     if (id < 0) {
@@ -91,7 +94,7 @@ class KTree {
 
   /// An edge that was not refined (failed or pruned), kept for the record.
   int add_dead_edge(int from, TreeAction action, double bound, EdgeStatus status, std::string why) {
-    edges_.push_back({from, -1, std::move(action), bound, kInf, status, std::move(why), -1});
+    edges_.push_back({from, -1, std::move(action), bound, kInf, status, std::move(why), -1, false});
     nodes_[static_cast<std::size_t>(from)].out_edges.push_back(static_cast<int>(edges_.size()) - 1);
     return static_cast<int>(edges_.size()) - 1;
   }

@@ -45,6 +45,10 @@ struct SolverOptions {
   /// Refinements of root-plan actions (a pick, a place, a drive to a location)
   /// that Traverse may make: MaxAttempts of the root search.
   int max_refinements = 100;
+  /// Refinements kept per pick and per place of the root plan (other stances
+  /// and placements): the branches Traverse weighs against each other, since
+  /// the cheapest pick may stand far from what comes next.
+  int root_alternatives = 2;
   int placements_per_object = 3;     ///< placement samples tried per blocking object
   int max_relocations = 3;           ///< depth: objects moved on one branch
   std::string planner = "rrtconnect"; ///< motion planner for every query

@@ -28,6 +28,10 @@ class Search {
   void visit(int v, const std::vector<TreeAction>& plan) {
     const double g = g_.at(v);
     if (plan.empty()) {
+      if (!refiner_.reached(tree_.node(v).state)) {
+        return fail(v, {"(goal)", {}}, 0.0, "the plan ends at " + tree_.node(v).key + ", which misses the goal",
+                    FailureReason::kProven);
+      }
       if (g < result_.cost) result_.cost = g, result_.goal_node = v, result_.solved = true;
       return;
     }
@@ -68,11 +72,16 @@ class Search {
       }
       int edge = o.edge, child = edge >= 0 ? tree_.edge(edge).to : -1;
       if (edge < 0) std::tie(edge, child) = tree_.add_child(v, o.refinement.state, o.refinement.key, a, b, o.refinement.cost,
-                                                    o.refinement.tag);
+                                                    o.refinement.tag, o.refinement.replan);
       const double gc = g + o.refinement.cost;
-      if (child == v && !o.refinement.replan) {
-        // Done without changing the state (nothing to do): on with the rest from here.
-        if (o.refinement.cost <= 0.0) visit(v, n.plan);
+      if (child == v) {
+        // Done without changing the state: on with the rest from here when it
+        // cost nothing; else a loop, recorded as such.
+        if (o.refinement.cost <= 0.0 && !o.refinement.replan) {
+          visit(v, n.plan);
+        } else {
+          fail(v, a, b, a.text() + " leads back to the state it starts from", FailureReason::kProven);
+        }
         continue;
       }
       const auto known = g_.find(child);
@@ -117,7 +126,7 @@ class Search {
       if (edge.status != EdgeStatus::kRefined || edge.action.text() != a.text()) continue;
       const auto& child = tree_.node(edge.to);
       if (!refiner_.reusable(tree_.node(v).state, a, child.state)) continue;
-      out.push_back({{child.state, child.key, edge.cost, false, edge.tag}, e});
+      out.push_back({{child.state, child.key, edge.cost, edge.replan, edge.tag}, e});
     }
     result_.reused += static_cast<int>(out.size());
     return out;

@@ -57,6 +57,12 @@ class Refiner {
   /// `why` and `reason` set.
   virtual std::vector<Refinement<State>> refine(const State& s, const TreeAction& action, double budget,
                                                 std::string& why, FailureReason& reason) = 0;
+  /// Whether `s`, where a plan ends, satisfies the goal (a refinement may end
+  /// elsewhere than the plan foresaw). Default: yes.
+  virtual bool reached(const State& s) {
+    (void)s;
+    return true;
+  }
   /// Whether a refined edge of the tree (from `from` by `action` to `to`) may
   /// be taken again without refining it anew, when a later search (a replan
   /// from an observed state) meets `from`. Default: yes.

@@ -159,7 +159,8 @@ bool Engine::place_held(motion::RobotMotion& rm, const std::string& obj, const E
 // scene's surfaces and on the floor round the robot, each with a stance that
 // holds it in the same grasp; the robot drives there carrying it, places it
 // and tucks. The nearest stances are refined; the cheapest plan wins.
-Branch Engine::carry_and_put_down(const State& s, const Isometry& obj_in_tool, const io::Surface* only) {
+Branch Engine::carry_and_put_down(const State& s, const Isometry& obj_in_tool, const io::Surface* only,
+                                  std::vector<Branch>* alternatives) {
   Branch best;
   const std::string obj = s.held;
   const io::SceneObject* so = sc_.scene.find_object(obj);
@@ -245,6 +246,7 @@ Branch Engine::carry_and_put_down(const State& s, const Isometry& obj_in_tool, c
     }
     trace("carrying %s to (%.2f, %.2f, %.2f) to put it down: cost %.2f", obj.c_str(), st.place.translation().x(),
           st.place.translation().y(), st.place.translation().z(), b.cost);
+    if (alternatives) alternatives->push_back(b);
     if (b.cost < best.cost) best = std::move(b);
   }
   if (best.cost == kInf) {

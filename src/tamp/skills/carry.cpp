@@ -34,16 +34,23 @@ Branch Engine::stow(const State& s, int parent) {
   return b;
 }
 
-Branch Engine::place_on(const State& s, const std::string& surface, int parent) {
+Branch Engine::place_on(const State& s, const std::string& surface, int parent, std::vector<Branch>* alternatives) {
   const io::Surface* sf = nullptr;
   for (const io::Surface& x : sc_.scene.surfaces) sf = x.name == surface ? &x : sf;
   robot::KinematicsData data = sc_.model->make_data();
   robot::forward_kinematics(*sc_.model, s.q, data);
   const Isometry obj_in_tool = data.link_poses[sc_.groups.tool_link].inverse() * s.poses.at(s.held);
   const std::string obj = s.held;
-  Branch b = carry_and_put_down(s, obj_in_tool, sf);
+  Branch b = carry_and_put_down(s, obj_in_tool, sf, alternatives);
   if (b.cost == kInf) return b;
-  b.node = add_node(obj + " on " + surface, b.cost, parent, "place(" + obj + ")");
+  if (!alternatives) {
+    b.node = add_node(obj + " on " + surface, b.cost, parent, "place(" + obj + ")");
+    return b;
+  }
+  for (Branch& a : *alternatives) {
+    a.node = add_node(obj + " on " + surface, a.cost, parent, "place(" + obj + ")");
+    if (a.cost == b.cost) b.node = a.node;
+  }
   return b;
 }
 

@@ -92,7 +92,7 @@ bool Engine::grasp_from(const std::string& target, const robot::BaseSample& cand
 // pose from which a grasp of the target is reachable (Traverse over the base
 // motion), clear what occludes the arm's lazy path to the grasp, then grasp.
 // The branch ends holding the target with the arm at the grasp.
-Branch Engine::fetch(const State& s, const std::string& target, int parent) {
+Branch Engine::fetch(const State& s, const std::string& target, int parent, std::vector<Branch>* alternatives) {
   Branch best;
   const io::SceneObject* to = sc_.scene.find_object(target);
   if (!to || !to->graspable) {
@@ -144,7 +144,9 @@ Branch Engine::fetch(const State& s, const std::string& target, int parent) {
       incumbent_ = best.cost;
       Branch drive = refine_move(s, cand.q.head<3>(), 0, 0.0, parent, "grasp pose of " + target);
       if (drive.cost == kInf) continue;
-      if (grasp_from(target, cand, drive) && drive.cost < best.cost) best = std::move(drive);
+      if (!grasp_from(target, cand, drive)) continue;
+      if (alternatives) alternatives->push_back(drive);
+      if (drive.cost < best.cost) best = std::move(drive);
     }
   }
   std::string why;
