@@ -47,8 +47,10 @@ struct SolverOptions {
   int max_refinements = 100;
   /// Refinements kept per pick and per place of the root plan (other stances
   /// and placements): the branches Traverse weighs against each other, since
-  /// the cheapest pick may stand far from what comes next.
-  int root_alternatives = 2;
+  /// the cheapest pick may stand far from what comes next. 1 by default: with
+  /// 2, tamp_bench's rearrange plans were 0.2-1.4% cheaper at the median and
+  /// took 3-6 times as long (2026-12-21).
+  int root_alternatives = 1;
   int placements_per_object = 3;     ///< placement samples tried per blocking object
   int max_relocations = 3;           ///< depth: objects moved on one branch
   std::string planner = "rrtconnect"; ///< motion planner for every query
