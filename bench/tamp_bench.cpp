@@ -28,8 +28,6 @@
 #include "ctamp/io/scene.hpp"
 #include "ctamp/io/world_builder.hpp"
 #include "ctamp/motion/robot_motion.hpp"
-#include "ctamp/pddl/parser.hpp"
-#include "ctamp/tamp/goal.hpp"
 #include "ctamp/tamp/solver.hpp"
 #include "tamp_bench_scenes.hpp"
 
@@ -153,15 +151,7 @@ std::vector<std::string> check_solution(const io::LoadedScene& ls, const Instanc
     out.push_back("total_effort " + num(s.total_effort) + " differs from the sum of the actions' efforts " + num(sum));
   }
   if (!in.goal.empty()) {
-    const tamp::Goal goal = tamp::parse_goal(ls.scene, pddl::parse_domain_file(ls.scene.task.domain));
-    tamp::GoalCheckState st{s.final_state.x, s.final_state.y, {}, s.final_state.held};
-    for (const auto& [name, p] : s.final_state.objects) {
-      geometry::Isometry pose = geometry::Isometry::Identity();
-      pose.translation() << p[0], p[1], p[2];
-      pose.linear() = Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      st.poses[name] = pose;
-    }
-    for (const auto& m : tamp::unmet(goal, ls.scene, st)) out.push_back("the final state misses " + m);
+    for (const auto& m : tamp::unmet_goal(ls, s)) out.push_back("the final state misses " + m);
     return out;
   }
   if (in.family == "table") {

@@ -183,7 +183,9 @@ class Reader {
 
   BasePose base_pose(const YAML::Node& n, const std::string& path) const {
     const auto v = numbers(n, path, 3, "[x, y, yaw]");
-    return BasePose{v[0], v[1], v[2]};
+    // Normalised to [-pi, pi]: a yaw written as 3.141593 is just past the
+    // planners' bounds, and OMPL refuses a goal there.
+    return BasePose{v[0], v[1], std::remainder(v[2], 2.0 * M_PI)};
   }
 
   fs::path resolve(const std::string& p) const {

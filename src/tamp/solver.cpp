@@ -20,6 +20,19 @@ std::string to_string(Status s) {
   return "?";
 }
 
+std::vector<std::string> unmet_goal(const io::LoadedScene& scene, const Solution& solution) {
+  const Goal goal = parse_goal(scene.scene, pddl::parse_domain_file(scene.scene.task.domain));
+  const FinalState& f = solution.final_state;
+  GoalCheckState st{f.x, f.y, {}, f.held};
+  for (const auto& [name, p] : f.objects) {
+    geometry::Isometry pose = geometry::Isometry::Identity();
+    pose.translation() << p[0], p[1], p[2];
+    pose.linear() = Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    st.poses[name] = pose;
+  }
+  return unmet(goal, scene.scene, st);
+}
+
 Solution solve(const io::LoadedScene& scene, const SolverOptions& options) {
   motion::seed_motion_planning(options.seed);
   detail::Engine e(scene, options);

@@ -271,6 +271,18 @@ TEST_F(SceneTest, DefaultsOfAMinimalScene) {
   EXPECT_DOUBLE_EQ(s.durations.release, 1.5);
 }
 
+// Yaws of base poses are normalised to [-pi, pi] (3.141593, written for pi,
+// is past the planners' bounds); the direction they give is kept.
+TEST_F(SceneTest, BaseYawsAreNormalised) {
+  const Scene s = load(kHead + "locations:\n  - {name: a, base: [0, 0, 3.141593]}\n  - {name: b, base: [1, 0, 7.0]}\n"
+                               "  - {name: c, base: [2, 0, -4.0]}\n");
+  ASSERT_EQ(s.locations.size(), 3u);
+  for (const auto& l : s.locations) EXPECT_LE(std::abs(l.base->yaw), M_PI) << l.name;
+  EXPECT_NEAR(s.locations[0].base->yaw, 3.141593 - 2 * M_PI, 1e-12);
+  EXPECT_NEAR(s.locations[1].base->yaw, 7.0 - 2 * M_PI, 1e-12);
+  EXPECT_NEAR(s.locations[2].base->yaw, -4.0 + 2 * M_PI, 1e-12);
+}
+
 TEST_F(SceneTest, RotatedObjectSurfaceIsItsWorldBox) {
   // A 1 x 0.5 box turned by 90 degrees: its top face spans 0.5 in x and 1 in y.
   const Scene s = load(kHead + R"yaml(objects:

@@ -7,8 +7,6 @@
 #include <algorithm>
 
 #include "../common/time_scale.hpp"
-#include "ctamp/pddl/parser.hpp"
-#include "ctamp/tamp/goal.hpp"
 #include "ctamp/tamp/solver.hpp"
 
 namespace ctamp {
@@ -20,18 +18,7 @@ io::LoadedScene load(const std::string& file, const std::string& goal = "") {
   return io::build_scene(sc);
 }
 
-// The goal's atoms that the solution's final state misses.
-std::vector<std::string> missed(const io::LoadedScene& ls, const tamp::Solution& s) {
-  const tamp::Goal g = tamp::parse_goal(ls.scene, pddl::parse_domain_file(ls.scene.task.domain));
-  tamp::GoalCheckState st{s.final_state.x, s.final_state.y, {}, s.final_state.held};
-  for (const auto& [name, p] : s.final_state.objects) {
-    geometry::Isometry pose = geometry::Isometry::Identity();
-    pose.translation() << p[0], p[1], p[2];
-    pose.linear() = Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    st.poses[name] = pose;
-  }
-  return tamp::unmet(g, ls.scene, st);
-}
+std::vector<std::string> missed(const io::LoadedScene& ls, const tamp::Solution& s) { return tamp::unmet_goal(ls, s); }
 
 double sum_of_actions(const tamp::Solution& s) {
   double total = 0.0;

@@ -133,4 +133,9 @@ Solution solve(const io::LoadedScene& scene, const SolverOptions& options);
 
 std::string to_string(Status s);
 
+/// The atoms of the scene's goal that a solved solution's final_state misses,
+/// each with the reason (tamp::unmet); empty when the plan reaches the goal.
+/// For checking a plan from outside the engine (tests, benchmarks, tools).
+std::vector<std::string> unmet_goal(const io::LoadedScene& scene, const Solution& solution);
+
 }  // namespace ctamp::tamp
