@@ -51,6 +51,14 @@ if(CTAMP_FUZZ)
   target_link_options(ctamp_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
 
+# Installed tools and libraries find ctamp's own libraries relative to where
+# they are, in whatever prefix they are installed to (the build tree keeps
+# its own RPATH); the libraries need it too, for their ctamp dependencies.
+file(RELATIVE_PATH CTAMP_BIN_TO_LIB ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
+if(NOT CMAKE_INSTALL_RPATH)
+  set(CMAKE_INSTALL_RPATH "$ORIGIN;$ORIGIN/${CTAMP_BIN_TO_LIB}")
+endif()
+
 set(CTAMP_PDDL_SOURCE_DIR ${PROJECT_SOURCE_DIR}/pddl)
 set(CTAMP_INSTALL_PDDL_DIR ${CMAKE_INSTALL_DATADIR}/ctamp/pddl)
 

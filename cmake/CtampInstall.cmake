@@ -11,6 +11,9 @@ install(TARGETS ${CTAMP_MODULES} ctamp_ctamp EXPORT ctampTargets
 install(TARGETS ${CTAMP_APPS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/ctamp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/pddl/ DESTINATION ${CTAMP_INSTALL_PDDL_DIR})
+# The examples and the robot beside the domain, so that their relative paths
+# (../../pddl/..., ../robots/...) hold in the prefix too.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ctamp/examples)
 install(EXPORT ctampTargets NAMESPACE ctamp:: DESTINATION ${CTAMP_INSTALL_CMAKEDIR})
 
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/ctampConfig.cmake.in

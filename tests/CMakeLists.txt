@@ -45,6 +45,14 @@ if(CTAMP_PACKAGE_TESTS AND CTAMP_INSTALL)
                    --build-options -DCMAKE_PREFIX_PATH=${_prefix} -DCMAKE_BUILD_TYPE=Release
                    --test-command ${CMAKE_CTEST_COMMAND} --output-on-failure)
   set_tests_properties(package_consumer PROPERTIES FIXTURES_REQUIRED ctamp_installed LABELS package)
+  if(NOT CTAMP_SYMBOLIC_ONLY)
+    # The installed tool runs from the prefix alone (RPATH), on an installed example.
+    add_test(NAME package_installed_tool
+             COMMAND ${CMAKE_COMMAND} -E env --unset=LD_LIBRARY_PATH ${_prefix}/${CMAKE_INSTALL_BINDIR}/ctamp-plan
+                     ${_prefix}/${CMAKE_INSTALL_DATADIR}/ctamp/examples/namo/short_detour.yaml)
+    set_tests_properties(package_installed_tool PROPERTIES FIXTURES_REQUIRED ctamp_installed LABELS package
+                         PASS_REGULAR_EXPRESSION "solved: total effort")
+  endif()
 
   # pddl and task must build with none of OMPL, FCL, urdfdom or assimp findable.
   add_test(NAME symbolic_modules_build_alone
