@@ -94,7 +94,7 @@ endif()
 if(TARGET ctamp::tamp)
   # Whole planning runs: integration tests. Under the sanitizers only one runs (scripts/test.sh):
   # the others run out of their wall-clock budgets there (docs/robustness.md).
-  ctamp_add_gtest(test_goal SOURCES tamp/test_goal.cpp tamp/test_traverse.cpp LIBS ctamp::tamp)
+  ctamp_add_gtest(test_goal SOURCES tamp/test_goal.cpp tamp/test_traverse.cpp tamp/test_problem_builder.cpp LIBS ctamp::tamp)
   target_compile_definitions(test_goal PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
   ctamp_add_gtest(test_tamp SOURCES tamp/test_namo.cpp tamp/test_goals_plan.cpp LIBS ctamp::tamp LABEL integration)
   target_compile_definitions(test_tamp PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

@@ -1,6 +1,7 @@
 // The engine's common steps: TP calls, the refinement of a symbolic
 // relocation plan, tucking the arm, and the run from the start state.
 #include "engine.hpp"
+#include "problem_builder.hpp"
 
 namespace ctamp::tamp::detail {
 
@@ -50,11 +51,10 @@ Engine::Engine(const io::LoadedScene& sc, const SolverOptions& opt) : sc_(sc), o
   }
 }
 
-std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(const std::string& text, bool optimal) {
+std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(const pddl::Problem& p, bool optimal) {
   ++sol_.stats.task_planner_calls;
   task_limited_ = false;
   const auto t0 = Clock::now();
-  const pddl::Problem p = pddl::parse_problem_string(domain_, text, "<tamp problem>");
   task::GroundingOptions go;
   go.termination = deadline_.sub(5.0);
   std::shared_ptr<const task::GroundTask> task;
@@ -110,27 +110,43 @@ std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(
 // from `pick_base`, placed from `place_base`; bases[0] is where the robot is.
 // Drive costs are the straight-line bounds, arm and hand costs estimates: the
 // refinement measures the real ones.
-std::string Engine::relocation_problem(const std::string& object,
-                                       const std::vector<std::pair<std::string, Eigen::VectorXd>>& bases,
-                                       const std::string& pick_base, const std::string& place_base) const {
+void Engine::add_arm_and_hand_costs(ProblemBuilder& pb, double arm_estimate) const {
+  pb.cost("arm-cost", {"tucked", "extended"}, arm_estimate);
+  pb.cost("arm-cost", {"extended", "tucked"}, arm_estimate);
+  pb.cost("arm-cost", {"tucked", "tucked"}, 0.0);
+  pb.cost("arm-cost", {"extended", "extended"}, 0.0);
+}
+
+void Engine::add_place_costs(ProblemBuilder& pb, const std::string& place) const {
+  pb.cost("grasp-cost", {place}, to_micro(effort_->action(motion::DiscreteAction::kGrasp)));
+  pb.cost("release-cost", {place}, to_micro(effort_->action(motion::DiscreteAction::kRelease)));
+}
+
+pddl::Problem Engine::relocation_problem(const std::string& object,
+                                         const std::vector<std::pair<std::string, Eigen::VectorXd>>& bases,
+                                         const std::string& pick_base, const std::string& place_base) const {
   constexpr double kArmEstimate = 2.0;  // s, tucked <-> extended
-  std::ostringstream pr;
-  pr << "(define (problem relocate) (:domain " << domain_.name << ")\n(:objects";
-  for (const auto& b : bases) pr << " " << b.first;
-  pr << " - base-pose p-old p-new - place " << object << " - item)\n(:init (robot-at " << bases.front().first
-     << ") (arm-at tucked) (hand-empty) (item-at " << object << " p-old) (place-free p-new) (reachable p-old " << pick_base
-     << ") (reachable p-new " << place_base << ")\n";
+  ProblemBuilder pb(domain_, "relocate");
+  for (const auto& b : bases) pb.object(b.first, "base-pose");
+  pb.object("p-old", "place");
+  pb.object("p-new", "place");
+  pb.object(object, "item");
+  pb.fact("robot-at", {bases.front().first});
+  pb.fact("arm-at", {"tucked"});
+  pb.fact("hand-empty", {});
+  pb.fact("item-at", {object, "p-old"});
+  pb.fact("place-free", {"p-new"});
+  pb.fact("reachable", {"p-old", pick_base});
+  pb.fact("reachable", {"p-new", place_base});
   for (const auto& [na, qa] : bases) {
-    for (const auto& [nb, qb] : bases) pr << " (= (drive-cost " << na << " " << nb << ") " << fmt(base_bound(qa, qb)) << ")";
+    for (const auto& [nb, qb] : bases) pb.cost("drive-cost", {na, nb}, to_micro(base_bound(qa, qb)));
   }
-  pr << " (= (arm-cost tucked extended) " << kArmEstimate << ") (= (arm-cost extended tucked) " << kArmEstimate
-     << ") (= (arm-cost tucked tucked) 0) (= (arm-cost extended extended) 0)";
-  for (const char* p : {"p-old", "p-new"}) {
-    pr << " (= (grasp-cost " << p << ") " << fmt(effort_->action(motion::DiscreteAction::kGrasp)) << ") (= (release-cost "
-       << p << ") " << fmt(effort_->action(motion::DiscreteAction::kRelease)) << ")";
-  }
-  pr << ")\n(:goal (and (item-at " << object << " p-new) (arm-at tucked) (hand-empty)))\n(:metric minimize (total-cost)))";
-  return pr.str();
+  add_arm_and_hand_costs(pb, kArmEstimate);
+  for (const char* p : {"p-old", "p-new"}) add_place_costs(pb, p);
+  pb.goal("item-at", {object, "p-new"});
+  pb.goal("arm-at", {"tucked"});
+  pb.goal("hand-empty", {});
+  return pb.problem();
 }
 
 

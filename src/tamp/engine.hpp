@@ -21,6 +21,8 @@
 #include "ctamp/task/search.hpp"
 
 namespace ctamp::tamp::detail {
+
+class ProblemBuilder;
 using geometry::CheckMode;
 using geometry::Isometry;
 using Clock = std::chrono::steady_clock;
@@ -94,12 +96,10 @@ inline double distance_to_path(const std::vector<Eigen::VectorXd>& path, const E
   return best;
 }
 
-inline std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << std::fixed << v;
-  return s.str();
-}
+// A cost for the task planner, to a millionth (of a second): which of two
+// symbolic plans is cheaper does not hinge on floating-point noise.
+inline double to_micro(double v) { return std::round(v * 1e6) / 1e6; }
+
 
 // The state's geometric facts as the solution reports them.
 inline FinalState final_state_of(const State& s) {
@@ -126,7 +126,9 @@ class Engine {
   friend class RootRefiner;
   // The symbolic problem of the goal from `s` (the bridge: objects, places,
   // stances and their cost bounds); `names` decodes its objects.
-  std::string goal_problem(const State& s, std::map<std::string, std::string>& names) const;
+  pddl::Problem goal_problem(const State& s, std::map<std::string, std::string>& names) const;
+  void add_arm_and_hand_costs(ProblemBuilder& pb, double arm_estimate) const;
+  void add_place_costs(ProblemBuilder& pb, const std::string& place) const;
   // The skills the root plan's actions are refined by.
   // `alternatives` (if given) receives every branch refined, the best among them.
   Branch fetch(const State& s, const std::string& target, int parent, std::vector<Branch>* alternatives = nullptr);
@@ -261,14 +263,14 @@ class Engine {
     return n.id;
   }
 
-  // TP: a plan of the problem text; empty when none was found in budget.
-  std::vector<std::pair<std::string, std::vector<std::string>>> task_plan(const std::string& problem, bool optimal = true);
+  // TP: a plan of the problem; empty when none was found in budget.
+  std::vector<std::pair<std::string, std::vector<std::string>>> task_plan(const pddl::Problem& problem, bool optimal = true);
   Branch refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,
                      const std::string& target_name);
   std::vector<Branch> relocate(const State& s, const std::string& object, const std::vector<Eigen::VectorXd>& lazy_path,
                                int parent, const Eigen::VectorXd& target, double cost_so_far);
   bool grasp_from(const std::string& target, const robot::BaseSample& cand, Branch& total);
-  std::string relocation_problem(const std::string& object,
+  pddl::Problem relocation_problem(const std::string& object,
                                  const std::vector<std::pair<std::string, Eigen::VectorXd>>& bases,
                                  const std::string& pick_base, const std::string& place_base) const;
   Branch clear_on_surface(const State& s, const std::string& blocker, const std::string& target,

@@ -2,6 +2,7 @@
 // at their places, a slot on each goal surface, a stance per place, drive
 // costs from straight-line bounds. Also the helpers that move a state.
 #include "engine.hpp"
+#include "problem_builder.hpp"
 
 namespace ctamp::tamp::detail {
 
@@ -46,11 +47,17 @@ void Engine::protect_placed(const State& s) {
   }
 }
 
-std::string Engine::goal_problem(const State& s, std::map<std::string, std::string>& names) const {
+pddl::Problem Engine::goal_problem(const State& s, std::map<std::string, std::string>& names) const {
   constexpr double kArmEstimate = 2.0;  // s, tucked <-> extended; the refinement measures the real one
+  struct Fact {
+    std::string predicate;
+    std::vector<std::string> args;
+  };
   std::vector<BridgePose> poses{{"bp-now", s.q.head<2>(), 0.0}};
-  std::ostringstream objects, init, goal;
-  std::map<std::string, std::string> id;  // scene name -> symbol
+  std::vector<std::pair<std::string, std::string>> objects{{"bp-now", "base-pose"}};  // name, type
+  std::vector<Fact> init{{"robot-at", {"bp-now"}}, {"arm-at", {"tucked"}}}, goal;
+  if (s.held.empty()) init.push_back({"hand-empty", {}});
+  std::map<std::string, std::string> id;  // "kind:scene name" -> symbol
   auto symbol = [&](const std::string& scene_name, const char* prefix) {
     auto [it, fresh] = id.emplace(std::string(prefix) + ":" + scene_name, "");
     if (fresh) {
@@ -59,20 +66,19 @@ std::string Engine::goal_problem(const State& s, std::map<std::string, std::stri
     }
     return it->second;
   };
-  init << "(robot-at bp-now) (arm-at tucked)" << (s.held.empty() ? " (hand-empty)" : "");
   for (const GoalAtom& a : goal_.atoms) {
     if (a.kind == GoalAtom::Kind::kRobotAt) {
       const std::string l = symbol(a.location, "loc");
-      for (const io::Location& loc : sc_.scene.locations) {
-        if (loc.name == a.location) poses.push_back({l, Eigen::Vector2d(loc.base->x, loc.base->y), 0.0});
-      }
-      objects << " " << l << " - base-pose";
-      goal << " (robot-at " << l << ")";
+      poses.push_back({l, location_pose(a.location).head<2>(), 0.0});
+      objects.emplace_back(l, "base-pose");
+      goal.push_back({"robot-at", {l}});
     } else if (a.kind == GoalAtom::Kind::kHandEmpty) {
-      goal << " (hand-empty)";
+      goal.push_back({"hand-empty", {}});
+    } else if (a.kind == GoalAtom::Kind::kHolding) {
+      goal.push_back({"holding", {symbol(a.object, "obj")}});
     } else {
       const std::string o = symbol(a.object, "obj");
-      goal << (a.kind == GoalAtom::Kind::kHolding ? " (holding " + o + ")" : " (on " + o + " " + symbol(a.surface, "srf") + ")");
+      goal.push_back({"on", {o, symbol(a.surface, "srf")}});
     }
   }
   // Every object the goal names: where it is now (unless in the hand), and a
@@ -82,14 +88,16 @@ std::string Engine::goal_problem(const State& s, std::map<std::string, std::stri
     if (key.rfind("obj:", 0) != 0) continue;
     const std::string& name = names.at(sym);
     const io::SceneObject* so = sc_.scene.find_object(name);
-    objects << " " << sym << " - item";
+    objects.emplace_back(sym, "item");
     const std::string now = "now-" + sym;
     if (s.held == name) {
-      init << " (holding " << sym << ")";
+      init.push_back({"holding", {sym}});
     } else {
       const Isometry& pose = s.poses.at(name);
-      objects << " " << now << " - place bp-" << now << " - base-pose";
-      init << " (item-at " << sym << " " << now << ") (reachable " << now << " bp-" << now << ")";
+      objects.emplace_back(now, "place");
+      objects.emplace_back("bp-" + now, "base-pose");
+      init.push_back({"item-at", {sym, now}});
+      init.push_back({"reachable", {now, "bp-" + now}});
       poses.push_back({"bp-" + now, pose.translation().head<2>(), kPickRadius});
       names[now] = "floor";
       for (const io::Surface& sf : sc_.scene.surfaces) {
@@ -103,39 +111,39 @@ std::string Engine::goal_problem(const State& s, std::map<std::string, std::stri
       const std::string srf = symbol(a.surface, "srf"), slot = srf + "-" + sym;
       names[slot] = a.surface;
       if (s.held != name && rests_on(so->shape, s.poses.at(name), *sf)) {
-        init << " (in-region " << now << " " << srf << ") (on " << sym << " " << srf << ")";
+        init.push_back({"in-region", {now, srf}});
+        init.push_back({"on", {sym, srf}});
       }
-      objects << " " << slot << " - place bp-" << slot << " - base-pose";
-      init << " (place-free " << slot << ") (in-region " << slot << " " << srf << ") (reachable " << slot << " bp-" << slot << ")";
+      objects.emplace_back(slot, "place");
+      objects.emplace_back("bp-" + slot, "base-pose");
+      init.push_back({"place-free", {slot}});
+      init.push_back({"in-region", {slot, srf}});
+      init.push_back({"reachable", {slot, "bp-" + slot}});
       // The stance stands within reach of the surface's nearest point.
       const Eigen::Vector2d lo(sf->x_min, sf->y_min), hi(sf->x_max, sf->y_max);
       poses.push_back({"bp-" + slot, s.q.head<2>().cwiseMax(lo).cwiseMin(hi), kPickRadius});
     }
   }
   for (const auto& [key, sym] : id) {
-    if (key.rfind("srf:", 0) == 0) objects << " " << sym << " - surface";
+    if (key.rfind("srf:", 0) == 0) objects.emplace_back(sym, "surface");
   }
+  ProblemBuilder pb(domain_, "goal");
+  for (const auto& [name, type] : objects) pb.object(name, type);
+  for (const Fact& f : init) pb.fact(f.predicate, f.args);
   for (const BridgePose& a : poses) {
     for (const BridgePose& b : poses) {
       const double d = a.name == b.name ? 0.0 : drive_bound(std::max(0.0, (a.at - b.at).norm() - a.slack - b.slack));
-      init << " (= (drive-cost " << a.name << " " << b.name << ") " << fmt(d) << ")";
+      pb.cost("drive-cost", {a.name, b.name}, to_micro(d));
     }
   }
-  init << " (= (arm-cost tucked extended) " << kArmEstimate << ") (= (arm-cost extended tucked) " << kArmEstimate
-       << ") (= (arm-cost tucked tucked) 0) (= (arm-cost extended extended) 0)";
+  add_arm_and_hand_costs(pb, kArmEstimate);
   // Grasp and release costs for every place (now-* and slots alike).
-  std::ostringstream costs;
   for (const BridgePose& b : poses) {
     if (b.name.rfind("bp-", 0) != 0 || b.name == "bp-now") continue;
-    const std::string place = b.name.substr(3);
-    costs << " (= (grasp-cost " << place << ") " << fmt(effort_->action(motion::DiscreteAction::kGrasp))
-          << ") (= (release-cost " << place << ") " << fmt(effort_->action(motion::DiscreteAction::kRelease)) << ")";
+    add_place_costs(pb, b.name.substr(3));
   }
-  std::ostringstream pr;
-  pr << "(define (problem goal) (:domain " << domain_.name << ")\n(:objects bp-now - base-pose" << objects.str()
-     << ")\n(:init " << init.str() << costs.str() << ")\n(:goal (and" << goal.str()
-     << "))\n(:metric minimize (total-cost)))";
-  return pr.str();
+  for (const Fact& f : goal) pb.goal(f.predicate, f.args);
+  return pb.problem();
 }
 
 Solution Engine::finish(Status st, const std::string& msg, Clock::time_point t0) {

@@ -196,7 +196,7 @@ Branch Engine::clear_on_surface(const State& s, const std::string& blocker, cons
       if (!only.movables_along(arm_path).empty()) continue;
     }
     ++found;
-    const std::string problem = relocation_problem(blocker, {{"bp-cur", s.q}}, "bp-cur", "bp-cur");
+    const pddl::Problem problem = relocation_problem(blocker, {{"bp-cur", s.q}}, "bp-cur", "bp-cur");
     const auto plan = task_plan(problem);
     if (plan.empty()) continue;
     auto rm2 = motion_for(s);

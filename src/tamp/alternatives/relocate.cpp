@@ -348,7 +348,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     ++refined;
     const robot::BaseSample& drop = cand.drop;
     // The symbolic part: TP(v, s) on the generated problem.
-    const std::string problem =
+    const pddl::Problem problem =
         relocation_problem(object, {{"bp-cur", s.q}, {"bp-pick", pick.q}, {"bp-place", drop.q}}, "bp-pick", "bp-place");
     const auto plan = task_plan(problem);
     if (plan.empty()) {
