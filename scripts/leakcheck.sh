@@ -253,9 +253,9 @@ group_plan() {
   for s in bad-shape bad-key bad-urdf short-pose half; do
     check "plan-$s" 2 -- "$pl" "$work/$s.yaml" --time-limit 20
   done
-  # A goal that does not parse is bad input (2); one naming an unknown location is unsolvable (10).
+  # A goal that does not parse, or names a location the scene does not have, is bad input (2).
   check plan-bad-goal 2 -- "$pl" "$work/bad-goal.yaml" --time-limit 20
-  check plan-unknown-location 10 -- "$pl" "$work/unknown-location.yaml" --time-limit 20
+  check plan-unknown-location 2 -- "$pl" "$work/unknown-location.yaml" --time-limit 20
   for s in "$data"/fuzz_scene/*.yaml; do
     check "plan-fuzz-$(basename "$s" .yaml)" 2 -- "$pl" "$s"
   done

@@ -49,7 +49,8 @@ class Executor {
  public:
   Executor(const io::LoadedScene& scene, World& world, const ExecutionOptions& options)
       : scene_(scene), world_(world), opt_(options), touch_(touch_links(*scene.model)) {
-    opt_.solver.tucked = scene.q_start;
+    const auto tucked = scene.poses.find("tucked");
+    opt_.solver.tucked = tucked != scene.poses.end() ? tucked->second : scene.q_start;
     belief_ = initial_state(scene);
   }
 

@@ -279,7 +279,7 @@ class MapView {
 
 RobotSpec read_robot(const Reader& r, const YAML::Node& node) {
   const MapView m(r, node, "robot",
-                  {"urdf", "package_paths", "base", "arm", "arm_root", "tool", "gripper", "disabled_collisions",
+                  {"urdf", "package_paths", "base", "arm", "poses", "arm_root", "tool", "gripper", "disabled_collisions",
                    "velocity_limits", "base_velocity", "base_acceleration"});
   RobotSpec robot;
   robot.urdf = r.existing_file(m.need("urdf"), m.at("urdf"));
@@ -292,6 +292,14 @@ RobotSpec read_robot(const Reader& r, const YAML::Node& node) {
   if (auto n = m.get("arm")) {
     const MapView arm(r, *n, m.at("arm"), {});
     for (const auto& e : arm.entries()) robot.arm[e.key] = r.number(e.value, arm.at(e.key));
+  }
+  if (auto n = m.get("poses")) {
+    const MapView poses(r, *n, m.at("poses"), {});
+    for (const auto& p : poses.entries()) {
+      const MapView joints(r, p.value, poses.at(p.key), {});
+      auto& pose = robot.poses[p.key];
+      for (const auto& e : joints.entries()) pose[e.key] = r.number(e.value, joints.at(e.key));
+    }
   }
   if (auto n = m.get("arm_root")) robot.arm_root = r.string(*n, m.at("arm_root"));
   if (auto n = m.get("tool")) robot.tool = r.string(*n, m.at("tool"));

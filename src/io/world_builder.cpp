@@ -47,16 +47,25 @@ LoadedScene build_scene(const Scene& scene) {
       fail(scene, "robot.base", "the start base pose is outside the workspace");
     }
   }
-  for (const auto& [name, value] : r.arm) {
-    const int j = m.joint_index(name);
-    if (j < 0 || m.joints()[j].nq != 1) fail(scene, "robot.arm." + name, "no 1-dof joint '" + name + "' in the URDF");
-    const robot::Joint& joint = m.joints()[j];
-    if (value < joint.lower[0] || value > joint.upper[0]) {
-      fail(scene, "robot.arm." + name,
-           "value " + std::to_string(value) + " is outside the joint limits [" + std::to_string(joint.lower[0]) +
-               ", " + std::to_string(joint.upper[0]) + "]");
+  // Joint values by name into q, each a 1-dof joint of the URDF within its limits.
+  auto set_joints = [&](const std::map<std::string, double>& values, const std::string& path, Eigen::VectorXd& q) {
+    for (const auto& [name, value] : values) {
+      const int j = m.joint_index(name);
+      if (j < 0 || m.joints()[j].nq != 1) fail(scene, path + "." + name, "no 1-dof joint '" + name + "' in the URDF");
+      const robot::Joint& joint = m.joints()[j];
+      if (value < joint.lower[0] || value > joint.upper[0]) {
+        fail(scene, path + "." + name,
+             "value " + std::to_string(value) + " is outside the joint limits [" + std::to_string(joint.lower[0]) +
+                 ", " + std::to_string(joint.upper[0]) + "]");
+      }
+      q[joint.q_index] = value;
     }
-    out.q_start[joint.q_index] = value;
+  };
+  set_joints(r.arm, "robot.arm", out.q_start);
+  for (const auto& [name, values] : r.poses) {
+    Eigen::VectorXd q = out.q_start;
+    set_joints(values, "robot.poses." + name, q);
+    out.poses[name] = q;
   }
   for (const auto& o : scene.objects) out.world.add_object(o.name, o.shape, o.pose, o.movable);
   out.world.set_robot(m.collision_bodies(), m.num_links());
@@ -77,6 +86,12 @@ LoadedScene build_scene(const Scene& scene) {
   }
   if (out.world.robot_self_collision(data.link_poses)) {
     fail(scene, "robot.arm", "the robot starts in self collision (disable the pair in robot.disabled_collisions if intended)");
+  }
+  for (const auto& [name, q] : out.poses) {
+    robot::forward_kinematics(m, q, data);
+    if (out.world.robot_self_collision(data.link_poses)) {
+      fail(scene, "robot.poses." + name, "the pose is in self collision (disable the pair in robot.disabled_collisions if intended)");
+    }
   }
   for (const auto& [a, b] : overlapping_objects(scene)) {
     out.warnings.push_back(scene.file + ": objects '" + a + "' and '" + b + "' start in contact or overlap");

@@ -44,7 +44,13 @@ Engine::Engine(const io::LoadedScene& sc, const SolverOptions& opt) : sc_(sc), o
     const io::SceneObject* h = sc.scene.find_object(start_.held);
     if (!h || !h->movable) throw std::invalid_argument("held object '" + start_.held + "' is not a movable object of the scene");
   }
-  tucked_ = opt.tucked.size() == sc.q_start.size() ? opt.tucked : sc.q_start;
+  // The arm's rest for driving: the caller's, else the scene's named pose, else the start arm.
+  const auto named = [&](const char* pose, const Eigen::VectorXd& fallback) {
+    const auto it = sc.poses.find(pose);
+    return it != sc.poses.end() ? it->second : fallback;
+  };
+  tucked_ = opt.tucked.size() == sc.q_start.size() ? opt.tucked : named("tucked", sc.q_start);
+  carry_ = named("carry", tucked_);
   for (int l = 0; l < sc.model->num_links(); ++l) {
     const std::string& n = sc.model->links()[l].name;
     if (n.find("finger") != std::string::npos || n.find("palm") != std::string::npos) touch_links_.push_back(l);

@@ -310,6 +310,7 @@ class Engine {
   pddl::Domain domain_;
   State start_;
   Eigen::VectorXd tucked_;
+  Eigen::VectorXd carry_;  // the arm while driving with an object in the hand (stow)
   std::vector<int> touch_links_;
   int queries_ = 0;
   Solution sol_;

@@ -68,3 +68,22 @@ TEST(WorldBuilder, ChecksArmValuesAndNames) {
   EXPECT_EQ(error_of(scene("  velocity_limits: {wrist: 1.0}\n", kTwoBoxes)),
             "robot.velocity_limits.wrist | no joint 'wrist' in the URDF");
 }
+
+TEST(WorldBuilder, NamedPosesAreFullConfigurationsAndChecked) {
+  const io::LoadedScene ls =
+      io::build_scene(scene("  arm: {arm_joint_2: 0.5}\n  poses:\n    carry: {arm_joint_1: 0.3, arm_joint_4: -0.2}\n",
+                            kTwoBoxes, "[-1, 0.5, 1.57]"));
+  ASSERT_EQ(ls.poses.count("carry"), 1u);
+  const Eigen::VectorXd& q = ls.poses.at("carry");
+  ASSERT_EQ(q.size(), ls.q_start.size());
+  auto at = [&](const Eigen::VectorXd& v, const char* joint) { return v[ls.model->joints()[ls.model->joint_index(joint)].q_index]; };
+  EXPECT_DOUBLE_EQ(at(q, "arm_joint_1"), 0.3);
+  EXPECT_DOUBLE_EQ(at(q, "arm_joint_4"), -0.2);
+  EXPECT_DOUBLE_EQ(at(q, "arm_joint_2"), 0.5);  // not named: the start value
+  EXPECT_DOUBLE_EQ(q[0], -1.0);
+  EXPECT_EQ(error_of(scene("  poses: {tucked: {elbow: 0.1}}\n", kTwoBoxes)),
+            "robot.poses.tucked.elbow | no 1-dof joint 'elbow' in the URDF");
+  const std::string msg = error_of(scene("  poses: {carry: {arm_joint_2: 3.5}}\n", kTwoBoxes));
+  EXPECT_EQ(msg.substr(0, 31), "robot.poses.carry.arm_joint_2 |");
+  EXPECT_NE(msg.find("outside the joint limits"), std::string::npos) << msg;
+}

@@ -113,6 +113,28 @@ TEST(GoalsPlan, AnObjectHeldAtTheStartIsCarriedToItsGoalSurface) {
   for (const auto& a : s.actions) EXPECT_NE(a.name, "pick") << "green is in the hand already";
 }
 
+// robot.poses.carry: after a pick the arm goes to the carry pose for the drive.
+TEST(GoalsPlan, TheArmCarriesInTheCarryPose) {
+  io::Scene sc = io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/rearrange/rearrange.yaml");
+  sc.task.goal = "(and (on green left_top) (robot-at start))";
+  sc.robot.poses["carry"] = {{"arm_joint_1", 0.4}};
+  const io::LoadedScene ls = io::build_scene(sc);
+  tamp::SolverOptions opt;
+  const tamp::Solution s = tamp::solve(ls, test_support::scaled(opt));
+  ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
+  EXPECT_TRUE(missed(ls, s).empty());
+  const int j1 = ls.model->joints()[ls.model->joint_index("arm_joint_1")].q_index;
+  bool stowed = false;
+  for (std::size_t i = 1; i < s.actions.size(); ++i) {
+    if (s.actions[i - 1].name != "pick" || s.actions[i - 1].object != "green" || s.actions[i].name != "move-arm") continue;
+    ASSERT_FALSE(s.actions[i].path.empty());
+    EXPECT_NEAR(s.actions[i].path.back()[j1], 0.4, 1e-6);
+    EXPECT_EQ(s.actions[i].args.back(), "carry");
+    stowed = true;
+  }
+  EXPECT_TRUE(stowed);
+}
+
 TEST(GoalsPlan, ASurfaceTooSmallForTheObjectIsUnsolvableWithTheReason) {
   io::Scene sc = io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/rearrange/rearrange.yaml");
   io::Surface tiny;

@@ -77,6 +77,11 @@ struct RobotSpec {
   std::vector<std::string> package_paths;
   BasePose base;
   std::map<std::string, double> arm;  ///< start joint values by joint name
+  /// Named arm poses (`robot.poses`), each joint values by joint name (rad or
+  /// m); joints not named keep their start values. The planner drives with
+  /// `tucked` while the hand is empty and with `carry` while holding (default:
+  /// the start arm and `tucked`).
+  std::map<std::string, std::map<std::string, double>> poses;
   std::string arm_root, tool;
   std::vector<std::string> gripper;
   std::vector<std::pair<std::string, std::string>> disabled_collisions;  ///< link pairs

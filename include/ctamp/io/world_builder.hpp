@@ -4,6 +4,7 @@
 /// planners cannot recover from are SceneErrors naming the key; doubtful ones
 /// (objects touching each other) are warnings.
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +21,8 @@ struct LoadedScene {
   robot::PlanningGroups groups;
   Eigen::VectorXd q_start;          ///< base pose and arm values of the scene, the rest neutral
   geometry::CollisionWorld world;   ///< objects plus the robot's bodies (adjacent links disabled)
+  /// robot.poses as full configurations: q_start with the pose's joints set.
+  std::map<std::string, Eigen::VectorXd> poses;
   std::vector<std::string> warnings;
 };
 
@@ -27,7 +30,8 @@ struct LoadedScene {
 /// groups (robot.arm_root / robot.tool / robot.gripper), sets the start configuration
 /// (unknown joints in robot.arm, values outside the limits and a base outside the
 /// workspace are errors), builds the world, and refuses a robot that starts in
-/// collision (naming the objects) or in self collision.
+/// collision (naming the objects) or in self collision, and named poses with
+/// unknown joints, values outside the limits or in self collision.
 LoadedScene build_scene(const Scene& scene);
 
 }  // namespace ctamp::io

@@ -5,29 +5,30 @@
 
 namespace ctamp::tamp::detail {
 
-// After a pick: the arm back to tucked with the object in the hand, for the
-// drive. Where the object does not fit there (it would hit the robot), the
-// robot drives with the arm as it is (no action, no cost).
+// After a pick: the arm to the carry pose (robot.poses.carry, else tucked)
+// with the object in the hand, for the drive. Where the object does not fit
+// there (it would hit the robot), the robot drives with the arm as it is (no
+// action, no cost).
 Branch Engine::stow(const State& s, int parent) {
   Branch b;
   b.cost = 0.0;
   b.end = s;
   b.node = parent;
   auto rm = motion_for(s);
-  Eigen::VectorXd goal_q = tucked_;
+  Eigen::VectorXd goal_q = carry_;
   goal_q.head<3>() = s.q.head<3>();
   if ((rm->extract(motion::Group::kArm, s.q) - rm->extract(motion::Group::kArm, goal_q)).norm() < 1e-9) return b;
   if (!rm->valid(moved_to(s, goal_q).q, CheckMode::kAll)) {
-    trace("stow %s: the tucked arm would collide holding it; carried with the arm out", s.held.c_str());
+    trace("stow %s: the carry pose would collide holding it; carried with the arm out", s.held.c_str());
     return b;
   }
   auto r = query(*rm, motion::Group::kArm, s.q, rm->extract(motion::Group::kArm, goal_q), CheckMode::kAll, carried_mass(s));
   if (!r.exact()) {
-    trace("stow %s: no arm motion to tucked (%s); carried with the arm out", s.held.c_str(), motion::to_string(r.status).c_str());
+    trace("stow %s: no arm motion to the carry pose (%s); carried with the arm out", s.held.c_str(), motion::to_string(r.status).c_str());
     return b;
   }
   b.cost = r.effort;
-  b.actions.push_back({"move-arm", {"extended", "tucked"}, r.trajectory.duration(), r.effort, r.path, r.trajectory, {},
+  b.actions.push_back({"move-arm", {"extended", "carry"}, r.trajectory.duration(), r.effort, r.path, r.trajectory, {},
                        Isometry::Identity()});
   b.end = moved_to(s, r.path.back());
   b.node = add_node("holding " + s.held + ", arm tucked", r.effort, parent, "move-arm");
