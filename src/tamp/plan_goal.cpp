@@ -16,6 +16,116 @@ struct BridgePose {
   double slack = 0.0;
 };
 
+struct Fact {
+  std::string predicate;
+  std::vector<std::string> args;
+};
+
+// The symbolic problem's parts, in the order the problem declares them:
+// objects (name, type), initial facts, goal atoms and the base poses that
+// get drive costs. Scene names become symbols ("obj3", "srf4", "loc1");
+// `names` maps symbols and places back to scene names (a place to the
+// surface it lies on, "floor" for none).
+class Bridge {
+ public:
+  Bridge(const io::Scene& scene, std::map<std::string, std::string>& names, const State& s)
+      : scene_(scene), names_(names), s_(s) {
+    poses.push_back({"bp-now", s.q.head<2>(), 0.0});
+    objects.emplace_back("bp-now", "base-pose");
+    init = {{"robot-at", {"bp-now"}}, {"arm-at", {"tucked"}}};
+    if (s.held.empty()) init.push_back({"hand-empty", {}});
+  }
+
+  std::string symbol(const std::string& scene_name, const char* prefix) {
+    auto [it, fresh] = id_.emplace(std::string(prefix) + ":" + scene_name, "");
+    if (fresh) {
+      it->second = prefix + std::to_string(id_.size());
+      names_[it->second] = scene_name;
+    }
+    return it->second;
+  }
+
+  // `at`: the location's position, for (robot-at L).
+  void add_goal_atom(const GoalAtom& a, const Eigen::Vector2d& at) {
+    if (a.kind == GoalAtom::Kind::kRobotAt) {
+      const std::string l = symbol(a.location, "loc");
+      poses.push_back({l, at, 0.0});
+      objects.emplace_back(l, "base-pose");
+      goal.push_back({"robot-at", {l}});
+    } else if (a.kind == GoalAtom::Kind::kHandEmpty) {
+      goal.push_back({"hand-empty", {}});
+    } else if (a.kind == GoalAtom::Kind::kHolding) {
+      goal.push_back({"holding", {symbol(a.object, "obj")}});
+    } else {
+      const std::string o = symbol(a.object, "obj");
+      goal.push_back({"on", {o, symbol(a.surface, "srf")}});
+    }
+  }
+
+  // Every object the goal names: where it is now (unless in the hand), and a
+  // slot on each surface it should rest on; then the surfaces.
+  void add_objects(const Goal& g) {
+    const std::map<std::string, std::string> ids = id_;  // the objects' symbols, as the goal named them
+    for (const auto& [key, sym] : ids) {
+      if (key.rfind("obj:", 0) == 0) add_object(sym, g);
+    }
+    for (const auto& [key, sym] : id_) {
+      if (key.rfind("srf:", 0) == 0) objects.emplace_back(sym, "surface");
+    }
+  }
+
+  std::vector<BridgePose> poses;
+  std::vector<std::pair<std::string, std::string>> objects;
+  std::vector<Fact> init, goal;
+
+ private:
+  void add_object(const std::string& sym, const Goal& g) {
+    const std::string name = names_.at(sym);
+    const io::SceneObject* so = scene_.find_object(name);
+    objects.emplace_back(sym, "item");
+    const std::string now = "now-" + sym;
+    const bool held = s_.held == name;
+    if (held) {
+      init.push_back({"holding", {sym}});
+    } else {
+      const Isometry& pose = s_.poses.at(name);
+      objects.emplace_back(now, "place");
+      objects.emplace_back("bp-" + now, "base-pose");
+      init.push_back({"item-at", {sym, now}});
+      init.push_back({"reachable", {now, "bp-" + now}});
+      poses.push_back({"bp-" + now, pose.translation().head<2>(), kPickRadius});
+      names_[now] = "floor";
+      for (const io::Surface& sf : scene_.surfaces) {
+        if (rests_on(so->shape, pose, sf)) names_[now] = sf.name;
+      }
+    }
+    for (const GoalAtom& a : g.atoms) {
+      if (a.kind != GoalAtom::Kind::kOn || a.object != name) continue;
+      const io::Surface* sf = nullptr;
+      for (const io::Surface& x : scene_.surfaces) sf = x.name == a.surface ? &x : sf;
+      const std::string srf = symbol(a.surface, "srf"), slot = srf + "-" + sym;
+      names_[slot] = a.surface;
+      if (!held && rests_on(so->shape, s_.poses.at(name), *sf)) {
+        init.push_back({"in-region", {now, srf}});
+        init.push_back({"on", {sym, srf}});
+      }
+      objects.emplace_back(slot, "place");
+      objects.emplace_back("bp-" + slot, "base-pose");
+      init.push_back({"place-free", {slot}});
+      init.push_back({"in-region", {slot, srf}});
+      init.push_back({"reachable", {slot, "bp-" + slot}});
+      // The stance stands within reach of the surface's nearest point.
+      const Eigen::Vector2d lo(sf->x_min, sf->y_min), hi(sf->x_max, sf->y_max);
+      poses.push_back({"bp-" + slot, s_.q.head<2>().cwiseMax(lo).cwiseMin(hi), kPickRadius});
+    }
+  }
+
+  const io::Scene& scene_;
+  std::map<std::string, std::string>& names_;
+  const State& s_;
+  std::map<std::string, std::string> id_;  // "kind:scene name" -> symbol
+};
+
 }  // namespace
 
 double Engine::carried_mass(const State& s) const {
@@ -49,100 +159,24 @@ void Engine::protect_placed(const State& s) {
 
 pddl::Problem Engine::goal_problem(const State& s, std::map<std::string, std::string>& names) const {
   constexpr double kArmEstimate = 2.0;  // s, tucked <-> extended; the refinement measures the real one
-  struct Fact {
-    std::string predicate;
-    std::vector<std::string> args;
-  };
-  std::vector<BridgePose> poses{{"bp-now", s.q.head<2>(), 0.0}};
-  std::vector<std::pair<std::string, std::string>> objects{{"bp-now", "base-pose"}};  // name, type
-  std::vector<Fact> init{{"robot-at", {"bp-now"}}, {"arm-at", {"tucked"}}}, goal;
-  if (s.held.empty()) init.push_back({"hand-empty", {}});
-  std::map<std::string, std::string> id;  // "kind:scene name" -> symbol
-  auto symbol = [&](const std::string& scene_name, const char* prefix) {
-    auto [it, fresh] = id.emplace(std::string(prefix) + ":" + scene_name, "");
-    if (fresh) {
-      it->second = prefix + std::to_string(id.size());
-      names[it->second] = scene_name;
-    }
-    return it->second;
-  };
-  for (const GoalAtom& a : goal_.atoms) {
-    if (a.kind == GoalAtom::Kind::kRobotAt) {
-      const std::string l = symbol(a.location, "loc");
-      poses.push_back({l, location_pose(a.location).head<2>(), 0.0});
-      objects.emplace_back(l, "base-pose");
-      goal.push_back({"robot-at", {l}});
-    } else if (a.kind == GoalAtom::Kind::kHandEmpty) {
-      goal.push_back({"hand-empty", {}});
-    } else if (a.kind == GoalAtom::Kind::kHolding) {
-      goal.push_back({"holding", {symbol(a.object, "obj")}});
-    } else {
-      const std::string o = symbol(a.object, "obj");
-      goal.push_back({"on", {o, symbol(a.surface, "srf")}});
-    }
-  }
-  // Every object the goal names: where it is now (unless in the hand), and a
-  // slot on each surface it should rest on. `names` maps each place to the
-  // surface it lies on ("floor" for none), for the place skill.
-  for (const auto& [key, sym] : id) {
-    if (key.rfind("obj:", 0) != 0) continue;
-    const std::string& name = names.at(sym);
-    const io::SceneObject* so = sc_.scene.find_object(name);
-    objects.emplace_back(sym, "item");
-    const std::string now = "now-" + sym;
-    if (s.held == name) {
-      init.push_back({"holding", {sym}});
-    } else {
-      const Isometry& pose = s.poses.at(name);
-      objects.emplace_back(now, "place");
-      objects.emplace_back("bp-" + now, "base-pose");
-      init.push_back({"item-at", {sym, now}});
-      init.push_back({"reachable", {now, "bp-" + now}});
-      poses.push_back({"bp-" + now, pose.translation().head<2>(), kPickRadius});
-      names[now] = "floor";
-      for (const io::Surface& sf : sc_.scene.surfaces) {
-        if (rests_on(so->shape, pose, sf)) names[now] = sf.name;
-      }
-    }
-    for (const GoalAtom& a : goal_.atoms) {
-      if (a.kind != GoalAtom::Kind::kOn || a.object != name) continue;
-      const io::Surface* sf = nullptr;
-      for (const io::Surface& x : sc_.scene.surfaces) sf = x.name == a.surface ? &x : sf;
-      const std::string srf = symbol(a.surface, "srf"), slot = srf + "-" + sym;
-      names[slot] = a.surface;
-      if (s.held != name && rests_on(so->shape, s.poses.at(name), *sf)) {
-        init.push_back({"in-region", {now, srf}});
-        init.push_back({"on", {sym, srf}});
-      }
-      objects.emplace_back(slot, "place");
-      objects.emplace_back("bp-" + slot, "base-pose");
-      init.push_back({"place-free", {slot}});
-      init.push_back({"in-region", {slot, srf}});
-      init.push_back({"reachable", {slot, "bp-" + slot}});
-      // The stance stands within reach of the surface's nearest point.
-      const Eigen::Vector2d lo(sf->x_min, sf->y_min), hi(sf->x_max, sf->y_max);
-      poses.push_back({"bp-" + slot, s.q.head<2>().cwiseMax(lo).cwiseMin(hi), kPickRadius});
-    }
-  }
-  for (const auto& [key, sym] : id) {
-    if (key.rfind("srf:", 0) == 0) objects.emplace_back(sym, "surface");
-  }
+  Bridge b(sc_.scene, names, s);
+  for (const GoalAtom& a : goal_.atoms) b.add_goal_atom(a, location_pose(a.location).head<2>());
+  b.add_objects(goal_);
   ProblemBuilder pb(domain_, "goal");
-  for (const auto& [name, type] : objects) pb.object(name, type);
-  for (const Fact& f : init) pb.fact(f.predicate, f.args);
-  for (const BridgePose& a : poses) {
-    for (const BridgePose& b : poses) {
-      const double d = a.name == b.name ? 0.0 : drive_bound(std::max(0.0, (a.at - b.at).norm() - a.slack - b.slack));
-      pb.cost("drive-cost", {a.name, b.name}, to_micro(d));
+  for (const auto& [name, type] : b.objects) pb.object(name, type);
+  for (const Fact& f : b.init) pb.fact(f.predicate, f.args);
+  for (const BridgePose& x : b.poses) {
+    for (const BridgePose& y : b.poses) {
+      const double d = x.name == y.name ? 0.0 : drive_bound(std::max(0.0, (x.at - y.at).norm() - x.slack - y.slack));
+      pb.cost("drive-cost", {x.name, y.name}, to_micro(d));
     }
   }
   add_arm_and_hand_costs(pb, kArmEstimate);
   // Grasp and release costs for every place (now-* and slots alike).
-  for (const BridgePose& b : poses) {
-    if (b.name.rfind("bp-", 0) != 0 || b.name == "bp-now") continue;
-    add_place_costs(pb, b.name.substr(3));
+  for (const BridgePose& x : b.poses) {
+    if (x.name.rfind("bp-", 0) == 0 && x.name != "bp-now") add_place_costs(pb, x.name.substr(3));
   }
-  for (const Fact& f : goal) pb.goal(f.predicate, f.args);
+  for (const Fact& f : b.goal) pb.goal(f.predicate, f.args);
   return pb.problem();
 }
 
