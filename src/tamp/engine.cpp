@@ -116,9 +116,11 @@ std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(
 // from `pick_base`, placed from `place_base`; bases[0] is where the robot is.
 // Drive costs are the straight-line bounds, arm and hand costs estimates: the
 // refinement measures the real ones.
-void Engine::add_arm_and_hand_costs(ProblemBuilder& pb, double arm_estimate) const {
-  pb.cost("arm-cost", {"tucked", "extended"}, arm_estimate);
-  pb.cost("arm-cost", {"extended", "tucked"}, arm_estimate);
+void Engine::add_arm_costs(ProblemBuilder& pb) const {
+  // s, tucked <-> extended: an estimate; the refinement measures the real motion.
+  constexpr double kArmEstimate = 2.0;
+  pb.cost("arm-cost", {"tucked", "extended"}, kArmEstimate);
+  pb.cost("arm-cost", {"extended", "tucked"}, kArmEstimate);
   pb.cost("arm-cost", {"tucked", "tucked"}, 0.0);
   pb.cost("arm-cost", {"extended", "extended"}, 0.0);
 }
@@ -131,7 +133,6 @@ void Engine::add_place_costs(ProblemBuilder& pb, const std::string& place) const
 pddl::Problem Engine::relocation_problem(const std::string& object,
                                          const std::vector<std::pair<std::string, Eigen::VectorXd>>& bases,
                                          const std::string& pick_base, const std::string& place_base) const {
-  constexpr double kArmEstimate = 2.0;  // s, tucked <-> extended
   ProblemBuilder pb(domain_, "relocate");
   for (const auto& b : bases) pb.object(b.first, "base-pose");
   pb.object("p-old", "place");
@@ -147,7 +148,7 @@ pddl::Problem Engine::relocation_problem(const std::string& object,
   for (const auto& [na, qa] : bases) {
     for (const auto& [nb, qb] : bases) pb.cost("drive-cost", {na, nb}, to_micro(base_bound(qa, qb)));
   }
-  add_arm_and_hand_costs(pb, kArmEstimate);
+  add_arm_costs(pb);
   for (const char* p : {"p-old", "p-new"}) add_place_costs(pb, p);
   pb.goal("item-at", {object, "p-new"});
   pb.goal("arm-at", {"tucked"});

@@ -127,7 +127,7 @@ class Engine {
   // The symbolic problem of the goal from `s` (the bridge: objects, places,
   // stances and their cost bounds); `names` decodes its objects.
   pddl::Problem goal_problem(const State& s, std::map<std::string, std::string>& names) const;
-  void add_arm_and_hand_costs(ProblemBuilder& pb, double arm_estimate) const;
+  void add_arm_costs(ProblemBuilder& pb) const;
   void add_place_costs(ProblemBuilder& pb, const std::string& place) const;
   // The skills the root plan's actions are refined by.
   // `alternatives` (if given) receives every branch refined, the best among them.

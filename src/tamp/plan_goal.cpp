@@ -158,7 +158,6 @@ void Engine::protect_placed(const State& s) {
 }
 
 pddl::Problem Engine::goal_problem(const State& s, std::map<std::string, std::string>& names) const {
-  constexpr double kArmEstimate = 2.0;  // s, tucked <-> extended; the refinement measures the real one
   Bridge b(sc_.scene, names, s);
   for (const GoalAtom& a : goal_.atoms) b.add_goal_atom(a, location_pose(a.location).head<2>());
   b.add_objects(goal_);
@@ -171,7 +170,7 @@ pddl::Problem Engine::goal_problem(const State& s, std::map<std::string, std::st
       pb.cost("drive-cost", {x.name, y.name}, to_micro(d));
     }
   }
-  add_arm_and_hand_costs(pb, kArmEstimate);
+  add_arm_costs(pb);
   // Grasp and release costs for every place (now-* and slots alike).
   for (const BridgePose& x : b.poses) {
     if (x.name.rfind("bp-", 0) == 0 && x.name != "bp-now") add_place_costs(pb, x.name.substr(3));
