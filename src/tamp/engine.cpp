@@ -33,8 +33,24 @@ Engine::Engine(const io::LoadedScene& sc, const SolverOptions& opt) : sc_(sc), o
                                   "' (the skills are bound by name: move-base, move-arm, pick, place)");
     }
   }
+  add_builtin_skills(*this, skills_);
+  if (opt.skills) {
+    user_actions_ = opt.skills->actions();
+    skills_.merge(*opt.skills);
+  }
+  for (const std::string& a : skills_.actions()) {
+    if (domain_.find_action(a) < 0) {
+      throw std::invalid_argument(sc.scene.task.domain + ": a skill is registered for '" + a + "', which the domain has no action of");
+    }
+  }
+  for (const pddl::Action& a : domain_.actions) {
+    if (!skills_.find(a.name)) {
+      throw std::invalid_argument(sc.scene.task.domain + ": the domain's action '" + a.name +
+                                  "' has no skill (register one in SolverOptions::skills)");
+    }
+  }
   // Bad names in the goal are bad input, found before any planning.
-  goal_ = parse_goal(sc.scene, domain_);
+  goal_ = parse_goal(sc.scene, domain_, user_actions_);
   for (const auto& o : sc.scene.objects) {
     if (o.movable) start_.poses[o.name] = o.pose;
   }

@@ -16,6 +16,7 @@
 #include "ctamp/pddl/parser.hpp"
 #include "ctamp/robot/kinematics.hpp"
 #include "ctamp/tamp/goal.hpp"
+#include "ctamp/tamp/skill.hpp"
 #include "ctamp/tamp/solver.hpp"
 #include "ctamp/tamp/traverse.hpp"
 #include "ctamp/task/search.hpp"
@@ -37,12 +38,14 @@ inline constexpr double kPickRadius = 1.1;
 // machine, a sanitizer build) scales them too.
 inline constexpr double kShortLook = 0.2;
 
-struct State {
-  Eigen::VectorXd q;
-  std::map<std::string, Isometry> poses;  // movable objects
-  std::string held;                       // in the gripper
-  int export_node = -1;                   // the exported KTree node (Solution::ktree) that reached it
+struct State : WorldState {
+  State() = default;
+  State(WorldState w, int node) : WorldState(std::move(w)), export_node(node) {}
+  int export_node = -1;  // the exported KTree node (Solution::ktree) that reached it
 };
+
+// The goal's view of a state.
+inline GoalCheckState check_state(const WorldState& s) { return {s.q[0], s.q[1], s.poses, s.held, s.facts}; }
 
 // What identifies a state as a KTree node: base pose, arm, object poses and
 // the held object, to a tenth of a millimetre / milliradian.
@@ -107,6 +110,7 @@ inline FinalState final_state_of(const State& s) {
   f.x = s.q[0], f.y = s.q[1], f.yaw = s.q[2];
   f.q = s.q;
   f.held = s.held;
+  f.facts.assign(s.facts.begin(), s.facts.end());
   for (const auto& [name, pose] : s.poses) {
     const Eigen::Vector3d p = pose.translation();
     f.objects[name] = {p.x(), p.y(), p.z(), std::atan2(pose.linear()(1, 0), pose.linear()(0, 0))};
@@ -114,22 +118,34 @@ inline FinalState final_state_of(const State& s) {
   return f;
 }
 
-class Engine {
+// One solve. It is the SkillContext of the skills it calls: their drives and
+// arm motions are its queries, counted against its budgets.
+class Engine : public SkillContext {
  public:
   Engine(const io::LoadedScene& sc, const SolverOptions& opt);
 
   Solution run();
 
- private:
-  // Traverse from `s` over the root plan TP(s, goal), each action refined by its skill.
-  Solution run_plan(const State& s, Clock::time_point t0);
-  friend class RootRefiner;
-  // The symbolic problem of the goal from `s` (the bridge: objects, places,
-  // stances and their cost bounds); `names` decodes its objects.
-  pddl::Problem goal_problem(const State& s, std::map<std::string, std::string>& names) const;
-  void add_arm_costs(ProblemBuilder& pb) const;
-  void add_place_costs(ProblemBuilder& pb, const std::string& place) const;
-  // The skills the root plan's actions are refined by.
+  // SkillContext.
+  const io::LoadedScene& scene() const override { return sc_; }
+  const motion::EffortModel& effort_model() const override { return *effort_; }
+  const Eigen::VectorXd& tucked() const override { return tucked_; }
+  SkillResult drive(const WorldState& s, const Eigen::Vector3d& base, const std::string& label, double budget) override;
+  SkillResult move_arm(const WorldState& s, const Eigen::VectorXd& q, const std::string& label) override;
+  // Admissible: driving `d` metres in a straight line at the base's limits.
+  double drive_bound(double d) const override {
+    if (!(d > 0.0)) return 0.0;
+    Eigen::VectorXd a = Eigen::VectorXd::Zero(3), b = Eigen::VectorXd::Zero(3);
+    b[0] = d;
+    return effort_bound(a, b);
+  }
+  std::mt19937_64& rng() override { return rng_; }
+  void trace(const std::string& line) override {
+    if (opt_.trace) opt_.trace(line);
+  }
+
+  // The shipped domain's skills (skills/builtin.cpp) call these.
+  // `alternatives` (if given) receives every branch refined, the best among them.
   // `alternatives` (if given) receives every branch refined, the best among them.
   Branch fetch(const State& s, const std::string& target, int parent, std::vector<Branch>* alternatives = nullptr);
   Branch stow(const State& s, int parent);
@@ -138,6 +154,21 @@ class Engine {
   Branch drive_to(const State& s, const std::string& location, int parent, double budget = kInf);
   // The base pose (x, y, yaw) of a scene location with one.
   Eigen::VectorXd location_pose(const std::string& location) const;
+  double grasp_effort() const { return effort_->action(motion::DiscreteAction::kGrasp); }
+  double release_effort() const { return effort_->action(motion::DiscreteAction::kRelease); }
+  // The exported KTree node the skill being refined has reached (its calls to
+  // drive and move_arm chain from it).
+  int context_node = -1;
+
+ private:
+  // Traverse from `s` over the root plan TP(s, goal), each action refined by its skill.
+  Solution run_plan(const State& s, Clock::time_point t0);
+  friend class RootRefiner;
+  // The symbolic problem of the goal from `s` (the bridge: objects, places,
+  // stances and their cost bounds, what the user skills add); `names` decodes its objects.
+  pddl::Problem goal_problem(const State& s, std::map<std::string, std::string>& names) const;
+  void add_arm_costs(ProblemBuilder& pb) const;
+  void add_place_costs(ProblemBuilder& pb, const std::string& place) const;
   // `s` with the robot at q: a held object moves with the hand.
   State moved_to(const State& s, const Eigen::VectorXd& q) const;
   double carried_mass(const State& s) const;
@@ -152,11 +183,11 @@ class Engine {
   bool place_held(motion::RobotMotion& rm, const std::string& obj, const Eigen::VectorXd& q, const Eigen::VectorXd& place_q,
                   const std::string& on, Branch& b, std::string& why);
   Branch tuck(const State& s);
-  template <typename... Args>
-  void trace(const char* format, Args... args) const {
+  template <typename Arg, typename... Args>
+  void trace(const char* format, Arg arg, Args... args) const {
     if (!opt_.trace) return;
-    std::string line(static_cast<std::size_t>(std::max(0, std::snprintf(nullptr, 0, format, args...))), '\0');
-    std::snprintf(line.data(), line.size() + 1, format, args...);
+    std::string line(static_cast<std::size_t>(std::max(0, std::snprintf(nullptr, 0, format, arg, args...))), '\0');
+    std::snprintf(line.data(), line.size() + 1, format, arg, args...);
     opt_.trace(line);
   }
   bool out_of_budget(std::string& why) const {
@@ -244,14 +275,6 @@ class Engine {
     return motion::time_parameterize({from, to}, m.timing(motion::Group::kArm)).duration();
   }
 
-  // Admissible: driving `d` metres in a straight line at the base's limits.
-  double drive_bound(double d) const {
-    if (!(d > 0.0)) return 0.0;
-    Eigen::VectorXd a = Eigen::VectorXd::Zero(3), b = Eigen::VectorXd::Zero(3);
-    b[0] = d;
-    return effort_bound(a, b);
-  }
-
   int add_node(const std::string& label, double cost, int parent, const std::string& edge) {
     KTreeNode n;
     n.id = static_cast<int>(sol_.ktree.size());
@@ -322,7 +345,14 @@ class Engine {
   std::vector<std::string> placed_for_goal_;
   void protect_placed(const State& s);
   std::vector<std::string> failures_;
+  // Every action of the domain the engine may meet in a plan, with its skill:
+  // the shipped ones (add_builtin_skills), then SolverOptions::skills.
+  SkillRegistry skills_;
+  std::vector<std::string> user_actions_;  // the actions of SolverOptions::skills
 };
+
+// Binds the shipped domain's actions (move-base, move-arm, pick, place) to the engine's skills.
+void add_builtin_skills(Engine& e, SkillRegistry& r);
 
 }  // namespace ctamp::tamp::detail
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 namespace ctamp::tamp {
@@ -86,7 +87,19 @@ std::string names_of(const List& list, Keep keep) {
   return out.empty() ? "none" : out;
 }
 
-GoalAtom read_atom(const GoalReader& r, const Sexp& a, const io::Scene& scene, const pddl::Domain& domain) {
+// The predicates an effect adds, conditional and quantified effects included.
+void added_predicates(const pddl::Effect& e, std::set<int>& out) {
+  if (e.kind == pddl::Effect::Kind::kAdd) out.insert(e.atom.predicate);
+  for (const pddl::Effect& c : e.children) added_predicates(c, out);
+}
+
+bool is_scene_name(const io::Scene& scene, const std::string& n) {
+  return scene.find_object(n) || std::any_of(scene.surfaces.begin(), scene.surfaces.end(), [&](const io::Surface& s) { return s.name == n; }) ||
+         std::any_of(scene.locations.begin(), scene.locations.end(), [&](const io::Location& l) { return l.name == n; });
+}
+
+GoalAtom read_atom(const GoalReader& r, const Sexp& a, const io::Scene& scene, const pddl::Domain& domain,
+                   const std::set<int>& skill_predicates) {
   if (!a.list || a.items.empty() || a.items[0].list) r.fail(a.offset, "expected an atom (PREDICATE ARG...)");
   const std::string pred = lower(a.items[0].name);
   std::vector<std::string> args;
@@ -147,15 +160,26 @@ GoalAtom read_atom(const GoalReader& r, const Sexp& a, const io::Scene& scene, c
     }
   } else if (pred == "hand-empty") {
     g.kind = GoalAtom::Kind::kHandEmpty;
+  } else if (skill_predicates.count(p)) {
+    g.kind = GoalAtom::Kind::kFact;
+    g.fact.push_back(pred);
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      if (!is_scene_name(scene, args[i])) {
+        r.fail(a.items[i + 1].offset, "unknown name '" + args[i] + "' (not an object, surface or location of the scene)");
+      }
+      g.fact.push_back(args[i]);
+    }
   } else {
     r.fail(a.offset, "the engine has no skill that reaches (" + pred +
-                         " ...) yet; goals are conjunctions of (robot-at L), (holding O), (on O S), (hand-empty)");
+                         " ...) yet; goals are conjunctions of (robot-at L), (holding O), (on O S), (hand-empty)"
+                         " and the atoms that actions with a registered skill add");
   }
   return g;
 }
 
 bool same(const GoalAtom& a, const GoalAtom& b) {
-  return a.kind == b.kind && a.object == b.object && a.location == b.location && a.surface == b.surface;
+  return a.kind == b.kind && a.object == b.object && a.location == b.location && a.surface == b.surface &&
+         a.fact == b.fact;
 }
 
 // Pairs of atoms no state satisfies together: reported as bad input, since
@@ -206,8 +230,13 @@ std::vector<std::string> Goal::placed_objects() const {
   return out;
 }
 
-Goal parse_goal(const io::Scene& scene, const pddl::Domain& domain) {
+Goal parse_goal(const io::Scene& scene, const pddl::Domain& domain, const std::vector<std::string>& skill_actions) {
   GoalReader r(scene);
+  std::set<int> skill_predicates;
+  for (const std::string& name : skill_actions) {
+    const int i = domain.find_action(name);
+    if (i >= 0) added_predicates(domain.actions[static_cast<std::size_t>(i)].effect, skill_predicates);
+  }
   const Sexp top = r.read_all();
   std::vector<const Sexp*> atoms;
   if (!top.items.empty() && !top.items[0].list && lower(top.items[0].name) == "and") {
@@ -222,7 +251,7 @@ Goal parse_goal(const io::Scene& scene, const pddl::Domain& domain) {
   }
   Goal g;
   for (const Sexp* a : atoms) {
-    GoalAtom atom = read_atom(r, *a, scene, domain);
+    GoalAtom atom = read_atom(r, *a, scene, domain, skill_predicates);
     const bool dup = std::any_of(g.atoms.begin(), g.atoms.end(), [&](const GoalAtom& x) { return same(x, atom); });
     if (!dup) g.atoms.push_back(std::move(atom));
   }
@@ -236,6 +265,11 @@ std::string to_string(const GoalAtom& a) {
     case GoalAtom::Kind::kHolding: return "(holding " + a.object + ")";
     case GoalAtom::Kind::kOn: return "(on " + a.object + " " + a.surface + ")";
     case GoalAtom::Kind::kHandEmpty: return "(hand-empty)";
+    case GoalAtom::Kind::kFact: {
+      std::string t = "(";
+      for (std::size_t i = 0; i < a.fact.size(); ++i) t += (i ? " " : "") + a.fact[i];
+      return t + ")";
+    }
   }
   return "?";
 }
@@ -274,6 +308,9 @@ std::vector<std::string> unmet(const Goal& goal, const io::Scene& scene, const G
         break;
       case GoalAtom::Kind::kHandEmpty:
         if (!state.held.empty()) out.push_back(atom + ": the gripper holds " + state.held);
+        break;
+      case GoalAtom::Kind::kFact:
+        if (!state.facts.count(a.fact)) out.push_back(atom + ": no skill made it true");
         break;
       case GoalAtom::Kind::kOn: {
         const io::SceneObject* o = scene.find_object(a.object);

@@ -16,7 +16,7 @@ struct BridgePose {
   double slack = 0.0;
 };
 
-struct Fact {
+struct Atom {
   std::string predicate;
   std::vector<std::string> args;
 };
@@ -45,21 +45,49 @@ class Bridge {
     return it->second;
   }
 
-  // `at`: the location's position, for (robot-at L).
-  void add_goal_atom(const GoalAtom& a, const Eigen::Vector2d& at) {
+  // The symbol of a scene object, surface or location, by what the scene
+  // calls it; a location is a base pose with drive costs.
+  std::string scene_symbol(const std::string& name) {
+    if (scene_.find_object(name)) return symbol(name, "obj");
+    for (const io::Surface& sf : scene_.surfaces) {
+      if (sf.name == name) return symbol(name, "srf");
+    }
+    for (const io::Location& l : scene_.locations) {
+      if (l.name != name || !l.base) continue;
+      const std::string sym = symbol(name, "loc");
+      if (declared_.insert(sym).second) {
+        poses.push_back({sym, {l.base->x, l.base->y}, 0.0});
+        objects.emplace_back(sym, "base-pose");
+      }
+      return sym;
+    }
+    throw std::invalid_argument("the symbolic problem: '" + name + "' is no object, surface or location of the scene");
+  }
+
+  std::vector<std::string> scene_symbols(const std::vector<std::string>& names) {
+    std::vector<std::string> out;
+    for (const std::string& n : names) out.push_back(scene_symbol(n));
+    return out;
+  }
+
+  void add_goal_atom(const GoalAtom& a) {
     if (a.kind == GoalAtom::Kind::kRobotAt) {
-      const std::string l = symbol(a.location, "loc");
-      poses.push_back({l, at, 0.0});
-      objects.emplace_back(l, "base-pose");
-      goal.push_back({"robot-at", {l}});
+      goal.push_back({"robot-at", {scene_symbol(a.location)}});
     } else if (a.kind == GoalAtom::Kind::kHandEmpty) {
       goal.push_back({"hand-empty", {}});
     } else if (a.kind == GoalAtom::Kind::kHolding) {
       goal.push_back({"holding", {symbol(a.object, "obj")}});
-    } else {
+    } else if (a.kind == GoalAtom::Kind::kOn) {
       const std::string o = symbol(a.object, "obj");
       goal.push_back({"on", {o, symbol(a.surface, "srf")}});
+    } else {
+      goal.push_back({a.fact[0], scene_symbols({a.fact.begin() + 1, a.fact.end()})});
     }
+  }
+
+  // The atoms user skills made true in the state.
+  void add_facts(const std::set<Fact>& facts) {
+    for (const Fact& f : facts) init.push_back({f[0], scene_symbols({f.begin() + 1, f.end()})});
   }
 
   // Every object the goal names: where it is now (unless in the hand), and a
@@ -76,7 +104,13 @@ class Bridge {
 
   std::vector<BridgePose> poses;
   std::vector<std::pair<std::string, std::string>> objects;
-  std::vector<Fact> init, goal;
+  std::vector<Atom> init, goal;
+  struct Cost {
+    std::string function;
+    std::vector<std::string> args;
+    double value;
+  };
+  std::vector<Cost> costs;  // what user skills add
 
  private:
   void add_object(const std::string& sym, const Goal& g) {
@@ -124,6 +158,28 @@ class Bridge {
   std::map<std::string, std::string>& names_;
   const State& s_;
   std::map<std::string, std::string> id_;  // "kind:scene name" -> symbol
+  std::set<std::string> declared_;         // locations declared as base poses
+};
+
+// The bridge as a user skill adds to it.
+class BridgeProblem : public SymbolicProblem {
+ public:
+  explicit BridgeProblem(Bridge& b) : b_(b) {}
+  std::string symbol(const std::string& scene_name) override { return b_.scene_symbol(scene_name); }
+  void stance(const std::string& name, const Eigen::Vector2d& at, double slack) override {
+    b_.poses.push_back({name, at, slack});
+    b_.objects.emplace_back(name, "base-pose");
+  }
+  void object(const std::string& name, const std::string& type) override { b_.objects.emplace_back(name, type); }
+  void fact(const std::string& predicate, const std::vector<std::string>& args) override {
+    b_.init.push_back({predicate, args});
+  }
+  void cost(const std::string& function, const std::vector<std::string>& args, double value) override {
+    b_.costs.push_back({function, args, to_micro(value)});
+  }
+
+ private:
+  Bridge& b_;
 };
 
 }  // namespace
@@ -159,11 +215,14 @@ void Engine::protect_placed(const State& s) {
 
 pddl::Problem Engine::goal_problem(const State& s, std::map<std::string, std::string>& names) const {
   Bridge b(sc_.scene, names, s);
-  for (const GoalAtom& a : goal_.atoms) b.add_goal_atom(a, location_pose(a.location).head<2>());
+  for (const GoalAtom& a : goal_.atoms) b.add_goal_atom(a);
+  b.add_facts(s.facts);
+  BridgeProblem user(b);
+  for (const std::string& action : user_actions_) skills_.find(action)->contribute(user, s);
   b.add_objects(goal_);
   ProblemBuilder pb(domain_, "goal");
   for (const auto& [name, type] : b.objects) pb.object(name, type);
-  for (const Fact& f : b.init) pb.fact(f.predicate, f.args);
+  for (const Atom& f : b.init) pb.fact(f.predicate, f.args);
   for (const BridgePose& x : b.poses) {
     for (const BridgePose& y : b.poses) {
       const double d = x.name == y.name ? 0.0 : drive_bound(std::max(0.0, (x.at - y.at).norm() - x.slack - y.slack));
@@ -175,7 +234,8 @@ pddl::Problem Engine::goal_problem(const State& s, std::map<std::string, std::st
   for (const BridgePose& x : b.poses) {
     if (x.name.rfind("bp-", 0) == 0 && x.name != "bp-now") add_place_costs(pb, x.name.substr(3));
   }
-  for (const Fact& f : b.goal) pb.goal(f.predicate, f.args);
+  for (const Bridge::Cost& c : b.costs) pb.cost(c.function, c.args, c.value);
+  for (const Atom& f : b.goal) pb.goal(f.predicate, f.args);
   return pb.problem();
 }
 

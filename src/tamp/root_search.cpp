@@ -1,10 +1,8 @@
 // The engine's root search: Traverse (tamp/traverse.hpp) over the root plan
-// TP(s, goal), with a refiner that maps each action of the plan to its skill:
-// a pick to fetch (drive to a stance, clear occluders, grasp), the arm back
-// after it to stow, a place to place_on (carry to a stance over the surface,
-// place, tuck), a drive to a location to drive_to (detour or relocations).
-// The drives and arm motions that lead to a pick or a place are part of that
-// skill, so the tree's actions are the plan's picks, stows, places and drives.
+// TP(s, goal), with a refiner that reads each ground action of the plan
+// through the skill registry: the skill says whether it is a step of the
+// KTree, bounds it and refines it (skills/builtin.cpp for the shipped
+// domain's actions, SolverOptions::skills for a user's).
 #include "engine.hpp"
 
 namespace ctamp::tamp::detail {
@@ -19,6 +17,11 @@ std::string state_key(const State& s) {
     k << " " << name << " " << p.x() << " " << p.y() << " " << p.z() << " "
       << std::atan2(pose.linear()(1, 0), pose.linear()(0, 0));
   }
+  for (const Fact& f : s.facts) {
+    k << " (";
+    for (const std::string& x : f) k << x << " ";
+    k << ")";
+  }
   return k.str() + " held " + s.held;
 }
 
@@ -29,75 +32,53 @@ class RootRefiner : public Refiner<State> {
   std::vector<Branch> done;  // Refinement::tag -> the skill's branch (its actions)
 
   std::optional<std::vector<TreeAction>> plan(const State& s) override {
-    if (unmet(e_.goal_, e_.sc_.scene, {s.q[0], s.q[1], s.poses, s.held}).empty()) return std::vector<TreeAction>{};
+    if (reached(s)) return std::vector<TreeAction>{};
     std::map<std::string, std::string> names;
     const auto p = e_.task_plan(e_.goal_problem(s, names), false);
     if (p.empty()) return std::nullopt;
     std::vector<TreeAction> out;
-    bool held = !s.held.empty();
+    std::vector<const Skill*> by;
+    PlanReading reading{!s.held.empty()};
     for (const auto& [name, args] : p) {
-      if (name == "pick") {
-        out.push_back({"pick", {names.at(args[0])}});
-        held = true;
-      } else if (name == "place") {
-        out.push_back({"place", {names.at(args[0]), names.at(args[1])}});  // the place's surface
-        held = false;
-      } else if (name == "move-arm" && args[1] == "tucked" && held) {
-        out.push_back({"stow", {}});
-      } else if (name == "move-base" && names.count(args[1])) {
-        out.push_back({"move-base", {names.at(args[1])}});
-      }
+      PlanStep step{name, args, {}};
+      for (const std::string& a : args) step.scene.push_back(names.count(a) ? names.at(a) : "");
+      const Skill* skill = e_.skills_.find(name);
+      std::optional<TreeAction> t = skill->step(step, reading);
+      if (!t) continue;
+      t->name = name;  // the registry's key
+      out.push_back(std::move(*t));
+      by.push_back(skill);
     }
-    // A drive to a location before a later pick, place or drive is only a
-    // waypoint (free in the symbolic costs when the robot stands there): the
-    // skills plan their own drives.
+    // A drive to a waypoint before a step that drives itself is that step's own.
     for (std::size_t k = out.size(); k-- > 0;) {
-      const bool later = std::any_of(out.begin() + static_cast<std::ptrdiff_t>(k) + 1, out.end(),
-                                     [](const TreeAction& x) { return x.name != "stow"; });
-      if (out[k].name == "move-base" && later) out.erase(out.begin() + static_cast<std::ptrdiff_t>(k));
+      const bool later = std::any_of(by.begin() + static_cast<std::ptrdiff_t>(k) + 1, by.end(),
+                                     [](const Skill* x) { return x->drives_itself(); });
+      if (by[k]->waypoint() && later) {
+        out.erase(out.begin() + static_cast<std::ptrdiff_t>(k));
+        by.erase(by.begin() + static_cast<std::ptrdiff_t>(k));
+      }
     }
     return out;
   }
 
-  bool reached(const State& s) override {
-    return unmet(e_.goal_, e_.sc_.scene, {s.q[0], s.q[1], s.poses, s.held}).empty();
-  }
+  bool reached(const State& s) override { return unmet(e_.goal_, e_.sc_.scene, check_state(s)).empty(); }
 
-  // Admissible: the grasps and releases to come, and the drives between
-  // them: each leg at least the gap between what the robot must stand near
-  // (an object's position or a surface's region, within the reach, or a
-  // location exactly), as boxes in the plane. An object's position is known
-  // only for the first action: an earlier action may move any object (an
-  // occluder cleared, a blocker relocated), so a later pick stands anywhere.
+  // Admissible: every step's own bound, and the drives between them: each
+  // leg at least the gap between the areas the robot stands in, as boxes in
+  // the plane.
   double bound(const State& s, const std::vector<TreeAction>& rest) override {
-    struct Area {
-      Eigen::Vector2d lo, hi;
-      double slack;
-    };
-    auto gap = [](const Area& a, const Area& b) {
+    auto gap = [](const StandArea& a, const StandArea& b) {
       const Eigen::Vector2d d = (b.lo - a.hi).cwiseMax(a.lo - b.hi).cwiseMax(0.0);
       return std::max(0.0, d.norm() - a.slack - b.slack);
     };
     double b = 0.0;
-    Area at{s.q.head<2>(), s.q.head<2>(), 0.0};
-    const Area anywhere{{e_.sc_.scene.x_min, e_.sc_.scene.y_min}, {e_.sc_.scene.x_max, e_.sc_.scene.y_max}, 0.0};
+    StandArea at{s.q.head<2>(), s.q.head<2>(), 0.0};
     for (const TreeAction& a : rest) {
-      Area next = at;
-      if (a.name == "pick") {
-        b += e_.effort_->action(motion::DiscreteAction::kGrasp);
-        const Eigen::Vector2d p = s.poses.at(a.args[0]).translation().head<2>();
-        next = &a == &rest.front() ? Area{p, p, kPickRadius} : anywhere;
-      } else if (a.name == "place") {
-        b += e_.effort_->action(motion::DiscreteAction::kRelease);
-        for (const io::Surface& sf : e_.sc_.scene.surfaces) {
-          if (sf.name == a.args[1]) next = {{sf.x_min, sf.y_min}, {sf.x_max, sf.y_max}, kPickRadius};
-        }
-      } else if (a.name == "move-base") {
-        const Eigen::Vector2d p = e_.location_pose(a.args[0]).head<2>();
-        next = {p, p, 0.0};
-      }
-      b += e_.drive_bound(gap(at, next));
-      at = next;
+      const StepBound sb = e_.skills_.find(a.name)->bound(e_, s, a, &a == &rest.front());
+      b += sb.effort;
+      if (!sb.stand) continue;
+      b += e_.drive_bound(gap(at, *sb.stand));
+      at = *sb.stand;
     }
     return b;
   }
@@ -106,37 +87,23 @@ class RootRefiner : public Refiner<State> {
                                         FailureReason& reason) override {
     e_.queries_ = 0;  // SolverOptions::max_attempts is per refinement of a root-plan action
     e_.protect_placed(s);
-    Branch b;
-    std::string what;
-    std::vector<Branch> alternatives;
-    if (a.name == "pick") {
-      what = "pick " + a.args[0];
-      b = e_.fetch(s, a.args[0], s.export_node, &alternatives);
-    } else if (a.name == "place") {
-      what = "place " + a.args[0] + " on " + a.args[1];
-      b = e_.place_on(s, a.args[1], s.export_node, &alternatives);
-    } else if (a.name == "stow") {
-      what = "stow " + s.held;
-      b = e_.stow(s, s.export_node);
-    } else {
-      what = "move-base to " + a.args[0];
-      b = e_.drive_to(s, a.args[0], s.export_node, budget);
-    }
-    e_.trace("root plan: %s %s", what.c_str(), b.cost < kInf ? "refined" : "not refined");
-    if (b.cost == kInf) {
-      why = "no refinement of " + what;
+    e_.context_node = s.export_node;
+    SkillResult r = e_.skills_.find(a.name)->refine(e_, s, a, budget);
+    e_.trace("root plan: %s %s", a.text().c_str(), r.outcomes.empty() ? "not refined" : "refined");
+    if (r.outcomes.empty()) {
+      why = "no refinement of " + a.text() + (r.why.empty() ? "" : ": " + r.why);
       std::string budget_why;
-      reason = e_.out_of_budget(budget_why) ? FailureReason::kBudget : FailureReason::kSampling;
+      reason = e_.out_of_budget(budget_why) ? FailureReason::kBudget : r.reason;
       return {};
     }
-    if (alternatives.empty()) alternatives.push_back(std::move(b));
     // All of them: Traverse keeps the root_alternatives best by cost plus the bound of what follows.
     std::vector<Refinement<State>> out;
-    for (Branch& alt : alternatives) {
-      Refinement<State> r{alt.end, state_key(alt.end), alt.cost, false, static_cast<int>(done.size())};
-      r.state.export_node = alt.node;
-      done.push_back(std::move(alt));
-      out.push_back(std::move(r));
+    for (SkillOutcome& o : r.outcomes) {
+      const int node = o.ktree_node >= 0 ? o.ktree_node : e_.add_node(a.text(), o.effort, e_.context_node, a.name);
+      State end(std::move(o.end), node);
+      Refinement<State> ref{end, state_key(end), o.effort, false, static_cast<int>(done.size())};
+      done.push_back({o.effort, std::move(o.actions), std::move(end), std::move(o.moved), node});
+      out.push_back(std::move(ref));
     }
     return out;
   }
@@ -182,7 +149,7 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
   sol_.ktree[s0.export_node].on_solution = true;
   const State& end = tree.node(r.goal_node).state;
   sol_.final_state = final_state_of(end);
-  const auto missed = unmet(goal_, sc_.scene, {end.q[0], end.q[1], end.poses, end.held});
+  const auto missed = unmet(goal_, sc_.scene, check_state(end));
   if (!missed.empty()) {
     // An alternative moved an object off its goal, or a place landed off its surface.
     std::string m;

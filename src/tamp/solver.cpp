@@ -20,10 +20,11 @@ std::string to_string(Status s) {
   return "?";
 }
 
-std::vector<std::string> unmet_goal(const io::LoadedScene& scene, const Solution& solution) {
-  const Goal goal = parse_goal(scene.scene, pddl::parse_domain_file(scene.scene.task.domain));
+std::vector<std::string> unmet_goal(const io::LoadedScene& scene, const Solution& solution, const SkillRegistry* skills) {
+  const Goal goal =
+      parse_goal(scene.scene, pddl::parse_domain_file(scene.scene.task.domain), skills ? skills->actions() : std::vector<std::string>{});
   const FinalState& f = solution.final_state;
-  GoalCheckState st{f.x, f.y, {}, f.held};
+  GoalCheckState st{f.x, f.y, {}, f.held, {f.facts.begin(), f.facts.end()}};
   for (const auto& [name, p] : f.objects) {
     geometry::Isometry pose = geometry::Isometry::Identity();
     pose.translation() << p[0], p[1], p[2];

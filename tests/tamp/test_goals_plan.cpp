@@ -146,7 +146,7 @@ TEST(GoalsPlan, ASurfaceTooSmallForTheObjectIsUnsolvableWithTheReason) {
   tamp::SolverOptions opt;
   const tamp::Solution s = tamp::solve(ls, test_support::scaled(opt));
   EXPECT_EQ(s.status, tamp::Status::kUnsolvable) << s.message;
-  EXPECT_NE(s.message.find("no refinement of place green on coaster"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("no refinement of (place green coaster)"), std::string::npos) << s.message;
   EXPECT_NE(s.message.find("no place to carry green"), std::string::npos) << s.message;
 }
 

@@ -6,12 +6,15 @@
 ///   (holding OBJECT)      a movable, graspable object in the gripper
 ///   (on OBJECT SURFACE)   the object resting on a `surfaces:` entry (anywhere on its region)
 ///   (hand-empty)          nothing in the gripper at the end
+///   (P ARG...)            any predicate that an action with a user skill adds
+///                         (SolverOptions::skills), over scene names
 /// Names that the scene does not have, predicates that the domain does not
 /// declare (or with the wrong number of arguments) and fluents the engine has no
 /// skill for are bad input: parse_goal throws io::SceneError with the scene
 /// file, the goal's line and column, the key `task.goal` and the bad name.
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -23,11 +26,12 @@ namespace ctamp::tamp {
 
 /// One fluent of the goal conjunction.
 struct GoalAtom {
-  enum class Kind { kRobotAt, kHolding, kOn, kHandEmpty };
+  enum class Kind { kRobotAt, kHolding, kOn, kHandEmpty, kFact };
   Kind kind = Kind::kHandEmpty;
   std::string object;    ///< kHolding, kOn: a movable object of the scene
   std::string location;  ///< kRobotAt: a location with a base pose
   std::string surface;   ///< kOn: a surface of the scene
+  std::vector<std::string> fact;  ///< kFact: the predicate, then its arguments (scene names)
 };
 
 /// The goal: its atoms in the order written (duplicates removed).
@@ -42,8 +46,10 @@ struct Goal {
 };
 
 /// Reads and checks `scene.task.goal` against the scene's names and the
-/// domain's predicates. Throws io::SceneError (key `task.goal`) on bad input.
-Goal parse_goal(const io::Scene& scene, const pddl::Domain& domain);
+/// domain's predicates. `skill_actions`: the domain's actions that user skills
+/// refine; the predicates their effects add may be goal atoms (kFact).
+/// Throws io::SceneError (key `task.goal`) on bad input.
+Goal parse_goal(const io::Scene& scene, const pddl::Domain& domain, const std::vector<std::string>& skill_actions = {});
 
 /// The atom as PDDL text, e.g. "(on can shelf)".
 std::string to_string(const GoalAtom& atom);
@@ -59,6 +65,7 @@ struct GoalCheckState {
   double x = 0, y = 0;                                  ///< the base
   std::map<std::string, geometry::Isometry> poses;      ///< movable objects by name
   std::string held;                                     ///< "" when the hand is empty
+  std::set<std::vector<std::string>> facts;             ///< atoms user skills made true (kFact)
 };
 
 /// The atoms of `goal` that `state` does not satisfy, each with the reason,

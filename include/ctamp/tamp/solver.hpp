@@ -36,6 +36,8 @@ struct PlacementHint {
   Eigen::VectorXd robot;
 };
 
+class SkillRegistry;  // tamp/skill.hpp
+
 struct SolverOptions {
   Mode mode = Mode::kEffort;
   std::string effort = "time";       ///< "time" or "energy"
@@ -71,6 +73,9 @@ struct SolverOptions {
   /// Receives one line per decision of the search (queries, branches, prunes),
   /// for debugging a scene; empty: nothing is formatted.
   std::function<void(const std::string&)> trace;
+  /// Skills for actions of the scene's domain beyond the shipped ones (or
+  /// replacing one of them), by action name; null: the engine's own only.
+  std::shared_ptr<const SkillRegistry> skills;
 };
 
 /// One executed action of the solution.
@@ -113,6 +118,7 @@ struct FinalState {
   std::map<std::string, std::array<double, 4>> objects;  ///< every movable object: x, y, z (m), yaw (rad)
   std::string held;                                      ///< the object in the gripper; "" when empty
   Eigen::VectorXd q;                                     ///< the robot's full configuration
+  std::vector<std::vector<std::string>> facts;           ///< atoms user skills made true: predicate, then arguments
 };
 
 struct Solution {
@@ -136,6 +142,8 @@ std::string to_string(Status s);
 /// The atoms of the scene's goal that a solved solution's final_state misses,
 /// each with the reason (tamp::unmet); empty when the plan reaches the goal.
 /// For checking a plan from outside the engine (tests, benchmarks, tools).
-std::vector<std::string> unmet_goal(const io::LoadedScene& scene, const Solution& solution);
+/// `skills`: the registry the solve had (its actions' atoms may be goals).
+std::vector<std::string> unmet_goal(const io::LoadedScene& scene, const Solution& solution,
+                                    const SkillRegistry* skills = nullptr);
 
 }  // namespace ctamp::tamp

@@ -1,0 +1,125 @@
+// The skills of the shipped domain's actions, as the registry binds them: a
+// pick is fetch (drive to a stance, clear occluders, grasp), the arm back
+// holding an object is stow, a place is place_on (carry to a stance over the
+// surface, place, tuck), a drive to a location is drive_to (the detour
+// against relocations). The drives and arm motions that lead to a pick or a
+// place are part of that skill, so the tree's steps are the plan's picks,
+// stows, places and drives to locations. This file is where the engine reads
+// the shipped actions' names.
+#include "../engine.hpp"
+
+namespace ctamp::tamp::detail {
+
+namespace {
+
+// A step's branches as the registry answers them.
+SkillResult outcomes_of(Branch best, std::vector<Branch> alternatives) {
+  SkillResult r;
+  if (best.cost == kInf) return r;
+  if (alternatives.empty()) alternatives.push_back(std::move(best));
+  for (Branch& b : alternatives) {
+    r.outcomes.push_back({b.cost, std::move(b.actions), std::move(b.end), std::move(b.moved), b.node});
+  }
+  return r;
+}
+
+class BuiltinSkill : public Skill {
+ public:
+  explicit BuiltinSkill(Engine& e) : e_(e) {}
+
+ protected:
+  StandArea workspace() const {
+    const io::Scene& sc = e_.scene().scene;
+    return {{sc.x_min, sc.y_min}, {sc.x_max, sc.y_max}, 0.0};
+  }
+  Engine& e_;
+};
+
+class PickSkill : public BuiltinSkill {
+ public:
+  using BuiltinSkill::BuiltinSkill;
+  std::optional<TreeAction> step(const PlanStep& a, PlanReading& r) const override {
+    r.holding = true;
+    return TreeAction{a.action, {a.scene.at(0)}};
+  }
+  // An object's position is known only for the plan's next step: an earlier
+  // step may move any object (an occluder cleared, a blocker relocated).
+  StepBound bound(const SkillContext&, const WorldState& s, const TreeAction& a, bool first) const override {
+    const Eigen::Vector2d p = s.poses.at(a.args[0]).translation().head<2>();
+    return {e_.grasp_effort(), first ? StandArea{p, p, kPickRadius} : workspace()};
+  }
+  SkillResult refine(SkillContext&, const WorldState& s, const TreeAction& a, double) override {
+    std::vector<Branch> alternatives;
+    Branch b = e_.fetch(State(s, e_.context_node), a.args[0], e_.context_node, &alternatives);
+    return outcomes_of(std::move(b), std::move(alternatives));
+  }
+};
+
+// move-arm: a step only when it brings the arm back with an object in the
+// hand (stow); every other arm motion is part of a pick's or a place's skill.
+class ArmSkill : public BuiltinSkill {
+ public:
+  using BuiltinSkill::BuiltinSkill;
+  std::optional<TreeAction> step(const PlanStep& a, PlanReading& r) const override {
+    if (!r.holding || a.symbols.size() < 2 || a.symbols[1] != "tucked") return std::nullopt;
+    return TreeAction{a.action, {"carry"}};
+  }
+  bool drives_itself() const override { return false; }
+  SkillResult refine(SkillContext&, const WorldState& s, const TreeAction&, double) override {
+    return outcomes_of(e_.stow(State(s, e_.context_node), e_.context_node), {});
+  }
+};
+
+class PlaceSkill : public BuiltinSkill {
+ public:
+  using BuiltinSkill::BuiltinSkill;
+  std::optional<TreeAction> step(const PlanStep& a, PlanReading& r) const override {
+    r.holding = false;
+    return TreeAction{a.action, {a.scene.at(0), a.scene.at(1)}};  // the place's surface
+  }
+  StepBound bound(const SkillContext& c, const WorldState&, const TreeAction& a, bool) const override {
+    for (const io::Surface& sf : c.scene().scene.surfaces) {
+      if (sf.name == a.args[1]) return {e_.release_effort(), StandArea{{sf.x_min, sf.y_min}, {sf.x_max, sf.y_max}, kPickRadius}};
+    }
+    return {e_.release_effort(), workspace()};
+  }
+  SkillResult refine(SkillContext&, const WorldState& s, const TreeAction& a, double) override {
+    std::vector<Branch> alternatives;
+    Branch b = e_.place_on(State(s, e_.context_node), a.args[1], e_.context_node, &alternatives);
+    return outcomes_of(std::move(b), std::move(alternatives));
+  }
+};
+
+// move-base: a step when it ends at a scene location; a drive to any other
+// base pose of the plan (a stance) is the next skill's own.
+class DriveSkill : public BuiltinSkill {
+ public:
+  using BuiltinSkill::BuiltinSkill;
+  std::optional<TreeAction> step(const PlanStep& a, PlanReading&) const override {
+    const std::string& to = a.scene.at(1);
+    const auto& locations = e_.scene().scene.locations;
+    const bool location = std::any_of(locations.begin(), locations.end(),
+                                      [&](const io::Location& l) { return l.name == to && l.base; });
+    if (!location) return std::nullopt;
+    return TreeAction{a.action, {to}};
+  }
+  bool waypoint() const override { return true; }
+  StepBound bound(const SkillContext&, const WorldState&, const TreeAction& a, bool) const override {
+    const Eigen::Vector2d p = e_.location_pose(a.args[0]).head<2>();
+    return {0.0, StandArea{p, p, 0.0}};
+  }
+  SkillResult refine(SkillContext&, const WorldState& s, const TreeAction& a, double budget) override {
+    return outcomes_of(e_.drive_to(State(s, e_.context_node), a.args[0], e_.context_node, budget), {});
+  }
+};
+
+}  // namespace
+
+void add_builtin_skills(Engine& e, SkillRegistry& r) {
+  r.add("pick", std::make_shared<PickSkill>(e));
+  r.add("move-arm", std::make_shared<ArmSkill>(e));
+  r.add("place", std::make_shared<PlaceSkill>(e));
+  r.add("move-base", std::make_shared<DriveSkill>(e));
+}
+
+}  // namespace ctamp::tamp::detail
