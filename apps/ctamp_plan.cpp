@@ -301,7 +301,8 @@ int main(int argc, char** argv) {
       for (const auto& [name, p] : f.objects) objects[name] = std::vector<double>(p.begin(), p.end());
       j["final_state"] = {{"base", {f.x, f.y, f.yaw}},
                           {"objects", objects},
-                          {"held", f.held.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.held)}};
+                          {"held", f.held.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.held)},
+                          {"facts", f.facts}};
     }
     j["stats"] = {{"task_planner_calls", sol.stats.task_planner_calls}, {"motion_queries", sol.stats.motion_queries},
                   {"lazy_queries", sol.stats.lazy_queries}, {"collision_checks", sol.stats.collision_checks},

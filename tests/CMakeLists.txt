@@ -52,6 +52,14 @@ if(CTAMP_PACKAGE_TESTS AND CTAMP_INSTALL)
                      ${_prefix}/${CMAKE_INSTALL_DATADIR}/ctamp/examples/namo/short_detour.yaml)
     set_tests_properties(package_installed_tool PROPERTIES FIXTURES_REQUIRED ctamp_installed LABELS package
                          PASS_REGULAR_EXPRESSION "solved: total effort")
+    # examples/custom_skill: a skill of one's own, from a project against the installed package.
+    add_test(NAME package_custom_skill
+             COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test ${PROJECT_SOURCE_DIR}/examples/custom_skill
+                     ${CMAKE_CURRENT_BINARY_DIR}/custom-skill-build
+                     --build-generator ${CMAKE_GENERATOR}
+                     --build-options -DCMAKE_PREFIX_PATH=${_prefix} -DCMAKE_BUILD_TYPE=Release
+                     --test-command ${CMAKE_CTEST_COMMAND} --output-on-failure)
+    set_tests_properties(package_custom_skill PROPERTIES FIXTURES_REQUIRED ctamp_installed LABELS package)
   endif()
 
   # pddl and task must build with none of OMPL, FCL, urdfdom or assimp findable.
@@ -96,7 +104,7 @@ if(TARGET ctamp::tamp)
   # the others run out of their wall-clock budgets there (docs/robustness.md).
   ctamp_add_gtest(test_goal SOURCES tamp/test_goal.cpp tamp/test_traverse.cpp tamp/test_problem_builder.cpp LIBS ctamp::tamp)
   target_compile_definitions(test_goal PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-  ctamp_add_gtest(test_tamp SOURCES tamp/test_namo.cpp tamp/test_goals_plan.cpp LIBS ctamp::tamp LABEL integration)
+  ctamp_add_gtest(test_tamp SOURCES tamp/test_namo.cpp tamp/test_goals_plan.cpp tamp/test_skills.cpp LIBS ctamp::tamp LABEL integration)
   target_compile_definitions(test_tamp PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
   ctamp_add_gtest(test_execution SOURCES execution/test_execution.cpp LIBS ctamp::execution LABEL integration)
   target_compile_definitions(test_execution PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

@@ -412,6 +412,15 @@ ExecutionReport Executor::run() {
         continue;
       }
       expected_held_ = a.name == "pick" ? a.object : std::string();
+    } else {
+      // A user skill's action (tamp/skill.hpp): work in place for its duration.
+      time_ += a.duration;
+      ex.duration = a.duration;
+      ex.effort = a.effort;
+      ex.completed = true;
+      rep_.executed.push_back(ex);
+      rep_.executed_time += ex.duration;
+      rep_.executed_effort += ex.effort;
     }
     ++idx;
   }

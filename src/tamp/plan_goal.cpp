@@ -14,6 +14,7 @@ struct BridgePose {
   std::string name;
   Eigen::Vector2d at;
   double slack = 0.0;
+  std::string place;  // the place it reaches (its grasp and release costs); "" for none
 };
 
 struct Atom {
@@ -30,7 +31,7 @@ class Bridge {
  public:
   Bridge(const io::Scene& scene, std::map<std::string, std::string>& names, const State& s)
       : scene_(scene), names_(names), s_(s) {
-    poses.push_back({"bp-now", s.q.head<2>(), 0.0});
+    poses.push_back({"bp-now", s.q.head<2>(), 0.0, ""});
     objects.emplace_back("bp-now", "base-pose");
     init = {{"robot-at", {"bp-now"}}, {"arm-at", {"tucked"}}};
     if (s.held.empty()) init.push_back({"hand-empty", {}});
@@ -56,7 +57,7 @@ class Bridge {
       if (l.name != name || !l.base) continue;
       const std::string sym = symbol(name, "loc");
       if (declared_.insert(sym).second) {
-        poses.push_back({sym, {l.base->x, l.base->y}, 0.0});
+        poses.push_back({sym, {l.base->x, l.base->y}, 0.0, ""});
         objects.emplace_back(sym, "base-pose");
       }
       return sym;
@@ -127,7 +128,7 @@ class Bridge {
       objects.emplace_back("bp-" + now, "base-pose");
       init.push_back({"item-at", {sym, now}});
       init.push_back({"reachable", {now, "bp-" + now}});
-      poses.push_back({"bp-" + now, pose.translation().head<2>(), kPickRadius});
+      poses.push_back({"bp-" + now, pose.translation().head<2>(), kPickRadius, now});
       names_[now] = "floor";
       for (const io::Surface& sf : scene_.surfaces) {
         if (rests_on(so->shape, pose, sf)) names_[now] = sf.name;
@@ -150,7 +151,7 @@ class Bridge {
       init.push_back({"reachable", {slot, "bp-" + slot}});
       // The stance stands within reach of the surface's nearest point.
       const Eigen::Vector2d lo(sf->x_min, sf->y_min), hi(sf->x_max, sf->y_max);
-      poses.push_back({"bp-" + slot, s_.q.head<2>().cwiseMax(lo).cwiseMin(hi), kPickRadius});
+      poses.push_back({"bp-" + slot, s_.q.head<2>().cwiseMax(lo).cwiseMin(hi), kPickRadius, slot});
     }
   }
 
@@ -167,7 +168,7 @@ class BridgeProblem : public SymbolicProblem {
   explicit BridgeProblem(Bridge& b) : b_(b) {}
   std::string symbol(const std::string& scene_name) override { return b_.scene_symbol(scene_name); }
   void stance(const std::string& name, const Eigen::Vector2d& at, double slack) override {
-    b_.poses.push_back({name, at, slack});
+    b_.poses.push_back({name, at, slack, ""});
     b_.objects.emplace_back(name, "base-pose");
   }
   void object(const std::string& name, const std::string& type) override { b_.objects.emplace_back(name, type); }
@@ -232,7 +233,7 @@ pddl::Problem Engine::goal_problem(const State& s, std::map<std::string, std::st
   add_arm_costs(pb);
   // Grasp and release costs for every place (now-* and slots alike).
   for (const BridgePose& x : b.poses) {
-    if (x.name.rfind("bp-", 0) == 0 && x.name != "bp-now") add_place_costs(pb, x.name.substr(3));
+    if (!x.place.empty()) add_place_costs(pb, x.place);
   }
   for (const Bridge::Cost& c : b.costs) pb.cost(c.function, c.args, c.value);
   for (const Atom& f : b.goal) pb.goal(f.predicate, f.args);

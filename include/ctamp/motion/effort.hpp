@@ -25,6 +25,9 @@ class EffortModel {
   virtual double motion(const Trajectory& trajectory, const MotionContext& context) const = 0;
   /// Effort of a discrete action (grasp, release...).
   virtual double action(DiscreteAction a) const = 0;
+  /// Effort of `seconds` (s) of work in place that the model has no motion
+  /// for (a skill's wiping, pressing, waiting).
+  virtual double dwell(double seconds) const = 0;
   /// "time" or "energy", for reports.
   virtual std::string name() const = 0;
 };
@@ -40,6 +43,7 @@ class TimeEffort final : public EffortModel {
   explicit TimeEffort(ActionTimes times = {}) : times_(times) {}
   double motion(const Trajectory& t, const MotionContext&) const override { return t.duration(); }
   double action(DiscreteAction a) const override;
+  double dwell(double seconds) const override { return seconds; }
   std::string name() const override { return "time"; }
 
  private:
@@ -59,6 +63,7 @@ class EnergyEffort final : public EffortModel {
   EnergyEffort(std::vector<double> channel_work, double per_kg = 0.1, double idle_power = 20.0, ActionTimes times = {});
   double motion(const Trajectory& t, const MotionContext& context) const override;
   double action(DiscreteAction a) const override;
+  double dwell(double seconds) const override { return idle_power_ * seconds; }
   std::string name() const override { return "energy"; }
 
  private:
