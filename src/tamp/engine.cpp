@@ -362,6 +362,7 @@ Solution Engine::run() {
   }
   sol_.ktree.clear();  // stow may have added a node before the root
   start_ = prefix.end;
+  root_incumbent_ = initial_incumbent_ - prefix.cost;
   Solution s = run_plan(start_, t0);
   if (!prefix.actions.empty()) {
     s.actions.insert(s.actions.begin(), prefix.actions.begin(), prefix.actions.end());

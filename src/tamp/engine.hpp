@@ -125,6 +125,9 @@ class Engine : public SkillContext {
   Engine(const io::LoadedScene& sc, const SolverOptions& opt);
 
   Solution run();
+  // An effort a plan is known to reach (another solve's): the root search
+  // prunes what cannot beat it and finds nothing when nothing does.
+  void set_incumbent(double effort) { initial_incumbent_ = effort; }
 
   // SkillContext.
   const io::LoadedScene& scene() const override { return sc_; }
@@ -338,6 +341,8 @@ class Engine : public SkillContext {
   int queries_ = 0;
   Solution sol_;
   double incumbent_ = kInf;  // c*: best complete plan of the edge being refined
+  double initial_incumbent_ = kInf;  // set_incumbent
+  double root_incumbent_ = kInf;     // the same, less the effort of getting ready
   Goal goal_;
   bool task_limited_ = false;  // the last task_plan call stopped at a limit (not a proof)
   // Objects resting where the goal wants them in the state being refined

@@ -122,7 +122,7 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
   to.max_attempts = opt_.max_refinements;
   to.max_children = opt_.root_alternatives;
   to.stop = deadline_;
-  const TraverseResult r = traverse(tree, root, refiner, to);
+  const TraverseResult r = traverse(tree, root, refiner, to, root_incumbent_);
   if (!r.solved) {
     std::string why;
     const bool budget = r.reason == FailureReason::kBudget || out_of_budget(why);

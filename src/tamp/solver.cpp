@@ -34,10 +34,43 @@ std::vector<std::string> unmet_goal(const io::LoadedScene& scene, const Solution
   return unmet(goal, scene.scene, st);
 }
 
-Solution solve(const io::LoadedScene& scene, const SolverOptions& options) {
+namespace {
+
+Solution run_engine(const io::LoadedScene& scene, const SolverOptions& options, double incumbent) {
   motion::seed_motion_planning(options.seed);
   detail::Engine e(scene, options);
+  e.set_incumbent(incumbent);
   return e.run();
+}
+
+void add_stats(SolverStats& to, const SolverStats& from) {
+  to.task_planner_calls += from.task_planner_calls;
+  to.motion_queries += from.motion_queries;
+  to.lazy_queries += from.lazy_queries;
+  to.collision_checks += from.collision_checks;
+  to.branches_pruned += from.branches_pruned;
+  to.task_seconds += from.task_seconds;
+  to.motion_seconds += from.motion_seconds;
+}
+
+}  // namespace
+
+Solution solve(const io::LoadedScene& scene, const SolverOptions& options) {
+  if (options.mode != Mode::kEffort || !options.baseline_first) return run_engine(scene, options, detail::kInf);
+  const auto t0 = std::chrono::steady_clock::now();
+  SolverOptions first = options;
+  first.mode = Mode::kBlockedOnly;
+  Solution base = run_engine(scene, first, detail::kInf);
+  const bool have = base.status == Status::kSolved;
+  if (options.trace) options.trace(have ? "baseline first: c* = " + std::to_string(base.total_effort) : "baseline first: no plan");
+  SolverOptions rest = options;
+  rest.time_limit = std::max(0.0, options.time_limit - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  Solution best = run_engine(scene, rest, have ? base.total_effort : detail::kInf);
+  // Nothing cheaper than the baseline's plan: that plan is the answer.
+  if (best.status != Status::kSolved && have) std::swap(best, base);
+  add_stats(best.stats, base.stats);
+  best.stats.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return best;
 }
 
 }  // namespace ctamp::tamp

@@ -150,5 +150,30 @@ TEST(GoalsPlan, ASurfaceTooSmallForTheObjectIsUnsolvableWithTheReason) {
   EXPECT_NE(s.message.find("no place to carry green"), std::string::npos) << s.message;
 }
 
+// SolverOptions::baseline_first: the effort mode starts its branch and bound
+// from the baseline's plan (traced as c*), so it is never the dearer of the
+// two; without it the search runs from c* = infinity and still reaches the
+// goal. (OMPL's random stream runs on across solves in one process, so a
+// baseline solved separately here would not be the same plan.)
+TEST(GoalsPlan, TheEffortModeIsNeverDearerThanTheBaselineItStartsFrom) {
+  const io::LoadedScene ls = load("transport/transport.yaml");
+  tamp::SolverOptions opt;
+  double baseline = -1.0;
+  opt.trace = [&](const std::string& line) {
+    if (line.rfind("baseline first: c* = ", 0) == 0) baseline = std::stod(line.substr(21));
+  };
+  const tamp::Solution effort = tamp::solve(ls, test_support::scaled(opt));
+  ASSERT_EQ(effort.status, tamp::Status::kSolved) << effort.message;
+  ASSERT_GT(baseline, 0.0) << "no baseline traced";
+  EXPECT_LE(effort.total_effort, baseline + 1e-6);
+  EXPECT_TRUE(missed(ls, effort).empty());
+  opt.baseline_first = false;
+  baseline = -1.0;
+  const tamp::Solution alone = tamp::solve(ls, test_support::scaled(opt));
+  ASSERT_EQ(alone.status, tamp::Status::kSolved) << alone.message;
+  EXPECT_EQ(baseline, -1.0) << "a baseline was solved first";
+  EXPECT_TRUE(missed(ls, alone).empty());
+}
+
 }  // namespace
 }  // namespace ctamp

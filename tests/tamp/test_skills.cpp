@@ -141,7 +141,7 @@ TEST(Skills, AShippedActionsSkillCanBeReplaced) {
   auto drive = std::make_shared<CountingDrive>(ls.scene);
   const tamp::Solution s = tamp::solve(ls, with(drive, "move-base"));
   ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
-  EXPECT_EQ(drive->calls, 1);
+  EXPECT_GE(drive->calls, 1);  // the baseline run first, then the effort run (SolverOptions::baseline_first)
   EXPECT_NEAR(s.final_state.x, 3.0, 0.1);
 }
 

@@ -53,6 +53,13 @@ struct SolverOptions {
   /// 2, tamp_bench's rearrange plans were 0.2-1.4% cheaper at the median and
   /// took 3-6 times as long (2026-12-21).
   int root_alternatives = 1;
+  /// Effort mode: first solve as the baseline (relocating only what blocks
+  /// every way) with the same seed, and start the branch and bound with that
+  /// plan's effort as c*. The plan is then never dearer than the baseline's,
+  /// and branches that cannot beat it are pruned from the start; the cost is
+  /// the baseline's planning time. False: c* starts at infinity (the paper's
+  /// Traverse as written).
+  bool baseline_first = true;
   int placements_per_object = 3;     ///< placement samples tried per blocking object
   int max_relocations = 3;           ///< depth: objects moved on one branch
   std::string planner = "rrtconnect"; ///< motion planner for every query
