@@ -184,8 +184,11 @@ ob::PlannerPtr make_geometric_planner(const std::string& name, const ob::SpaceIn
   throw std::invalid_argument("planner '" + name + "' is not a geometric planner");
 }
 
-ob::PlannerTerminationCondition ptc_from(const Termination& t) {
-  return ob::PlannerTerminationCondition([t] { return t.should_stop(); });
+// The query's wall clock and stop flag, and its work budget: the
+// termination's max_expansions counts validity checks, so that a loaded
+// machine stops a query after the same work as an idle one.
+ob::PlannerTerminationCondition ptc_from(const Termination& t, const std::atomic<std::uint64_t>& checks) {
+  return ob::PlannerTerminationCondition([t, &checks] { return t.should_stop(checks.load(std::memory_order_relaxed)); });
 }
 
 MotionResult plan_control(const MotionSpace& m, const ValidityFn& valid, const MotionQuery& q,
@@ -231,7 +234,7 @@ MotionResult plan_control(const MotionSpace& m, const ValidityFn& valid, const M
   planner->setProjectionEvaluator(std::make_shared<Projection>(space, m));
   ss.setPlanner(planner);
   MotionResult r;
-  const ob::PlannerStatus st = ss.solve(ptc_from(q.termination));
+  const ob::PlannerStatus st = ss.solve(ptc_from(q.termination, checks));
   if (st == ob::PlannerStatus::EXACT_SOLUTION) {
     r.status = MotionStatus::kExact;
     oc::PathControl& p = ss.getSolutionPath();
@@ -330,7 +333,7 @@ MotionResult plan_motion(const MotionSpace& m, const ValidityFn& valid, const Mo
   ob::PlannerPtr planner = make_geometric_planner(q.planner, si, space, m);
   planner->setProblemDefinition(pdef);
   planner->setup();
-  const ob::PlannerStatus st = planner->solve(ptc_from(q.termination));
+  const ob::PlannerStatus st = planner->solve(ptc_from(q.termination, checks));
   if (st == ob::PlannerStatus::EXACT_SOLUTION && pdef->hasExactSolution()) {
     auto path = pdef->getSolutionPath()->as<og::PathGeometric>();
     if (q.simplify) {
@@ -348,7 +351,7 @@ MotionResult plan_motion(const MotionSpace& m, const ValidityFn& valid, const Mo
     r.status = MotionStatus::kExact;
   } else if (st == ob::PlannerStatus::APPROXIMATE_SOLUTION) {
     r.status = MotionStatus::kApproximate;
-  } else if (st == ob::PlannerStatus::TIMEOUT || q.termination.should_stop()) {
+  } else if (st == ob::PlannerStatus::TIMEOUT || q.termination.should_stop(checks.load())) {
     r.status = MotionStatus::kTimeout;
   } else {
     r.status = MotionStatus::kFailed;

@@ -222,7 +222,11 @@ class Engine : public SkillContext {
     if (mode == CheckMode::kStaticOnly) ++sol_.stats.lazy_queries;
     motion::MotionQuery q;
     q.planner = opt_.planner;
-    q.termination = deadline_.sub(seconds > 0 ? std::min(seconds, opt_.query_time) : opt_.query_time);
+    const double share = seconds > 0 ? std::min(seconds, opt_.query_time) : opt_.query_time;
+    q.termination = deadline_.sub(share);
+    // The work budget binds first on an idle machine; the clock is the outer limit.
+    const double work = static_cast<double>(opt_.query_checks) * (opt_.query_time > 0 ? share / opt_.query_time : 1.0);
+    q.termination.set_max_expansions(opt_.query_checks ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(work)) : 0);
     // Under the time effort a base motion longer than `max_effort` times the
     // top speed cannot cost less than `max_effort`: the grid may prove every path so.
     if (g == motion::Group::kBase && opt_.effort == "time" && max_effort < kInf) {

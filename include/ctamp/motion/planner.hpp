@@ -43,6 +43,9 @@ std::string to_string(MotionStatus s);
 struct MotionQuery {
   Eigen::VectorXd start, goal;
   std::string planner = "kpiece";
+  /// Wall clock, stop flag, and a work budget: max_expansions() is the number
+  /// of validity checks the query may make (0: none), the limit that makes a
+  /// query stop at the same point on a loaded machine.
   Termination termination = Termination::after_seconds(5.0);
   bool simplify = true;
   /// Edge validation step in state-space distance (m, rad): edges are checked at

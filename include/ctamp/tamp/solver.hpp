@@ -64,6 +64,12 @@ struct SolverOptions {
   int max_relocations = 3;           ///< depth: objects moved on one branch
   std::string planner = "rrtconnect"; ///< motion planner for every query
   double query_time = 5.0;           ///< per motion query (s); exploratory queries get a fifth of it
+  /// Validity checks per motion query (exploratory ones a fifth): the work
+  /// budget that stops a query at the same point however loaded the machine,
+  /// so that one seed gives one plan; query_time stays the outer limit. About
+  /// 1-2 s of a query on a 2-core machine of 2026 (180 000 to 350 000 checks
+  /// a second measured on the examples); 0: the wall clock alone.
+  std::uint64_t query_checks = 300000;
   Termination stop;                  ///< shares a stop flag with the caller
   /// Replanning from an observed state: the scene object the gripper holds at
   /// the start (its scene pose is its pose in the hand). The plan then begins
