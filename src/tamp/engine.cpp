@@ -134,9 +134,9 @@ std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(
 // refinement measures the real ones.
 void Engine::add_arm_costs(ProblemBuilder& pb) const {
   // s, tucked <-> extended: an estimate; the refinement measures the real motion.
-  constexpr double kArmEstimate = 2.0;
-  pb.cost("arm-cost", {"tucked", "extended"}, kArmEstimate);
-  pb.cost("arm-cost", {"extended", "tucked"}, kArmEstimate);
+  constexpr double kArmEstimate = 2.0;  // s
+  pb.cost("arm-cost", {"tucked", "extended"}, to_micro(effort_->dwell(kArmEstimate)));
+  pb.cost("arm-cost", {"extended", "tucked"}, to_micro(effort_->dwell(kArmEstimate)));
   pb.cost("arm-cost", {"tucked", "tucked"}, 0.0);
   pb.cost("arm-cost", {"extended", "extended"}, 0.0);
 }

@@ -227,10 +227,12 @@ class Engine : public SkillContext {
     // The work budget binds first on an idle machine; the clock is the outer limit.
     const double work = static_cast<double>(opt_.query_checks) * (opt_.query_time > 0 ? share / opt_.query_time : 1.0);
     q.termination.set_max_expansions(opt_.query_checks ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(work)) : 0);
-    // Under the time effort a base motion longer than `max_effort` times the
-    // top speed cannot cost less than `max_effort`: the grid may prove every path so.
-    if (g == motion::Group::kBase && opt_.effort == "time" && max_effort < kInf) {
-      q.max_length = std::max(0.0, max_effort) * limits_.base_linear_velocity;
+    // A base motion of length L lasts at least L over the top speed, and costs
+    // at least the effort of that long in place (EffortModel::dwell): one longer
+    // than `max_effort` allows is not wanted, and the grid may prove every path so.
+    const double per_second = effort_->dwell(1.0);
+    if (g == motion::Group::kBase && max_effort < kInf && per_second > 0) {
+      q.max_length = std::max(0.0, max_effort) / per_second * limits_.base_linear_velocity;
     }
     const auto t0 = Clock::now();
     auto r = m.plan(g, from, goal, mode, q, *effort_, {carried});
@@ -260,17 +262,14 @@ class Engine : public SkillContext {
            p.y() <= sc_.scene.y_max - margin;
   }
 
-  // An admissible bound of the effort of a base motion, for pruning: the
-  // straight-line time under the time effort; no bound (0) under energy.
-  double effort_bound(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
-    return opt_.effort == "time" ? base_bound(a, b) : 0.0;
-  }
+  // Admissible bounds of a motion's effort, for pruning: no motion is faster
+  // than the straight line at the limits, and a motion costs at least the
+  // effort of its duration spent in place (the time itself; the idle power's
+  // energy).
+  double effort_bound(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const { return effort_->dwell(base_bound(a, b)); }
 
-  // Admissible, for pruning: the arm's straight joint-space motion at its
-  // limits, under the time effort (any path between the two is no faster);
-  // 0 under energy.
+  // The arm's straight joint-space motion at its limits (any path between the two is no faster).
   double arm_bound(const motion::RobotMotion& m, const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
-    if (opt_.effort != "time") return 0.0;
     const Eigen::VectorXd from = m.extract(motion::Group::kArm, a);
     Eigen::VectorXd to = m.extract(motion::Group::kArm, b);
     for (std::size_t k = 0; k < sc_.groups.arm_joints.size() && static_cast<Eigen::Index>(k) < to.size(); ++k) {
@@ -279,7 +278,7 @@ class Engine : public SkillContext {
         to[i] = from[i] + std::remainder(to[i] - from[i], 2.0 * M_PI);  // the short way round
       }
     }
-    return motion::time_parameterize({from, to}, m.timing(motion::Group::kArm)).duration();
+    return effort_->dwell(motion::time_parameterize({from, to}, m.timing(motion::Group::kArm)).duration());
   }
 
   int add_node(const std::string& label, double cost, int parent, const std::string& edge) {

@@ -72,10 +72,8 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
     // release, and a drive that passes within reach of it (1.1 m) on the way.
     const Eigen::Vector2d a = s.q.head<2>(), o = s.poses.at(contact.object).translation().head<2>(), t = target.head<2>();
     double bound = effort_->action(motion::DiscreteAction::kGrasp) + effort_->action(motion::DiscreteAction::kRelease);
-    if (opt_.effort == "time") {
-      const double via = (o - a).norm() + (t - o).norm() - 2.0 * kPickRadius;
-      bound += std::max(base_bound(s.q, target), via / limits_.base_linear_velocity);
-    }
+    const double via = (o - a).norm() + (t - o).norm() - 2.0 * kPickRadius;
+    bound += effort_->dwell(std::max(base_bound(s.q, target), via / limits_.base_linear_velocity));
     if (cost_so_far + bound >= incumbent_) {
       trace("depth %d: prune relocating %s before sampling (%.2f + bound %.2f >= c* %.2f)", depth, contact.object.c_str(),
             cost_so_far, bound, incumbent_);
