@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,12 +18,9 @@
 #include "ctamp/io/world_builder.hpp"
 #include "ctamp/tamp/solver.hpp"
 
-namespace {
-ctamp::Termination* g_stop = nullptr;
-extern "C" void on_signal(int) {
-  if (g_stop) g_stop->request_stop();
-}
+#include "stop_on_signal.hpp"
 
+namespace {
 // A top-down picture: static objects grey, movable ones orange (dashed where
 // they started when moved), the base path of each action in its own colour.
 void write_svg(const std::string& path, const ctamp::io::LoadedScene& ls, const ctamp::tamp::Solution& sol) {
@@ -208,9 +204,7 @@ int main(int argc, char** argv) {
   if (trace) opt.trace = [](const std::string& line) { std::fprintf(stderr, "trace: %s\n", line.c_str()); };
   opt.time_limit = time_limit;
   opt.max_attempts = max_attempts;
-  g_stop = &opt.stop;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  const ctamp::apps::StopOnSignal stop_on_signal(opt.stop);
   tamp::Solution sol;
   execution::ConditionalPlan conditional;
   execution::ExecutionReport report;

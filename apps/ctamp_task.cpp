@@ -4,7 +4,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -13,12 +12,9 @@
 #include "ctamp/pddl/validator.hpp"
 #include "ctamp/task/search.hpp"
 
-namespace {
+#include "stop_on_signal.hpp"
 
-ctamp::Termination* g_termination = nullptr;
-extern "C" void on_signal(int) {
-  if (g_termination) g_termination->request_stop();
-}
+namespace {
 
 std::string fmt_number(double v) {
   char buf[64];
@@ -91,9 +87,7 @@ int main(int argc, char** argv) {
   opt.termination.set_time_limit(time_limit);
   opt.termination.set_max_expansions(max_expansions);
   opt.max_memory_bytes = static_cast<std::size_t>(max_memory_mb * 1024 * 1024);
-  g_termination = &opt.termination;
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  const ctamp::apps::StopOnSignal stop_on_signal(opt.termination);
 
   const auto t0 = std::chrono::steady_clock::now();
   pddl::Domain domain;

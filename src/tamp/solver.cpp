@@ -63,8 +63,13 @@ Solution solve(const io::LoadedScene& scene, const SolverOptions& options) {
   Solution base = run_engine(scene, first, detail::kInf);
   const bool have = base.status == Status::kSolved;
   if (options.trace) options.trace(have ? "baseline first: c* = " + std::to_string(base.total_effort) : "baseline first: no plan");
+  // Stopped, or the baseline spent the time: its answer is the solve's (a
+  // time limit of 0 would mean none at all).
+  const double left = options.time_limit - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const bool limited = options.time_limit > 0.0 && options.time_limit < 1e9;  // as Termination reads it
+  if ((limited && !(left > 0.0)) || options.stop.stop_requested()) return base;
   SolverOptions rest = options;
-  rest.time_limit = std::max(0.0, options.time_limit - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  if (limited) rest.time_limit = left;
   Solution best = run_engine(scene, rest, have ? base.total_effort : detail::kInf);
   // Nothing cheaper than the baseline's plan: that plan is the answer.
   if (best.status != Status::kSolved && have) std::swap(best, base);
