@@ -11,7 +11,7 @@ set(apps ctamp-validate ctamp-task)
 
 if(TARGET ctamp::tamp)
   find_package(nlohmann_json REQUIRED)
-  add_executable(ctamp-plan ctamp_plan.cpp)
+  add_executable(ctamp-plan ctamp_plan.cpp solution_json.cpp)
   target_link_libraries(ctamp-plan PRIVATE ctamp::tamp ctamp::execution CLI11::CLI11 nlohmann_json::nlohmann_json ctamp_build_flags)
   list(APPEND apps ctamp-plan)
 endif()

@@ -18,6 +18,7 @@
 #include "ctamp/io/world_builder.hpp"
 #include "ctamp/tamp/solver.hpp"
 
+#include "solution_json.hpp"
 #include "stop_on_signal.hpp"
 
 namespace {
@@ -273,36 +274,7 @@ int main(int argc, char** argv) {
   }
   if (!out_dir.empty()) {
     std::filesystem::create_directories(out_dir);
-    nlohmann::json j;
-    j["status"] = tamp::to_string(sol.status);
-    j["total_effort"] = sol.status == tamp::Status::kSolved ? nlohmann::json(sol.total_effort) : nlohmann::json(nullptr);
-    j["effort_model"] = effort;
-    j["mode"] = mode;
-    j["message"] = sol.message;
-    j["moved_objects"] = sol.moved_objects;
-    j["actions"] = nlohmann::json::array();
-    for (const auto& a : sol.actions) {
-      nlohmann::json ja{{"name", a.name}, {"args", a.args}, {"duration", a.duration}, {"effort", a.effort}};
-      if (!a.object.empty()) ja["object"] = a.object;
-      nlohmann::json path = nlohmann::json::array();
-      for (const auto& q : a.path) path.push_back(std::vector<double>(q.data(), q.data() + q.size()));
-      ja["path"] = path;
-      j["actions"].push_back(ja);
-    }
-    if (sol.status == tamp::Status::kSolved) {
-      const tamp::FinalState& f = sol.final_state;
-      nlohmann::json objects = nlohmann::json::object();
-      for (const auto& [name, p] : f.objects) objects[name] = std::vector<double>(p.begin(), p.end());
-      j["final_state"] = {{"base", {f.x, f.y, f.yaw}},
-                          {"objects", objects},
-                          {"held", f.held.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.held)},
-                          {"facts", f.facts}};
-    }
-    j["stats"] = {{"task_planner_calls", sol.stats.task_planner_calls}, {"motion_queries", sol.stats.motion_queries},
-                  {"lazy_queries", sol.stats.lazy_queries}, {"collision_checks", sol.stats.collision_checks},
-                  {"ktree_nodes", sol.stats.ktree_nodes}, {"branches_pruned", sol.stats.branches_pruned},
-                  {"task_seconds", sol.stats.task_seconds}, {"motion_seconds", sol.stats.motion_seconds},
-                  {"total_seconds", sol.stats.total_seconds}};
+    const nlohmann::json j = ctamp::apps::solution_json(ls, sol, mode, effort);
     std::ofstream(out_dir + "/solution.json") << j.dump(2) << "\n";
     write_svg(out_dir + "/plan.svg", ls, sol);
     if (execute) {

@@ -166,6 +166,8 @@ class Engine : public SkillContext {
  private:
   // Traverse from `s` over the root plan TP(s, goal), each action refined by its skill.
   Solution run_plan(const State& s, Clock::time_point t0);
+  // The tree's failed and pruned edges into Solution::failures.
+  void record_failures(const KTree<State>& tree);
   friend class RootRefiner;
   // The symbolic problem of the goal from `s` (the bridge: objects, places,
   // stances and their cost bounds, what the user skills add); `names` decodes its objects.

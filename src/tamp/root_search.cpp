@@ -112,6 +112,18 @@ class RootRefiner : public Refiner<State> {
   Engine& e_;
 };
 
+void Engine::record_failures(const KTree<State>& tree) {
+  for (int e = 0; e < tree.num_edges(); ++e) {
+    const auto& edge = tree.edge(e);
+    if (edge.status == EdgeStatus::kRefined) continue;
+    const char* kind = edge.status == EdgeStatus::kPruned          ? "pruned"
+                       : edge.reason == FailureReason::kProven   ? "proven"
+                       : edge.reason == FailureReason::kSampling ? "sampling"
+                                                                 : "budget";
+    sol_.failures.push_back({edge.action.text(), edge.why, kind});
+  }
+}
+
 Solution Engine::run_plan(const State& start, Clock::time_point t0) {
   KTree<State> tree;
   State s0 = start;
@@ -123,6 +135,7 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
   to.max_children = opt_.root_alternatives;
   to.stop = deadline_;
   const TraverseResult r = traverse(tree, root, refiner, to, root_incumbent_);
+  record_failures(tree);
   if (!r.solved) {
     std::string why;
     const bool budget = r.reason == FailureReason::kBudget || out_of_budget(why);

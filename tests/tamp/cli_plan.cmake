@@ -1,6 +1,6 @@
 # ctamp-plan on general goals end to end: the transport example's plan and its
 # solution.json final_state (the can on table2's top, the hand empty, the base
-# back at the start), the same plan from the same seed in two processes, and a
+# back at the start), its layout (joint names, trajectories, place poses), the same plan from the same seed in two processes, and a
 # misspelt goal name as bad input (exit 2, the scene file, its line, task.goal
 # and the name).
 #   cmake -DPLAN=<ctamp-plan> -DEXAMPLES=<examples dir> -DOUT=<dir> -P cli_plan.cmake
@@ -28,6 +28,43 @@ if(bx GREATER 0.1 OR bx LESS -0.1 OR by GREATER 0.1 OR by LESS -0.1)
 endif()
 if(NOT mug1x EQUAL -2.2)
   message(FATAL_ERROR "a distractor moved: mug1 x ${mug1x}")
+endif()
+# The layout of docs/solution-format.md: joint_names name every entry of a
+# configuration; every motion has its trajectory (a time per configuration,
+# rising from 0 to its duration); every place has the object's pose.
+string(JSON nq LENGTH "${j}" joint_names)
+string(JSON nq_final LENGTH "${j}" final_state q)
+string(JSON first_joint GET "${j}" joint_names 0)
+if(NOT nq EQUAL nq_final OR NOT first_joint MATCHES "/x$")
+  message(FATAL_ERROR "joint_names: ${nq} names (first ${first_joint}) for configurations of ${nq_final}")
+endif()
+string(JSON n_actions LENGTH "${j}" actions)
+math(EXPR last "${n_actions} - 1")
+set(motions 0)
+set(places 0)
+foreach(i RANGE ${last})
+  string(JSON name GET "${j}" actions ${i} name)
+  if(name STREQUAL "move-base" OR name STREQUAL "move-arm")
+    string(JSON nt LENGTH "${j}" actions ${i} trajectory time)
+    string(JSON np LENGTH "${j}" actions ${i} trajectory positions)
+    string(JSON nw LENGTH "${j}" actions ${i} trajectory positions 0)
+    math(EXPR lt "${nt} - 1")
+    string(JSON t_end GET "${j}" actions ${i} trajectory time ${lt})
+    string(JSON duration GET "${j}" actions ${i} duration)
+    math(EXPR motions "${motions} + 1")
+    if(NOT nt EQUAL np OR NOT nw EQUAL nq OR NOT t_end EQUAL duration)
+      message(FATAL_ERROR "action ${i} (${name}): ${nt} times, ${np} positions of ${nw}, ends at ${t_end} of ${duration} s")
+    endif()
+  elseif(name STREQUAL "place")
+    string(JSON pose_len LENGTH "${j}" actions ${i} object_pose)
+    math(EXPR places "${places} + 1")
+    if(NOT pose_len EQUAL 4)
+      message(FATAL_ERROR "place action ${i} without its object_pose [x, y, z, yaw]")
+    endif()
+  endif()
+endforeach()
+if(motions EQUAL 0 OR places EQUAL 0)
+  message(FATAL_ERROR "the transport plan has ${motions} motions and ${places} places")
 endif()
 # One seed drives every random choice: two processes with the same seed give
 # the same plan (the actions with their arguments, durations and efforts).

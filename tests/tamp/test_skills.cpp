@@ -111,6 +111,11 @@ TEST(Skills, AFailingSkillIsReportedWithItsReason) {
   EXPECT_EQ(s.status, tamp::Status::kUnsolvable);
   EXPECT_NE(s.message.find("no refinement of (wipe table_top"), std::string::npos) << s.message;
   EXPECT_NE(s.message.find("the sponge is dry"), std::string::npos) << s.message;
+  const auto f = std::find_if(s.failures.begin(), s.failures.end(),
+                              [](const tamp::StepFailure& x) { return x.step.rfind("(wipe table_top", 0) == 0; });
+  ASSERT_NE(f, s.failures.end());
+  EXPECT_EQ(f->kind, "proven");
+  EXPECT_NE(f->why.find("the sponge is dry"), std::string::npos) << f->why;
 }
 
 // Replaces the shipped move-base skill: every drive to a location through the context.

@@ -22,6 +22,13 @@ enum class EdgeStatus {
   kPruned,   ///< not worth refining: cost so far plus its bound reached c*
 };
 
+/// Why a refinement or a search failed.
+enum class FailureReason {
+  kProven,    ///< no refinement exists (a proof: e.g. no path at all)
+  kSampling,  ///< none was found among the samples tried
+  kBudget,    ///< the work budget (attempts, time) ran out
+};
+
 /// One action of a plan as the tree holds it: the action schema's name and
 /// its arguments (scene names).
 struct TreeAction {
@@ -48,6 +55,7 @@ class KTree {
     std::string why;         ///< failure or prune reason
     int tag = -1;            ///< the refiner's handle on its refinement (Refinement::tag)
     bool replan = false;     ///< the refinement did more than the action: the plan on is asked for anew
+    FailureReason reason = FailureReason::kProven;  ///< kFailed: of what kind
   };
   struct Node {
     State state;
@@ -73,7 +81,7 @@ class KTree {
   std::pair<int, int> add_child(int from, State s, std::string key, TreeAction action, double bound, double cost,
                                 int tag = -1, bool replan = false) {
     const int e = static_cast<int>(edges_.size());
-    edges_.push_back({from, -1, std::move(action), bound, cost, EdgeStatus::kRefined, "", tag, replan});
+    edges_.push_back({from, -1, std::move(action), bound, cost, EdgeStatus::kRefined, "", tag, replan, FailureReason::kProven});
     nodes_[static_cast<std::size_t>(from)].out_edges.push_back(e);
     int id = find(key);
     if (id < 0) {
@@ -93,8 +101,9 @@ class KTree {
   }
 
   /// An edge that was not refined (failed or pruned), kept for the record.
-  int add_dead_edge(int from, TreeAction action, double bound, EdgeStatus status, std::string why) {
-    edges_.push_back({from, -1, std::move(action), bound, kInf, status, std::move(why), -1, false});
+  int add_dead_edge(int from, TreeAction action, double bound, EdgeStatus status, std::string why,
+                    FailureReason reason = FailureReason::kProven) {
+    edges_.push_back({from, -1, std::move(action), bound, kInf, status, std::move(why), -1, false, reason});
     nodes_[static_cast<std::size_t>(from)].out_edges.push_back(static_cast<int>(edges_.size()) - 1);
     return static_cast<int>(edges_.size()) - 1;
   }

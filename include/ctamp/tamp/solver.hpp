@@ -134,6 +134,13 @@ struct FinalState {
   std::vector<std::vector<std::string>> facts;           ///< atoms user skills made true: predicate, then arguments
 };
 
+/// A step of the root plan that was not carried out on some branch.
+struct StepFailure {
+  std::string step;  ///< the plan's step, e.g. "(pick can)" or "(move-base goal)"
+  std::string why;   ///< what the skill found, or why it was not worth refining
+  std::string kind;  ///< "proven" (no refinement exists), "sampling", "budget" or "pruned"
+};
+
 struct Solution {
   Status status = Status::kLimitReached;
   std::vector<SolvedAction> actions;
@@ -143,6 +150,9 @@ struct Solution {
   std::string message;                     ///< why, when not solved; what was tried
   std::vector<KTreeNode> ktree;
   FinalState final_state;                  ///< set when solved
+  /// The root search's dead ends, in the order met (also when solved: the
+  /// branches the plan does not take).
+  std::vector<StepFailure> failures;
 };
 
 /// Solves the scene's task: its goal (task.goal, a conjunction read by

@@ -110,7 +110,7 @@ class Search {
     ++result_.pruned;
   }
   void fail(int v, const TreeAction& a, double b, const std::string& why, FailureReason reason) {
-    tree_.add_dead_edge(v, a, b, EdgeStatus::kFailed, why);
+    tree_.add_dead_edge(v, a, b, EdgeStatus::kFailed, why, reason);
     result_.why = why;
     result_.reason = reason;
     if (std::find(result_.failures.begin(), result_.failures.end(), why) == result_.failures.end()) {

@@ -21,13 +21,6 @@
 
 namespace ctamp::tamp {
 
-/// Why a refinement or a search failed.
-enum class FailureReason {
-  kProven,    ///< no refinement exists (a proof: e.g. no path at all)
-  kSampling,  ///< none was found among the samples tried
-  kBudget,    ///< the work budget (attempts, time) ran out
-};
-
 /// One way to carry out an action from a state.
 template <class State>
 struct Refinement {

@@ -23,6 +23,14 @@ SkillResult outcomes_of(Branch best, std::vector<Branch> alternatives) {
   return r;
 }
 
+// The best branch and its alternatives of a skill that weighs several.
+template <typename Refine>
+SkillResult with_alternatives(Refine refine) {
+  std::vector<Branch> alternatives;
+  Branch best = refine(&alternatives);
+  return outcomes_of(std::move(best), std::move(alternatives));
+}
+
 class BuiltinSkill : public Skill {
  public:
   explicit BuiltinSkill(Engine& e) : e_(e) {}
@@ -49,9 +57,9 @@ class PickSkill : public BuiltinSkill {
     return {e_.grasp_effort(), first ? StandArea{p, p, kPickRadius} : workspace()};
   }
   SkillResult refine(SkillContext&, const WorldState& s, const TreeAction& a, double) override {
-    std::vector<Branch> alternatives;
-    Branch b = e_.fetch(State(s, e_.context_node), a.args[0], e_.context_node, &alternatives);
-    return outcomes_of(std::move(b), std::move(alternatives));
+    return with_alternatives([&](std::vector<Branch>* alts) {
+      return e_.fetch(State(s, e_.context_node), a.args[0], e_.context_node, alts);
+    });
   }
 };
 
@@ -84,9 +92,9 @@ class PlaceSkill : public BuiltinSkill {
     return {e_.release_effort(), workspace()};
   }
   SkillResult refine(SkillContext&, const WorldState& s, const TreeAction& a, double) override {
-    std::vector<Branch> alternatives;
-    Branch b = e_.place_on(State(s, e_.context_node), a.args[1], e_.context_node, &alternatives);
-    return outcomes_of(std::move(b), std::move(alternatives));
+    return with_alternatives([&](std::vector<Branch>* alts) {
+      return e_.place_on(State(s, e_.context_node), a.args[1], e_.context_node, alts);
+    });
   }
 };
 
