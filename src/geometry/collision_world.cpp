@@ -512,7 +512,16 @@ bool CollisionWorld::robot_self_collision(const std::vector<Isometry>& link_pose
   return self_collision_posed();
 }
 
-bool CollisionWorld::self_collision_posed() const {
+std::vector<std::pair<int, int>> CollisionWorld::self_colliding_links(const std::vector<Isometry>& link_poses) const {
+  impl_->pose_robot(link_poses);
+  std::vector<std::pair<int, int>> pairs;
+  self_collision_posed(&pairs);
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  return pairs;
+}
+
+bool CollisionWorld::self_collision_posed(std::vector<std::pair<int, int>>* pairs) const {
   auto& bodies = impl_->bodies;
   if (!impl_->body_pairs_valid) {
     impl_->body_pairs.clear();
@@ -546,8 +555,11 @@ bool CollisionWorld::self_collision_posed() const {
     const Impl::Body& y = bodies[j];
     if (!x.fcl->getAABB().overlap(y.fcl->getAABB())) continue;
     if (apart(x.cap_r, x.world_a, x.world_b, y.cap_r, y.world_a, y.world_b)) continue;
-    if (collide(x.fcl.get(), y.fcl.get())) return true;
+    if (!collide(x.fcl.get(), y.fcl.get())) continue;
+    if (!pairs) return true;
+    pairs->emplace_back(std::min(x.spec.link, y.spec.link), std::max(x.spec.link, y.spec.link));
   }
+  if (pairs) return !pairs->empty();  // the links' own pairs only
   // A carried object belongs to its link and may touch its touch links.
   const auto& slots = impl_->attached_slots;
   for (std::size_t k = 0; k < slots.size(); ++k) {

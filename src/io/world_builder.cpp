@@ -84,13 +84,24 @@ LoadedScene build_scene(const Scene& scene) {
     }
     fail(scene, "robot.base", "the robot starts in collision with " + names);
   }
+  // The colliding link pairs, for the message: a user with a robot of their
+  // own learns which pair to disable or which joint value to change.
+  auto pairs = [&]() {
+    std::string out_pairs;
+    for (const auto& [a, b] : out.world.self_colliding_links(data.link_poses)) {
+      out_pairs += (out_pairs.empty() ? "" : ", ") + m.links()[a].name + " and " + m.links()[b].name;
+    }
+    return out_pairs;
+  };
   if (out.world.robot_self_collision(data.link_poses)) {
-    fail(scene, "robot.arm", "the robot starts in self collision (disable the pair in robot.disabled_collisions if intended)");
+    fail(scene, "robot.arm", "the robot starts in self collision: " + pairs() +
+                                 " (disable the pair in robot.disabled_collisions if intended)");
   }
   for (const auto& [name, q] : out.poses) {
     robot::forward_kinematics(m, q, data);
     if (out.world.robot_self_collision(data.link_poses)) {
-      fail(scene, "robot.poses." + name, "the pose is in self collision (disable the pair in robot.disabled_collisions if intended)");
+      fail(scene, "robot.poses." + name,
+           "the pose is in self collision: " + pairs() + " (disable the pair in robot.disabled_collisions if intended)");
     }
   }
   for (const auto& [a, b] : overlapping_objects(scene)) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <regex>
+
 #include "ctamp/io/world_builder.hpp"
 
 using namespace ctamp;
@@ -67,6 +69,17 @@ TEST(WorldBuilder, ChecksArmValuesAndNames) {
             std::string::npos);
   EXPECT_EQ(error_of(scene("  velocity_limits: {wrist: 1.0}\n", kTwoBoxes)),
             "robot.velocity_limits.wrist | no joint 'wrist' in the URDF");
+}
+
+// The elbow folded to its limit puts the forearm into the upper arm: the
+// message names the links, so a user knows which pair to disable.
+TEST(WorldBuilder, SelfCollisionNamesTheLinks) {
+  const std::string start = error_of(scene("  arm: {arm_joint_3: 2.6}\n", kTwoBoxes));
+  EXPECT_EQ(start.substr(0, 12), "robot.arm | ") << start;
+  EXPECT_TRUE(std::regex_search(start, std::regex("self collision: \\w+ and \\w+( \\(|, )"))) << start;
+  const std::string pose = error_of(scene("  poses: {carry: {arm_joint_3: 2.6}}\n", kTwoBoxes));
+  EXPECT_EQ(pose.substr(0, 20), "robot.poses.carry | ") << pose;
+  EXPECT_TRUE(std::regex_search(pose, std::regex("self collision: \\w+ and \\w+"))) << pose;
 }
 
 TEST(WorldBuilder, NamedPosesAreFullConfigurationsAndChecked) {

@@ -94,6 +94,9 @@ class CollisionWorld {
   bool robot_in_collision(const std::vector<Isometry>& link_poses, CheckMode mode) const;
   /// True if two robot bodies (or a body and a carried object) collide, except disabled pairs.
   bool robot_self_collision(const std::vector<Isometry>& link_poses) const;
+  /// The pairs of robot links (index pairs, smaller first, sorted) whose bodies
+  /// collide, except disabled pairs: what robot_self_collision found, named.
+  std::vector<std::pair<int, int>> self_colliding_links(const std::vector<Isometry>& link_poses) const;
   /// robot_in_collision, then (with `check_self`) robot_self_collision, the
   /// robot posed once for both: the validity check of the planners.
   bool robot_collides(const std::vector<Isometry>& link_poses, CheckMode mode, bool check_self) const;
@@ -120,7 +123,9 @@ class CollisionWorld {
   void reset_stats();
 
  private:
-  bool self_collision_posed() const;  // robot_self_collision with the robot as last posed
+  // robot_self_collision with the robot as last posed; with `pairs`, every
+  // colliding pair of links into it (carried objects not checked).
+  bool self_collision_posed(std::vector<std::pair<int, int>>* pairs = nullptr) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
