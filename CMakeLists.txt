@@ -16,6 +16,7 @@ option(CTAMP_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; instruments
 option(CTAMP_SYMBOLIC_ONLY "Build only the pddl and task modules (no OMPL, FCL, urdfdom, assimp)" OFF)
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
 option(CTAMP_INSTALL "Generate the install target" ${CTAMP_TOP_LEVEL})
+option(CTAMP_PYTHON "Build the Python module (pybind11) when Python and pybind11 are found" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -64,6 +65,7 @@ set(CTAMP_INSTALL_PDDL_DIR ${CMAKE_INSTALL_DATADIR}/ctamp/pddl)
 
 add_subdirectory(src)
 add_subdirectory(apps)
+add_subdirectory(src/python)
 
 if(CTAMP_BUILD_TESTS)
   enable_testing()

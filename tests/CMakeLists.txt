@@ -118,3 +118,22 @@ if(TARGET ctamp::tamp)
   set_tests_properties(cli_plan PROPERTIES LABELS integration)
 endif()
 include(${CMAKE_CURRENT_SOURCE_DIR}/leakcheck.cmake)
+
+# The Python module (src/python) with pytest, when both are there.
+if(CTAMP_PYTHON_MODULE_DIR)
+  # Debian's interpreter, whose packages (python3-numpy, python3-pytest) scripts/deps.sh
+# installs, before any other on the PATH (pyenv, a venv) unless one is asked for.
+if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy" RESULT_VARIABLE _no_pytest OUTPUT_QUIET ERROR_QUIET)
+  if(_no_pytest EQUAL 0)
+    add_test(NAME python_bindings
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python_bindings PROPERTIES LABELS integration TIMEOUT 600
+      ENVIRONMENT "PYTHONPATH=${CTAMP_PYTHON_MODULE_DIR};CTAMP_EXAMPLES_DIR=${PROJECT_SOURCE_DIR}/examples;CTAMP_PLAN=$<TARGET_FILE:ctamp-plan>;CTAMP_BENCH_DIR=${CTAMP_BENCH_DIR}")
+  else()
+    message(WARNING "ctamp: pytest or numpy not found: the Python tests are not added (Debian: python3-pytest python3-numpy)")
+  endif()
+endif()

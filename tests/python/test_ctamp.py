@@ -1,0 +1,116 @@
+"""The Python module against the same examples as the C++ tests: a NAMO solve in both
+modes, the solution's parts, the errors with their places, Ctrl-C, the task planner,
+and the same plan as ctamp-plan for one seed."""
+import json
+import os
+import subprocess
+import sys
+import threading
+import _thread
+
+import numpy as np
+import pytest
+
+import ctamp
+
+EXAMPLES = os.environ["CTAMP_EXAMPLES_DIR"]
+NAMO = os.path.join(EXAMPLES, "namo", "long_detour.yaml")
+
+
+def test_namo_effort_mode_moves_the_board_and_beats_the_baseline():
+    scene = ctamp.load_scene(NAMO)
+    effort = ctamp.solve(scene, mode="effort", seed=1, time_limit=60)
+    baseline = ctamp.solve(scene, mode="blocked-only", seed=1, time_limit=60)
+    assert effort.solved and baseline.solved, (effort.message, baseline.message)
+    assert effort.moved_objects == ["board"]
+    assert baseline.moved_objects == []
+    assert effort.total_effort < baseline.total_effort
+    assert ctamp.unmet_goal(scene, effort) == []
+    assert abs(sum(a.effort for a in effort.actions) - effort.total_effort) < 1e-9
+    assert "Solution(solved" in repr(effort)
+
+
+def test_actions_carry_paths_times_and_place_poses():
+    scene = ctamp.load_scene(NAMO)
+    sol = ctamp.solve(scene, seed=1)
+    nq = len(scene.q_start)
+    motions = [a for a in sol.actions if a.name in ("move-base", "move-arm")]
+    assert motions
+    for a in motions:
+        assert isinstance(a.path, np.ndarray) and a.path.shape[1] == nq
+        assert len(a.times) == a.path.shape[0]
+        assert a.times[0] == 0 and abs(a.times[-1] - a.duration) < 1e-9
+    places = [a for a in sol.actions if a.name == "place"]
+    assert places and len(places[0].object_pose) == 4
+    board = sol.final_state.objects["board"]
+    assert board[:2] == pytest.approx(places[0].object_pose[:2])
+    assert sol.final_state.held == ""
+    assert sol.stats["motion_queries"] > 0
+
+
+def test_a_misspelt_goal_is_a_scene_error_with_its_place():
+    scene = ctamp.load_scene(NAMO)
+    scene.goal = "(robot-at nowhere)"
+    with pytest.raises(ctamp.SceneError) as e:
+        ctamp.solve(scene)
+    assert e.value.key == "task.goal"
+    assert e.value.file.endswith("long_detour.yaml") and e.value.line > 0
+    assert "unknown location 'nowhere'" in str(e.value)
+
+
+def test_a_bad_scene_file_is_a_scene_error(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("robot: {urdf: missing.urdf}\ntusk: {}\n")
+    with pytest.raises(ctamp.SceneError) as e:
+        ctamp.load_scene(str(bad))
+    assert e.value.file == str(bad)
+    assert isinstance(e.value, ctamp.Error)
+
+
+def test_ctrl_c_stops_a_solve_and_raises_keyboard_interrupt():
+    scene = ctamp.load_scene(os.path.join(EXAMPLES, "cluttered_table", "table.yaml"))
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        ctamp.solve(scene, time_limit=300)
+    timer.cancel()
+
+
+def test_the_task_planner_plans_and_parse_errors_keep_their_place(tmp_path):
+    domain = os.path.join(os.path.dirname(EXAMPLES), "pddl", "mobile_manipulator", "domain.pddl")
+    problem = tmp_path / "p.pddl"
+    problem.write_text("""(define (problem p) (:domain mobile-manipulator)
+  (:objects b1 b2 - base-pose)
+  (:init (robot-at b1) (arm-at tucked) (hand-empty) (= (total-cost) 0)
+         (= (drive-cost b1 b2) 3) (= (drive-cost b2 b1) 3) (= (drive-cost b1 b1) 0) (= (drive-cost b2 b2) 0)
+         (= (arm-cost tucked extended) 1) (= (arm-cost extended tucked) 1)
+         (= (arm-cost tucked tucked) 0) (= (arm-cost extended extended) 0))
+  (:goal (robot-at b2)) (:metric minimize (total-cost)))""")
+    r = ctamp.task.plan(domain, str(problem), search="astar")
+    assert r["status"] == "solved" and r["cost"] == 3
+    assert r["plan"].strip() == "(move-base b1 b2)"
+    broken = tmp_path / "broken.pddl"
+    broken.write_text("(define (problem p) (:domain mobile-manipulator)\n  (:objects b1 - base-pose\n")
+    with pytest.raises(ctamp.ParseError) as e:
+        ctamp.task.plan(domain, str(broken))
+    assert e.value.file == str(broken) and e.value.line >= 2
+
+
+def test_python_and_ctamp_plan_give_the_same_plan_for_one_seed(tmp_path):
+    # Each in a fresh process: OMPL's random stream runs on across solves in one.
+    script = ("import ctamp, json, sys; s = ctamp.solve(ctamp.load_scene(sys.argv[1]), seed=3); "
+              "print(json.dumps([[a.name, a.args, round(a.duration, 9)] for a in s.actions]))")
+    py = subprocess.run([sys.executable, "-c", script, NAMO], capture_output=True, text=True, check=True)
+    out = tmp_path / "out"
+    subprocess.run([os.environ["CTAMP_PLAN"], NAMO, "--seed", "3", "--out", str(out)], capture_output=True, check=True)
+    cli = json.loads((out / "solution.json").read_text())
+    assert json.loads(py.stdout) == [[a["name"], a["args"], round(a["duration"], 9)] for a in cli["actions"]]
+
+
+def test_the_python_example_prints_both_modes():
+    script = os.path.join(EXAMPLES, "python", "namo_modes.py")
+    out = subprocess.run([sys.executable, script], capture_output=True, text=True, check=True).stdout.splitlines()
+    rows = [line.split() for line in out[1:]]
+    assert len(rows) == 4 and all(r[2] == "solved" for r in rows), out
+    long_effort, long_baseline = float(rows[2][3]), float(rows[3][3])
+    assert rows[2][5] == "board" and long_effort < long_baseline
