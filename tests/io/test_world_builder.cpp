@@ -1,7 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <regex>
-
 #include "ctamp/io/world_builder.hpp"
 
 using namespace ctamp;
@@ -74,12 +72,20 @@ TEST(WorldBuilder, ChecksArmValuesAndNames) {
 // The elbow folded to its limit puts the forearm into the upper arm: the
 // message names the links, so a user knows which pair to disable.
 TEST(WorldBuilder, SelfCollisionNamesTheLinks) {
+  // "...self collision: LINK and LINK (disable ...)", the links of the URDF.
+  const auto names_a_pair = [](const std::string& msg) {
+    const std::size_t at = msg.find("self collision: ");
+    if (at == std::string::npos) return false;
+    const std::string pair = msg.substr(at + 16, msg.find(" (", at) - at - 16);
+    const std::size_t sep = pair.find(" and ");
+    return sep != std::string::npos && pair.substr(0, 4) == "arm_" && pair.substr(sep + 5, 4) == "arm_";
+  };
   const std::string start = error_of(scene("  arm: {arm_joint_3: 2.6}\n", kTwoBoxes));
   EXPECT_EQ(start.substr(0, 12), "robot.arm | ") << start;
-  EXPECT_TRUE(std::regex_search(start, std::regex("self collision: \\w+ and \\w+( \\(|, )"))) << start;
+  EXPECT_TRUE(names_a_pair(start)) << start;
   const std::string pose = error_of(scene("  poses: {carry: {arm_joint_3: 2.6}}\n", kTwoBoxes));
   EXPECT_EQ(pose.substr(0, 20), "robot.poses.carry | ") << pose;
-  EXPECT_TRUE(std::regex_search(pose, std::regex("self collision: \\w+ and \\w+"))) << pose;
+  EXPECT_TRUE(names_a_pair(pose)) << pose;
 }
 
 TEST(WorldBuilder, NamedPosesAreFullConfigurationsAndChecked) {
