@@ -1,6 +1,7 @@
 ; A mobile manipulator: a wheeled base that drives between base poses, an arm
 ; that is tucked for driving and extended to manipulate, and a parallel gripper.
-; The four action kinds of the paper: move the base, move the arm, pick, place.
+; The four action kinds of the paper: move the base, move the arm, pick, place;
+; and Stilman's NAMO primitives, push and pull an object over the floor.
 ; Costs are efforts (seconds of execution): the TAMP engine replaces the static
 ; cost functions by the durations of the planned trajectories.
 (define (domain mobile-manipulator)
@@ -22,13 +23,15 @@
     (reachable ?p - place ?b - base-pose)     ; the arm reaches ?p from ?b (IK found)
     (occludes ?q - place ?p - place)          ; an item at ?q blocks every grasp at ?p
     (in-region ?p - place ?s - surface)       ; place ?p lies on surface ?s
-    (on ?o - item ?s - surface))              ; ?o rests on ?s (a goal fluent)
+    (on ?o - item ?s - surface)               ; ?o rests on ?s (a goal fluent)
+    (slide-line ?o - item ?p ?q - place ?b ?c - base-pose))  ; pushing or pulling ?o from ?p to ?q takes the base from ?b to ?c
   (:functions
     (total-cost) - number
     (drive-cost ?from ?to - base-pose) - number
     (arm-cost ?from ?to - arm-conf) - number
     (grasp-cost ?p - place) - number
-    (release-cost ?p - place) - number)
+    (release-cost ?p - place) - number
+    (slide-cost ?p ?q - place) - number)
 
   (:action move-base
     :parameters (?from ?to - base-pose)
@@ -55,4 +58,22 @@
     :precondition (and (robot-at ?b) (arm-at extended) (holding ?o) (place-free ?p) (reachable ?p ?b))
     :effect (and (item-at ?o ?p) (not (place-free ?p)) (hand-empty) (not (holding ?o))
                  (forall (?s - surface) (when (in-region ?p ?s) (on ?o ?s)))
-                 (increase (total-cost) (release-cost ?p)))))
+                 (increase (total-cost) (release-cost ?p))))
+
+  ; The robot behind ?o drives forward with it (push), or in front of it backs
+  ; away with it in tow (pull). The engine moves objects out of the way of a
+  ; motion this way (its skills find the line and the distance); it declares no
+  ; slide lines to the task planner yet, so no root plan slides an object to a goal.
+  (:action push
+    :parameters (?o - item ?p ?q - place ?b ?c - base-pose)
+    :precondition (and (robot-at ?b) (arm-at tucked) (hand-empty) (item-at ?o ?p) (place-free ?q) (slide-line ?o ?p ?q ?b ?c))
+    :effect (and (not (item-at ?o ?p)) (place-free ?p) (item-at ?o ?q) (not (place-free ?q))
+                 (not (robot-at ?b)) (robot-at ?c)
+                 (increase (total-cost) (slide-cost ?p ?q))))
+
+  (:action pull
+    :parameters (?o - item ?p ?q - place ?b ?c - base-pose)
+    :precondition (and (robot-at ?b) (arm-at tucked) (hand-empty) (item-at ?o ?p) (place-free ?q) (slide-line ?o ?p ?q ?b ?c))
+    :effect (and (not (item-at ?o ?p)) (place-free ?p) (item-at ?o ?q) (not (place-free ?q))
+                 (not (robot-at ?b)) (robot-at ?c)
+                 (increase (total-cost) (slide-cost ?p ?q)))))

@@ -14,7 +14,10 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-bool is_motion(const tamp::SolvedAction& a) { return a.name == "move-base" || a.name == "move-arm"; }
+// A push or pull is a base motion with the object sliding along.
+bool is_motion(const tamp::SolvedAction& a) {
+  return a.name == "move-base" || a.name == "move-arm" || a.name == "push" || a.name == "pull";
+}
 
 std::string fmt(double v) {
   if (!std::isfinite(v)) return "inf";
@@ -111,6 +114,9 @@ WorldState state_after(const io::LoadedScene& base, const WorldState& start,
       s.q = a.path.back();
       if (!s.held.empty()) {
         if (auto* o = s.find(s.held)) o->pose = tool_at(s.q) * in_tool;
+      }
+      if (!a.object.empty()) {
+        if (auto* o = s.find(a.object)) o->pose = a.object_pose;  // slid
       }
     } else if (a.name == "pick") {
       s.held = a.object;

@@ -17,7 +17,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-bool is_motion(const tamp::SolvedAction& a) { return a.name == "move-base" || a.name == "move-arm"; }
+// A push or pull (is_slide) is a base motion with its object sliding along.
+bool is_slide(const tamp::SolvedAction& a) { return a.name == "push" || a.name == "pull"; }
+bool is_motion(const tamp::SolvedAction& a) { return a.name == "move-base" || a.name == "move-arm" || is_slide(a); }
 
 double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 
@@ -91,6 +93,7 @@ class Executor {
   ConditionalPlan plan_;
   int branch_ = 0;
   std::string expected_held_;
+  std::string sliding_;  // the object a push or pull is moving with the base: seen moving as expected
   double time_ = 0.0;
 };
 
@@ -111,7 +114,7 @@ bool Executor::integrate(const Observation& obs, std::size_t idx) {
       continue;
     }
     const double moved = (b->pose.translation() - o.pose.translation()).norm();
-    const bool in_hand = o.name == obs.held || o.name == belief_.held;
+    const bool in_hand = o.name == obs.held || o.name == belief_.held || o.name == sliding_;
     if (!in_hand && moved > opt_.pose_tolerance) {
       event(idx, "seen", o.name + " is not where it was believed: at " + xy(o.pose) + ", " + std::to_string(moved).substr(0, 4) +
                              " m from " + xy(b->pose));
@@ -184,6 +187,7 @@ std::string Executor::check(std::size_t idx, const Eigen::VectorXd& q_now, std::
       std::vector<std::string> ignore;
       if (i + 1 < a.size() && a[i + 1].name == "pick") ignore.push_back(a[i + 1].object);
       if (i > 0 && a[i - 1].name == "place") ignore.push_back(a[i - 1].object);
+      if (is_slide(act)) ignore.push_back(act.object);
       if (!act.path.empty()) {
         for (const auto& t : rm.world().touching_movables(fk(i == idx ? q : act.path.front()))) ignore.push_back(t);
       }
@@ -205,6 +209,7 @@ std::string Executor::check(std::size_t idx, const Eigen::VectorXd& q_now, std::
         }
         q = act.path[k];
       }
+      if (is_slide(act) && rm.world().has_object(act.object)) rm.world().set_pose(act.object, act.object_pose);
     } else if (act.name == "pick") {
       if (!held.empty()) return "the gripper holds " + held + " at the pick of " + act.object;
       const io::SceneObject* o = belief_.find(act.object);
@@ -362,6 +367,13 @@ ExecutionReport Executor::run() {
     ex.start = time_;
     if (is_motion(a)) {
       const auto& times = a.trajectory.times();
+      if (is_slide(a)) {
+        // Making and breaking contact: the part of its duration that is not the motion.
+        const double contact = std::max(0.0, a.duration - a.trajectory.duration());
+        time_ += contact;
+        ex.duration += contact;
+        sliding_ = a.object;
+      }
       const bool timed = times.size() == a.path.size();
       Eigen::VectorXd q = belief_.q;
       std::string stop;
@@ -370,7 +382,7 @@ ExecutionReport Executor::run() {
         const double seg = timed ? times[k] - times[k - 1] : a.duration / static_cast<double>(a.path.size() - 1);
         for (const auto& p : steps) {
           const double dt = seg / static_cast<double>(steps.size());
-          const StepStatus st = world_.move_to(p, dt);
+          const StepStatus st = is_slide(a) ? world_.slide_to(p, a.object, dt) : world_.move_to(p, dt);
           if (st != StepStatus::kOk) {  // the robot did not move: no time, no effort
             stop = "the robot was stopped: " + to_string(st);
             break;
@@ -386,6 +398,7 @@ ExecutionReport Executor::run() {
           }
         }
       }
+      sliding_.clear();
       ex.effort = a.duration > 0 ? a.effort * std::min(1.0, ex.duration / a.duration) : a.effort;
       ex.completed = stop.empty();
       rep_.executed.push_back(ex);

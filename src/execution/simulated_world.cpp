@@ -82,6 +82,28 @@ StepStatus SimulatedWorld::move_to(const Eigen::VectorXd& q, double dt) {
   return StepStatus::kOk;
 }
 
+StepStatus SimulatedWorld::slide_to(const Eigen::VectorXd& q, const std::string& object, double dt) {
+  io::SceneObject* o = state_.find(object);
+  if (!o || object == state_.held) return StepStatus::kCollision;
+  // The object keeps its place in the base's frame.
+  auto planar = [](const Eigen::VectorXd& c) {
+    geometry::Isometry t = geometry::Isometry::Identity();
+    t.translation() << c[0], c[1], 0.0;
+    t.linear() = Eigen::AngleAxisd(c[2], Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    return t;
+  };
+  const geometry::Isometry before = o->pose, after = planar(q) * planar(state_.q).inverse() * before;
+  world_.set_pose(object, after);
+  StepStatus st = world_.objects_touching(object).empty() ? move_to(q, dt) : StepStatus::kCollision;
+  if (st == StepStatus::kOk) {
+    o->pose = after;
+  } else {
+    world_.set_pose(object, before);
+    fire_due(false);
+  }
+  return st;
+}
+
 StepStatus SimulatedWorld::grasp(const std::string& object, double duration) {
   time_ += duration;
   fire_due(false);

@@ -280,7 +280,7 @@ class MapView {
 RobotSpec read_robot(const Reader& r, const YAML::Node& node) {
   const MapView m(r, node, "robot",
                   {"urdf", "package_paths", "base", "arm", "poses", "arm_root", "tool", "gripper", "disabled_collisions",
-                   "velocity_limits", "base_velocity", "base_acceleration"});
+                   "velocity_limits", "base_velocity", "base_acceleration", "push_speed", "push_force"});
   RobotSpec robot;
   robot.urdf = r.existing_file(m.need("urdf"), m.at("urdf"));
   if (auto n = m.get("package_paths")) {
@@ -329,6 +329,8 @@ RobotSpec read_robot(const Reader& r, const YAML::Node& node) {
     if (auto x = v.get("linear")) robot.base_linear_acceleration = r.positive(*x, v.at("linear"));
     if (auto x = v.get("angular")) robot.base_angular_acceleration = r.positive(*x, v.at("angular"));
   }
+  if (auto n = m.get("push_speed")) robot.push_speed = r.positive(*n, m.at("push_speed"));
+  if (auto n = m.get("push_force")) robot.push_force = r.positive(*n, m.at("push_force"));
   return robot;
 }
 
@@ -422,6 +424,19 @@ geometry::Shape read_shape(const Reader& r, const MapView& m, SceneObject& objec
   }
 }
 
+// `movable: [grasp, push, pull]`: exactly the ways listed, at least one.
+void read_ways(const Reader& r, const YAML::Node& n, const std::string& path, SceneObject& object) {
+  const std::vector<std::string> ways = r.strings(n, path);
+  if (ways.empty()) r.fail(n, path, "list at least one of grasp, push, pull (or write movable: false)");
+  object.movable = object.ways_given = true;
+  for (std::size_t i = 0; i < ways.size(); ++i) {
+    bool* flag = ways[i] == "grasp" ? &object.graspable : ways[i] == "push" ? &object.pushable
+               : ways[i] == "pull"  ? &object.pullable : nullptr;
+    if (!flag) r.fail(n[i], index_path(path, i), "unknown way to move an object '" + ways[i] + "' (known: grasp, push, pull)");
+    *flag = true;
+  }
+}
+
 // One object map. `need_pose`: objects of a scene stand somewhere; an object
 // that may be in the hand has no pose of its own. `default_movable`: objects
 // of events (in the hand, occluders) are movable unless they say otherwise.
@@ -429,20 +444,28 @@ SceneObject read_object(const Reader& r, const YAML::Node& node, const std::stri
                         bool default_movable) {
   const MapView m(r, node, path,
                   {"name", "shape", "size", "radius", "length", "file", "scale", "pose", "movable", "graspable",
-                   "mass"});
+                   "mass", "friction"});
   SceneObject object;
   object.name = r.name(m.need("name"), m.at("name"));
   object.shape = read_shape(r, m, object);
   if (need_pose || m.has("pose")) object.pose = read_pose(r, m.need("pose"), m.at("pose"));
   object.movable = default_movable;
-  if (auto n = m.get("movable")) object.movable = r.boolean(*n, m.at("movable"));
-  object.graspable = object.movable;
+  if (auto n = m.get("movable")) {
+    if (n->IsSequence()) {
+      read_ways(r, *n, m.at("movable"), object);
+    } else {
+      object.movable = r.boolean(*n, m.at("movable"));
+    }
+  }
+  if (!object.ways_given) object.graspable = object.pushable = object.pullable = object.movable;
   if (auto n = m.get("graspable")) {
+    if (object.ways_given) r.fail(*n, m.at("graspable"), "give 'grasp' in the list of 'movable' instead");
     object.graspable = r.boolean(*n, m.at("graspable"));
     // Grasping means carrying the object away: a fixed object cannot be.
     if (object.graspable && !object.movable) r.fail(*n, m.at("graspable"), "a graspable object must be movable");
   }
   if (auto n = m.get("mass")) object.mass = r.non_negative(*n, m.at("mass"));
+  if (auto n = m.get("friction")) object.friction = r.non_negative(*n, m.at("friction"));
   return object;
 }
 
@@ -676,7 +699,7 @@ FaultScript read_faults(const Reader& r, const YAML::Node& root, const std::stri
           o.shape = geometry::Shape::box(size.x(), size.y(), size.z());
         }
         o.movable = f.type == T::kNewMovable;
-        o.graspable = o.movable;
+        o.graspable = o.pushable = o.pullable = o.movable;
         if (auto n = m.get("mass")) o.mass = r.non_negative(*n, m.at("mass"));
         if (auto n = m.get("pose")) {
           // [x, y, yaw] stands it on the floor; [x, y, z, yaw] puts its centre at z (on a table).

@@ -25,6 +25,7 @@ double EnergyEffort::motion(const Trajectory& t, const MotionContext& context) c
   double e = idle_power_ * t.duration();
   const double load = 1.0 + per_kg_ * context.carried_mass;
   for (const Eigen::VectorXd& d : t.channel_displacements()) {
+    if (d.size() > 0) e += context.drag_force * d[0];
     // One coefficient serves every channel of every group (base: 2, arm: one per joint).
     if (work_.size() == 1) {
       e += work_[0] * d.sum() * load;

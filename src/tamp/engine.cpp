@@ -33,7 +33,7 @@ Engine::Engine(const io::LoadedScene& sc, const SolverOptions& opt) : sc_(sc), o
                                   "' (the skills are bound by name: move-base, move-arm, pick, place)");
     }
   }
-  add_builtin_skills(*this, skills_);
+  add_builtin_skills(*this, domain_, skills_);
   if (opt.skills) {
     user_actions_ = opt.skills->actions();
     skills_.merge(*opt.skills);

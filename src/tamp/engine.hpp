@@ -159,6 +159,12 @@ class Engine : public SkillContext {
   Eigen::VectorXd location_pose(const std::string& location) const;
   double grasp_effort() const { return effort_->action(motion::DiscreteAction::kGrasp); }
   double release_effort() const { return effort_->action(motion::DiscreteAction::kRelease); }
+  // Ways to move a blocker aside (the Skill::clear of pick, push and pull);
+  // `budget`: what the branch may still spend (c* less its cost so far).
+  std::vector<Branch> relocate(const State& s, const std::string& object, const std::vector<Eigen::VectorXd>& lazy_path,
+                               int parent, const Eigen::VectorXd& target, double budget);
+  enum class Slide { kPush, kPull };
+  std::vector<Branch> slide_aside(const State& s, const Blocker& blocker, Slide how, int parent, double budget);
   // The exported KTree node the skill being refined has reached (its calls to
   // drive and move_arm chain from it).
   int context_node = -1;
@@ -298,8 +304,23 @@ class Engine : public SkillContext {
   std::vector<std::pair<std::string, std::vector<std::string>>> task_plan(const pddl::Problem& problem, bool optimal = true);
   Branch refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,
                      const std::string& target_name);
-  std::vector<Branch> relocate(const State& s, const std::string& object, const std::vector<Eigen::VectorXd>& lazy_path,
-                               int parent, const Eigen::VectorXd& target, double cost_so_far);
+  // Every skill's ways to move `blocker.object` aside (Skill::clear), as branches.
+  std::vector<Branch> move_aside(const State& s, const Blocker& blocker, int parent, double budget);
+  // True if the scene lets the engine push (pull) `o`: listed in its `movable`,
+  // or, with `movable: true`, when no grasp fits the gripper.
+  bool may_slide(const io::SceneObject& o, Slide how) const;
+  // A slide of `object` along the unit `u`: the robot's base at contact and at
+  // the end, the object's end pose, the distance (0: none, with `why`): the
+  // least that takes it off `lazy_path`, else the longest free one up to a cap.
+  struct SlideLine {
+    Eigen::VectorXd contact, end;
+    Isometry object_end = Isometry::Identity();
+    double distance = 0.0;
+    bool clears = false;  // the object ends off the lazy path
+    std::string why;
+  };
+  SlideLine slide_line(const State& s, const std::string& object, const Eigen::Vector2d& u, Slide how,
+                       const std::vector<Eigen::VectorXd>& lazy_path);
   bool grasp_from(const std::string& target, const robot::BaseSample& cand, Branch& total);
   pddl::Problem relocation_problem(const std::string& object,
                                  const std::vector<std::pair<std::string, Eigen::VectorXd>>& bases,
@@ -361,8 +382,9 @@ class Engine : public SkillContext {
   std::vector<std::string> user_actions_;  // the actions of SolverOptions::skills
 };
 
-// Binds the shipped domain's actions (move-base, move-arm, pick, place) to the engine's skills.
-void add_builtin_skills(Engine& e, SkillRegistry& r);
+// Binds the shipped domain's actions (move-base, move-arm, pick, place, push, pull) to the engine's skills;
+// push and pull only when `domain` has them (an older copy of the domain may not).
+void add_builtin_skills(Engine& e, const pddl::Domain& domain, SkillRegistry& r);
 
 }  // namespace ctamp::tamp::detail
 

@@ -41,6 +41,13 @@ class World {
   virtual void begin_action(const tamp::SolvedAction& action) { (void)action; }
   /// Moves the robot to `q`, a small step from where it is, taking `dt` seconds.
   virtual StepStatus move_to(const Eigen::VectorXd& q, double dt) = 0;
+  /// Moves the base to `q` (a small step) with `object` sliding along the
+  /// floor in front of or behind it, rigidly with the base: a push or a pull.
+  /// Default: not supported, the robot does not move (kCollision).
+  virtual StepStatus slide_to(const Eigen::VectorXd& q, const std::string& object, double dt) {
+    (void)q, (void)object, (void)dt;
+    return StepStatus::kCollision;
+  }
   /// Closes the gripper on `object` (taking `duration` s).
   virtual StepStatus grasp(const std::string& object, double duration) = 0;
   /// Opens the gripper: the held object stays where it is.

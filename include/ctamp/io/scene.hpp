@@ -51,8 +51,17 @@ struct SceneObject {
   geometry::Shape shape;
   geometry::Isometry pose = geometry::Isometry::Identity();  ///< [x, y, z, yaw] or {xyz, rpy} in the file
   bool movable = false;
+  /// How the robot may move it (a movable object): pick it up, push it or
+  /// pull it over the floor. `movable: true` allows all three and the engine
+  /// keeps what the object's size allows (a grasp when one fits the gripper,
+  /// else pushing and pulling); `movable: [grasp, push]` names exactly the
+  /// ways (`ways_given`). See docs/scene-format.md.
   bool graspable = false;
-  double mass = 0.0;  ///< kg
+  bool pushable = false;
+  bool pullable = false;
+  bool ways_given = false;
+  double mass = 0.0;      ///< kg; 0: light (any push force suffices)
+  double friction = 0.5;  ///< sliding friction coefficient with the floor (pushing, pulling)
   std::string mesh_file;  ///< resolved path for mesh shapes
 };
 
@@ -88,6 +97,10 @@ struct RobotSpec {
   std::map<std::string, double> velocity_limits;                       ///< per joint, overrides
   double base_linear_velocity = 0.5, base_angular_velocity = 1.0;      ///< m/s, rad/s
   double base_linear_acceleration = 0.5, base_angular_acceleration = 1.0;
+  /// Pushing and pulling an object over the floor: the base's top speed (m/s)
+  /// and the largest force it exerts (N); an object whose sliding friction
+  /// (friction * mass * g) reaches the force cannot be pushed or pulled.
+  double push_speed = 0.2, push_force = 200.0;
 };
 
 /// Fixed durations of discrete actions (s).

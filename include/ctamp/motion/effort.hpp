@@ -13,9 +13,12 @@ namespace ctamp::motion {
 /// Discrete actions with a fixed cost.
 enum class DiscreteAction { kGrasp, kRelease, kOther };
 
-/// Context of a motion: what the robot carries (kg).
+/// Context of a motion: what the robot carries (kg), and a force (N) its
+/// base works against along its travel (an object pushed or pulled over the
+/// floor slides with friction: friction * mass * g).
 struct MotionContext {
   double carried_mass = 0.0;
+  double drag_force = 0.0;
 };
 
 class EffortModel {
@@ -56,6 +59,9 @@ class TimeEffort final : public EffortModel {
 /// coefficient (J/m or J/rad: roughly effort limit times a utilisation factor),
 /// k the extra work per carried kilogram, P_idle the power drawn while moving
 /// (W) and T the duration; discrete actions cost P_idle times their duration.
+/// A drag force F (MotionContext::drag_force) adds its work F * L over the
+/// trajectory's linear travel L (the first channel of each segment: the
+/// base's distance for a planar base trajectory).
 /// A single coefficient applies to every channel of any trajectory; otherwise
 /// there is one per channel and a trajectory with another count is refused.
 class EnergyEffort final : public EffortModel {

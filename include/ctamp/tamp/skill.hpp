@@ -2,7 +2,7 @@
 /// Skills: what refines an action of the task plan into motions. A
 /// SkillRegistry binds a PDDL action schema of the domain, by name, to a
 /// Skill; the engine reads every plan TP(s, goal) through it. The shipped
-/// domain's actions (move-base, move-arm, pick, place) have the engine's own
+/// domain's actions (move-base, move-arm, pick, place, push, pull) have the engine's own
 /// skills; a user's domain may add actions and bring a skill for each
 /// (examples/custom_skill/): the skill tells the symbolic problem what its
 /// action needs (SymbolicProblem), which ground actions of a plan are steps of
@@ -124,6 +124,14 @@ class SkillContext {
   virtual void trace(const std::string& line) = 0;
 };
 
+/// A movable object in the way of a motion (the lazy query met it on the path
+/// that ignores movable objects): what a skill may move aside.
+struct Blocker {
+  std::string object;
+  std::vector<Eigen::VectorXd> path;  ///< the motion's lazy path, full configurations
+  Eigen::VectorXd target;             ///< where the motion goes (full configuration)
+};
+
 /// Refines the ground actions of one PDDL action schema.
 class Skill {
  public:
@@ -152,6 +160,17 @@ class Skill {
   }
   /// The ways to do step `a` from `s`, none dearer than `budget` wanted.
   virtual SkillResult refine(SkillContext& c, const WorldState& s, const TreeAction& a, double budget) = 0;
+  /// The paper's findPossibleActions / findEffectStates for `b.object` in the
+  /// way of a motion from `s`: the ways this skill moves it so that the
+  /// motion can go on (each outcome ends where the robot stands after it),
+  /// none dearer than `budget`. The engine weighs them, after every skill's,
+  /// against the detour; it asks only while moving an object aside could beat
+  /// c*, counting at least a grasp and a release for it. Default: none, with
+  /// an empty `why` (the skill moves nothing aside).
+  virtual SkillResult clear(SkillContext& c, const WorldState& s, const Blocker& b, double budget) {
+    (void)c, (void)s, (void)b, (void)budget;
+    return {};
+  }
 };
 
 inline std::optional<TreeAction> Skill::step(const PlanStep& a, PlanReading& reading) const {

@@ -8,7 +8,7 @@ namespace ctamp::tamp::detail {
 // to a sampled placement away from the lazy path, place it, tuck the arm.
 std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
                                      const std::vector<Eigen::VectorXd>& lazy_path, int parent,
-                                     const Eigen::VectorXd& target, double cost_so_far) {
+                                     const Eigen::VectorXd& target, double budget) {
   std::vector<Branch> best;
   const io::SceneObject* so = sc_.scene.find_object(object);
   if (!so || !so->graspable) {
@@ -92,7 +92,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     // tucked costs seconds each way, more than a few metres of driving.
     const double arm_there = arm_bound(*m, s.q, cand.q) + arm_bound(*m, cand.q, tucked_);
     // Wanted only if it could rank first, and the relocation through it still beat c*.
-    const double useful = std::min(pick_rank - arm_there, incumbent_ - cost_so_far - arm_there - grasp_release -
+    const double useful = std::min(pick_rank - arm_there, budget - arm_there - grasp_release -
                                                              effort_bound(cand.q, target));
     auto r = query(*m, motion::Group::kBase, s.q, cand.q.head<3>(), CheckMode::kAll, 0.0, kShortLook * opt_.query_time,
                    useful);
@@ -107,7 +107,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   }
   if (!reachable) {
     if (too_long > 0 && too_long == tried) {
-      trace("prune relocating %s: every drive to its picks is too long to beat c* %.2f", object.c_str(), incumbent_);
+      trace("prune relocating %s: every drive to its picks is too long for the budget %.2f", object.c_str(), budget);
       ++sol_.stats.branches_pruned;
     } else {
       failures_.push_back(object + ": no reachable base pose to grasp it from");
@@ -118,9 +118,9 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   // drive to the pick and the straight line on from it, already beaten?
   // And the arm: out to the grasp and back to tucked for the drive.
   const double hand = grasp_release + arm_bound(*m, s.q, pick.q) + arm_bound(*m, pick.q, tucked_);
-  if (cost_so_far + pick_effort + hand + effort_bound(pick.q, target) >= incumbent_) {
-    trace("prune relocating %s at its pick (%.2f + %.2f + %.2f + bound %.2f >= c* %.2f)", object.c_str(), cost_so_far,
-          pick_effort, hand, effort_bound(pick.q, target), incumbent_);
+  if (pick_effort + hand + effort_bound(pick.q, target) >= budget) {
+    trace("prune relocating %s at its pick (%.2f + %.2f + bound %.2f >= budget %.2f)", object.c_str(), pick_effort, hand,
+          effort_bound(pick.q, target), budget);
     ++sol_.stats.branches_pruned;
     return best;
   }
@@ -199,7 +199,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
       const Eigen::Vector2d at = place.translation().head<2>();
       const double carry = std::max(0.0, (at - pick.q.head<2>()).norm() - kPickRadius);
       const double on = std::max(0.0, (target.head<2>() - at).norm() - kPickRadius);
-      if (cost_so_far + pick_effort + hand + drive_bound(carry) + drive_bound(on) >= incumbent_) {
+      if (pick_effort + hand + drive_bound(carry) + drive_bound(on) >= budget) {
         dropped("cannot beat c*");
         continue;
       }
@@ -280,9 +280,8 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
       }
     }
     const double place_arm = arm_bound(*m2, tucked_, places.front().q) + arm_bound(*m2, places.front().q, tucked_);
-    if (cost_so_far + pick_effort + effort_bound(pick.q, places.front().q) + place_arm +
-            effort_bound(places.front().q, target) + hand >=
-        incumbent_) {
+    if (pick_effort + effort_bound(pick.q, places.front().q) + place_arm + effort_bound(places.front().q, target) + hand >=
+        budget) {
       dropped("cannot beat c*");
       continue;  // not worth the lazy query below
     }
@@ -341,7 +340,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   for (const Candidate& cand : candidates) {
     // Sorted by bound: once one cannot beat the best refined, no later fresh one can.
     if (refined >= opt_.placements_per_object && cand.bound >= best_refined && !cand.hinted) continue;
-    if (cost_so_far + cand.admissible + hand >= incumbent_) {
+    if (cand.admissible + hand >= budget) {
       ++sol_.stats.branches_pruned;
       continue;
     }
@@ -366,7 +365,7 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     // An arm motion the planner does not find at a short look is one of a
     // placement not worth the query time: there are others.
     const bool ok = refine_plan(plan, bases, pick.q, drop.q, object, *rm, q, b, &shared,
-                                {incumbent_ - cost_so_far - effort_bound(drop.q, target), tail,
+                                {budget - effort_bound(drop.q, target), tail,
                                  kShortLook * opt_.query_time});
     if (!ok) continue;
     b.end = s;

@@ -2,7 +2,8 @@
 // pick is fetch (drive to a stance, clear occluders, grasp), the arm back
 // holding an object is stow, a place is place_on (carry to a stance over the
 // surface, place, tuck), a drive to a location is drive_to (the detour
-// against relocations). The drives and arm motions that lead to a pick or a
+// against relocations; an object in its way is relocated by pick or slid by
+// push or pull). The drives and arm motions that lead to a pick or a
 // place are part of that skill, so the tree's steps are the plan's picks,
 // stows, places and drives to locations. This file is where the engine reads
 // the shipped actions' names.
@@ -20,6 +21,13 @@ SkillResult outcomes_of(Branch best, std::vector<Branch> alternatives) {
   for (Branch& b : alternatives) {
     r.outcomes.push_back({b.cost, std::move(b.actions), std::move(b.end), std::move(b.moved), b.node});
   }
+  return r;
+}
+
+// Branches that are all alternatives of one another.
+SkillResult branches(std::vector<Branch> all) {
+  SkillResult r;
+  for (Branch& b : all) r.outcomes.push_back({b.cost, std::move(b.actions), std::move(b.end), std::move(b.moved), b.node});
   return r;
 }
 
@@ -61,6 +69,26 @@ class PickSkill : public BuiltinSkill {
       return e_.fetch(State(s, e_.context_node), a.args[0], e_.context_node, alts);
     });
   }
+  // An object in the way is picked up, carried to a free placement and put down.
+  SkillResult clear(SkillContext&, const WorldState& s, const Blocker& b, double budget) override {
+    return branches(e_.relocate(State(s, e_.context_node), b.object, b.path, e_.context_node, b.target, budget));
+  }
+};
+
+// push, pull: an object in the way slid over the floor. As a step of a task
+// plan (never, while the engine declares no slide lines) it is refused.
+class SlideSkill : public BuiltinSkill {
+ public:
+  SlideSkill(Engine& e, Engine::Slide how) : BuiltinSkill(e), how_(how) {}
+  SkillResult refine(SkillContext&, const WorldState&, const TreeAction& a, double) override {
+    return {{}, FailureReason::kProven, a.name + " as a step of a task plan is not supported (only out of a motion's way)"};
+  }
+  SkillResult clear(SkillContext&, const WorldState& s, const Blocker& b, double budget) override {
+    return branches(e_.slide_aside(State(s, e_.context_node), b, how_, e_.context_node, budget));
+  }
+
+ private:
+  Engine::Slide how_;
 };
 
 // move-arm: a step only when it brings the arm back with an object in the
@@ -123,11 +151,13 @@ class DriveSkill : public BuiltinSkill {
 
 }  // namespace
 
-void add_builtin_skills(Engine& e, SkillRegistry& r) {
+void add_builtin_skills(Engine& e, const pddl::Domain& domain, SkillRegistry& r) {
   r.add("pick", std::make_shared<PickSkill>(e));
   r.add("move-arm", std::make_shared<ArmSkill>(e));
   r.add("place", std::make_shared<PlaceSkill>(e));
   r.add("move-base", std::make_shared<DriveSkill>(e));
+  if (domain.find_action("push") >= 0) r.add("push", std::make_shared<SlideSkill>(e, Engine::Slide::kPush));
+  if (domain.find_action("pull") >= 0) r.add("pull", std::make_shared<SlideSkill>(e, Engine::Slide::kPull));
 }
 
 }  // namespace ctamp::tamp::detail

@@ -68,11 +68,15 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
   // line on to the target).
   std::vector<Branch> moves;
   for (const auto& contact : lazy.blocking) {
-    // Before sampling anything: relocating it costs at least a grasp and a
-    // release, and a drive that passes within reach of it (1.1 m) on the way.
+    // Before sampling anything: moving it aside costs at least a grasp and a
+    // release (or making and breaking contact), and a drive that passes
+    // within reach of it (1.1 m) on the way; a slid object may be wider than
+    // that reach, so for one only the straight line counts.
+    const io::SceneObject* so = sc_.scene.find_object(contact.object);
+    const bool slid = so && (may_slide(*so, Slide::kPush) || may_slide(*so, Slide::kPull));
     const Eigen::Vector2d a = s.q.head<2>(), o = s.poses.at(contact.object).translation().head<2>(), t = target.head<2>();
     double bound = effort_->action(motion::DiscreteAction::kGrasp) + effort_->action(motion::DiscreteAction::kRelease);
-    const double via = (o - a).norm() + (t - o).norm() - 2.0 * kPickRadius;
+    const double via = slid ? 0.0 : (o - a).norm() + (t - o).norm() - 2.0 * kPickRadius;
     bound += effort_->dwell(std::max(base_bound(s.q, target), via / limits_.base_linear_velocity));
     if (cost_so_far + bound >= incumbent_) {
       trace("depth %d: prune relocating %s before sampling (%.2f + bound %.2f >= c* %.2f)", depth, contact.object.c_str(),
@@ -80,7 +84,7 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
       ++sol_.stats.branches_pruned;
       continue;
     }
-    moves = relocate(s, contact.object, lazy.path, parent, target, cost_so_far);
+    moves = move_aside(s, {contact.object, lazy.path, target}, parent, incumbent_ - cost_so_far);
     if (!moves.empty()) break;
   }
   std::sort(moves.begin(), moves.end(), [&](const Branch& a, const Branch& b) {
@@ -112,5 +116,26 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
   return best;
 }
 
+
+std::vector<Branch> Engine::move_aside(const State& s, const Blocker& blocker, int parent, double budget) {
+  std::vector<Branch> out;
+  for (const std::string& name : skills_.actions()) {
+    context_node = parent;
+    SkillResult r = skills_.find(name)->clear(*this, s, blocker, budget);
+    if (r.outcomes.empty() && !r.why.empty()) failures_.push_back(r.why);
+    for (SkillOutcome& o : r.outcomes) {
+      const int node = o.ktree_node >= 0 ? o.ktree_node
+                                         : add_node("moved " + blocker.object, o.effort, parent, name + "(" + blocker.object + ")");
+      Branch b;
+      b.cost = o.effort;
+      b.actions = std::move(o.actions);
+      b.end = State(std::move(o.end), node);
+      b.moved = std::move(o.moved);
+      b.node = node;
+      out.push_back(std::move(b));
+    }
+  }
+  return out;
+}
 
 }  // namespace ctamp::tamp::detail

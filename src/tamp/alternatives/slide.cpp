@@ -1,0 +1,212 @@
+// findPossibleActions / findEffectStates by sliding an object over the floor,
+// Stilman's NAMO primitives: a push (the robot behind the object drives
+// forward with it) or a pull (the robot in front of it backs away with it in
+// tow). The object moves rigidly with the base along a straight line, by the
+// least distance that takes it off the motion's lazy path; the whole sweep is
+// checked, the object against everything, the robot against everything but it.
+#include "../engine.hpp"
+
+namespace ctamp::tamp::detail {
+
+namespace {
+
+constexpr double kGravity = 9.81;  // m/s^2
+// The slide's resolution (m): the object and the robot are checked at every
+// step of the way, and the distance is a whole number of steps.
+constexpr double kSlideStep = 0.05;
+// The longest slide tried (m). Further than this the object is better carried,
+// or the way is better found round it.
+constexpr double kMaxSlide = 2.5;
+// The longest slide offered that does not clear the lazy path (m): enough to
+// take an object out of a doorway.
+constexpr double kMaxPartial = 1.5;
+// Gap (m) between the robot and the face it works on at contact: the bodies
+// do not overlap in the model (a bumper's give, the fingers' reach).
+constexpr double kContactGap = 0.02;
+// The farthest the robot's base centre stands from a face it slides (m):
+// the contact search looks no further.
+constexpr double kMaxStandoff = 2.0;
+// An object rests on the floor when its lowest point is this close to z = 0 (m).
+constexpr double kFloorTolerance = 0.02;
+
+double yaw_of(const Isometry& p) { return std::atan2(p.linear()(1, 0), p.linear()(0, 0)); }
+
+// The directions the object may slide in (world frame, unit): a box's four
+// face normals; any other shape, eight directions from its own x axis.
+std::vector<Eigen::Vector2d> slide_directions(const geometry::Shape& shape, const Isometry& pose) {
+  const int n = shape.type == geometry::Shape::Type::kBox ? 4 : 8;
+  std::vector<Eigen::Vector2d> out;
+  for (int k = 0; k < n; ++k) {
+    const double a = yaw_of(pose) + 2.0 * M_PI * k / n;
+    out.emplace_back(std::cos(a), std::sin(a));
+  }
+  return out;
+}
+
+// How far the upright object reaches from its centre along the unit `u` (m).
+double reach_along(const geometry::Shape& shape, const Isometry& pose, const Eigen::Vector2d& u) {
+  if (shape.type == geometry::Shape::Type::kCylinder || shape.type == geometry::Shape::Type::kSphere) return shape.radius;
+  const Eigen::Vector3d h = shape.half_extents();
+  const Eigen::Vector2d ax = pose.linear().block<2, 1>(0, 0), ay = pose.linear().block<2, 1>(0, 1);
+  return std::abs(u.dot(ax)) * h.x() + std::abs(u.dot(ay)) * h.y();
+}
+
+}  // namespace
+
+bool Engine::may_slide(const io::SceneObject& o, Slide how) const {
+  if (!o.movable || !(how == Slide::kPush ? o.pushable : o.pullable)) return false;
+  if (o.ways_given || !o.graspable) return true;
+  // `movable: true`: slid only when no grasp fits the gripper.
+  try {
+    return robot::grasps_for(o.shape).empty();
+  } catch (const std::exception&) {
+    return true;
+  }
+}
+
+Engine::SlideLine Engine::slide_line(const State& s, const std::string& object, const Eigen::Vector2d& u, Slide how,
+                                     const std::vector<Eigen::VectorXd>& lazy_path) {
+  SlideLine line;
+  const io::SceneObject& so = *sc_.scene.find_object(object);
+  const Isometry pose = s.poses.at(object);
+  auto m = motion_for(s);
+  // The robot faces the object: behind it for a push, in front of it for a pull.
+  const Eigen::Vector2d side = how == Slide::kPush ? -u : u;
+  Eigen::VectorXd c = s.q;
+  c.head<3>() << 0.0, 0.0, std::atan2(-side.y(), -side.x());
+  const Eigen::Vector2d p = pose.translation().head<2>();
+  auto at = [&](double t) {
+    c.head<2>() = p + side * t;
+    return c;
+  };
+  // The nearest stand-off at which the robot clears the object: searched with
+  // the object alone in the world (the rest is checked along the slide).
+  motion::RobotMotion alone(sc_.model, sc_.groups, m->world(), limits_);
+  for (const std::string& n : alone.world().object_names()) {
+    if (n != object) alone.world().remove_object(n);
+  }
+  double lo = reach_along(so.shape, pose, u), hi = lo + kMaxStandoff;
+  if (!alone.valid(at(hi), CheckMode::kAll, false)) return line;
+  while (hi - lo > 1e-3) {
+    const double mid = 0.5 * (lo + hi);
+    (alone.valid(at(mid), CheckMode::kAll, false) ? hi : lo) = mid;
+  }
+  line.contact = at(hi + kContactGap);
+  // Step along u until the lazy path is clear of the object; every step's
+  // object pose and robot pose must be free. A slide that never clears it
+  // (an object in a doorway pushed through, a sofa pulled out of one) still
+  // may open the way round it: the longest free one up to kMaxPartial is offered.
+  motion::RobotMotion without(sc_.model, sc_.groups, m->world(), limits_);
+  without.world().remove_object(object);
+  const double rx = reach_along(so.shape, pose, {1.0, 0.0}), ry = reach_along(so.shape, pose, {0.0, 1.0});
+  const io::Scene& sc = sc_.scene;
+  auto take = [&](double d, const Isometry& moved, const Eigen::VectorXd& q) {
+    line.end = q, line.object_end = moved, line.distance = d;
+  };
+  for (int k = 0; k * kSlideStep <= kMaxSlide + 1e-9; ++k) {
+    const double d = k * kSlideStep;
+    Isometry moved = pose;
+    moved.translation().head<2>() += d * u;
+    const Eigen::Vector2d o = moved.translation().head<2>();
+    Eigen::VectorXd q = line.contact;
+    q.head<2>() += d * u;
+    if (o.x() - rx < sc.x_min || o.x() + rx > sc.x_max || o.y() - ry < sc.y_min || o.y() + ry > sc.y_max ||
+        !in_workspace(q.head<3>(), 0.0)) {
+      line.why = "it would leave the workspace";
+      break;
+    }
+    m->world().set_pose(object, moved);
+    if (const auto hit = m->world().objects_touching(object); !hit.empty()) {
+      line.why = "it would hit " + hit.front();
+      break;
+    }
+    if (!without.valid(q, CheckMode::kAll, k == 0)) {
+      line.why = k == 0 ? "no room to stand at its face" : "the robot would hit something on the way";
+      break;
+    }
+    if (k == 0) continue;
+    alone.world().set_pose(object, moved);
+    if (alone.movables_along(lazy_path).empty()) {
+      take(d, moved, q);
+      line.clears = true;
+      return line;
+    }
+    if (d <= kMaxPartial + 1e-9) take(d, moved, q);
+  }
+  if (line.why.empty()) line.why = "it stays on the path";
+  return line;
+}
+
+std::vector<Branch> Engine::slide_aside(const State& s, const Blocker& blocker, Slide how, int parent, double budget) {
+  std::vector<Branch> out;
+  const std::string& object = blocker.object;
+  const char* verb = how == Slide::kPush ? "push" : "pull";
+  const io::SceneObject* so = sc_.scene.find_object(object);
+  if (!so || !may_slide(*so, how)) return out;
+  const Isometry pose = s.poses.at(object);
+  const double bottom = pose.translation().z() - so->shape.half_extents().z();
+  if (pose.linear()(2, 2) < 0.999 || std::abs(bottom) > kFloorTolerance) {
+    failures_.push_back(object + ": not upright on the floor, cannot be " + verb + "ed");
+    return out;
+  }
+  const double drag = so->friction * so->mass * kGravity;
+  const double force = sc_.scene.robot.push_force;
+  if (drag >= force) {
+    failures_.push_back(object + ": too heavy to " + verb + " (sliding friction " + std::to_string(static_cast<int>(drag)) +
+                        " N, the robot exerts at most " + std::to_string(static_cast<int>(force)) + " N)");
+    return out;
+  }
+  // The acceleration the force left over gives the object; at most the base's own.
+  const double accel = so->mass > 0 ? std::min(limits_.base_linear_acceleration, (force - drag) / so->mass)
+                                    : limits_.base_linear_acceleration;
+  const motion::TimingModel timing = motion::TimingModel::planar_base(
+      std::min(sc_.scene.robot.push_speed, limits_.base_linear_velocity), accel, limits_.base_angular_velocity,
+      limits_.base_angular_acceleration);
+  const double contact = grasp_effort() + release_effort();
+  const double contact_time = sc_.scene.durations.grasp + sc_.scene.durations.release;
+  auto m = motion_for(s);
+  for (const Eigen::Vector2d& u : slide_directions(so->shape, pose)) {
+    std::string why;
+    if (out_of_budget(why)) break;
+    const SlideLine line = slide_line(s, object, u, how, blocker.path);
+    if (line.distance <= 0.0) {
+      trace("%s %s along (%.2f, %.2f): none, %s", verb, object.c_str(), u.x(), u.y(), line.why.c_str());
+      continue;
+    }
+    if (!line.clears) {
+      trace("%s %s along (%.2f, %.2f): %.2f m, not off the path (%s)", verb, object.c_str(), u.x(), u.y(), line.distance,
+            line.why.c_str());
+    }
+    const motion::Trajectory slide =
+        motion::time_parameterize({line.contact.head<3>(), line.end.head<3>()}, timing);
+    const double slide_effort = effort_->motion(slide, {0.0, drag}) + contact;
+    const double rest = slide_effort + effort_bound(line.end, blocker.target);
+    if (effort_bound(s.q, line.contact) + rest >= budget) {
+      ++sol_.stats.branches_pruned;
+      continue;
+    }
+    auto drive = query(*m, motion::Group::kBase, s.q, line.contact.head<3>(), CheckMode::kAll, 0.0,
+                       kShortLook * opt_.query_time, budget - rest);
+    if (!drive.exact()) {
+      trace("%s %s along (%.2f, %.2f): no way to its face (%s)", verb, object.c_str(), u.x(), u.y(),
+            motion::to_string(drive.status).c_str());
+      continue;
+    }
+    Branch b;
+    b.cost = drive.effort + slide_effort;
+    b.actions.push_back({"move-base", {"current", std::string(verb) + "-" + object}, drive.trajectory.duration(), drive.effort,
+                         drive.path, drive.trajectory, {}, Isometry::Identity()});
+    b.actions.push_back({verb, {object}, slide.duration() + contact_time, slide_effort, {line.contact, line.end}, slide,
+                         object, line.object_end});
+    b.end = s;
+    b.end.q = line.end;
+    b.end.poses[object] = line.object_end;
+    b.moved.push_back(object);
+    b.node = add_node(std::string(verb) + "ed " + object, b.cost, parent, std::string(verb) + "(" + object + ")");
+    trace("%s %s %.2f m along (%.2f, %.2f): cost %.2f", verb, object.c_str(), line.distance, u.x(), u.y(), b.cost);
+    out.push_back(std::move(b));
+  }
+  return out;
+}
+
+}  // namespace ctamp::tamp::detail
