@@ -99,6 +99,13 @@ inline double distance_to_path(const std::vector<Eigen::VectorXd>& path, const E
   return best;
 }
 
+// "(x, y)" of a configuration or base pose, for traces (m).
+inline std::string xy(const Eigen::VectorXd& q) {
+  char b[64];
+  std::snprintf(b, sizeof b, "(%.2f, %.2f)", q[0], q[1]);
+  return b;
+}
+
 // A cost for the task planner, to a millionth (of a second): which of two
 // symbolic plans is cheaper does not hinge on floating-point noise.
 inline double to_micro(double v) { return std::round(v * 1e6) / 1e6; }
@@ -245,9 +252,10 @@ class Engine : public SkillContext {
     const auto t0 = Clock::now();
     auto r = m.plan(g, from, goal, mode, q, *effort_, {carried});
     sol_.stats.motion_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-    trace("query %s %s: %s, effort %.2f, %.2f s", g == motion::Group::kBase ? "base" : g == motion::Group::kArm ? "arm" : "body",
+    trace("query %s %s: %s, effort %.2f, %.2f s%s", g == motion::Group::kBase ? "base" : g == motion::Group::kArm ? "arm" : "body",
           mode == CheckMode::kAll ? "full" : "lazy", motion::to_string(r.status).c_str(), r.effort,
-          std::chrono::duration<double>(Clock::now() - t0).count());
+          std::chrono::duration<double>(Clock::now() - t0).count(),
+          g == motion::Group::kBase ? (" (" + xy(from) + " to " + xy(goal) + ")").c_str() : "");
     sol_.stats.collision_checks += r.validity_checks;
     // Refused before any planning (a start or goal in collision, found by two
     // checks): not an attempt. In clutter most grasps are first tried this
@@ -310,8 +318,9 @@ class Engine : public SkillContext {
   // or, with `movable: true`, when no grasp fits the gripper.
   bool may_slide(const io::SceneObject& o, Slide how) const;
   // A slide of `object` along the unit `u`: the robot's base at contact and at
-  // the end, the object's end pose, the distance (0: none, with `why`): the
-  // least that takes it off `lazy_path`, else the longest free one up to a cap.
+  // the end, the object's end pose, the distance. slide_lines gives the least
+  // that takes it off `lazy_path`, else free ones that do not, up to a cap
+  // (`why` says where the slide stops).
   struct SlideLine {
     Eigen::VectorXd contact, end;
     Isometry object_end = Isometry::Identity();
@@ -319,8 +328,13 @@ class Engine : public SkillContext {
     bool clears = false;  // the object ends off the lazy path
     std::string why;
   };
-  SlideLine slide_line(const State& s, const std::string& object, const Eigen::Vector2d& u, Slide how,
-                       const std::vector<Eigen::VectorXd>& lazy_path);
+  std::vector<SlideLine> slide_lines(const State& s, const std::string& object, const Eigen::Vector2d& u, Slide how,
+                                     const std::vector<Eigen::VectorXd>& lazy_path, std::string& why);
+  motion::TimingModel slide_timing(const io::SceneObject& o) const;
+  // One slide refined: the drive to the face (every collision checked), the
+  // contact, the slide, the release; cost inf when no drive within `budget`.
+  Branch slide(const State& s, const std::string& object, const SlideLine& line, Slide how, int parent, double budget,
+               const Eigen::VectorXd& target);
   bool grasp_from(const std::string& target, const robot::BaseSample& cand, Branch& total);
   pddl::Problem relocation_problem(const std::string& object,
                                  const std::vector<std::pair<std::string, Eigen::VectorXd>>& bases,

@@ -17,8 +17,10 @@ constexpr double kSlideStep = 0.05;
 // The longest slide tried (m). Further than this the object is better carried,
 // or the way is better found round it.
 constexpr double kMaxSlide = 2.5;
-// The longest slide offered that does not clear the lazy path (m): enough to
-// take an object out of a doorway.
+// Slides that do not clear the lazy path are offered every kPartialStep up to
+// kMaxPartial (m): enough to take an object out of a doorway, and which is
+// least is for the way on to tell.
+constexpr double kPartialStep = 0.5;
 constexpr double kMaxPartial = 1.5;
 // Gap (m) between the robot and the face it works on at contact: the bodies
 // do not overlap in the model (a bumper's give, the fingers' reach).
@@ -64,8 +66,9 @@ bool Engine::may_slide(const io::SceneObject& o, Slide how) const {
   }
 }
 
-Engine::SlideLine Engine::slide_line(const State& s, const std::string& object, const Eigen::Vector2d& u, Slide how,
-                                     const std::vector<Eigen::VectorXd>& lazy_path) {
+std::vector<Engine::SlideLine> Engine::slide_lines(const State& s, const std::string& object, const Eigen::Vector2d& u,
+                                                  Slide how, const std::vector<Eigen::VectorXd>& lazy_path, std::string& why) {
+  std::vector<SlideLine> out;
   SlideLine line;
   const io::SceneObject& so = *sc_.scene.find_object(object);
   const Isometry pose = s.poses.at(object);
@@ -86,7 +89,7 @@ Engine::SlideLine Engine::slide_line(const State& s, const std::string& object, 
     if (n != object) alone.world().remove_object(n);
   }
   double lo = reach_along(so.shape, pose, u), hi = lo + kMaxStandoff;
-  if (!alone.valid(at(hi), CheckMode::kAll, false)) return line;
+  if (!alone.valid(at(hi), CheckMode::kAll, false)) return why = "no stand-off clears it", out;
   while (hi - lo > 1e-3) {
     const double mid = 0.5 * (lo + hi);
     (alone.valid(at(mid), CheckMode::kAll, false) ? hi : lo) = mid;
@@ -95,13 +98,17 @@ Engine::SlideLine Engine::slide_line(const State& s, const std::string& object, 
   // Step along u until the lazy path is clear of the object; every step's
   // object pose and robot pose must be free. A slide that never clears it
   // (an object in a doorway pushed through, a sofa pulled out of one) still
-  // may open the way round it: the longest free one up to kMaxPartial is offered.
+  // may open the way round it: those up to kMaxPartial are offered, for an
+  // object still where the scene has it (once moved, a slide must clear the
+  // path: else the branches slide it back and forth).
   motion::RobotMotion without(sc_.model, sc_.groups, m->world(), limits_);
   without.world().remove_object(object);
   const double rx = reach_along(so.shape, pose, {1.0, 0.0}), ry = reach_along(so.shape, pose, {0.0, 1.0});
   const io::Scene& sc = sc_.scene;
-  auto take = [&](double d, const Isometry& moved, const Eigen::VectorXd& q) {
-    line.end = q, line.object_end = moved, line.distance = d;
+  const bool partial = pose.isApprox(so.pose, 1e-9);
+  auto take = [&](double d, const Isometry& moved, const Eigen::VectorXd& q, bool clears) {
+    line.end = q, line.object_end = moved, line.distance = d, line.clears = clears;
+    out.push_back(line);
   };
   for (int k = 0; k * kSlideStep <= kMaxSlide + 1e-9; ++k) {
     const double d = k * kSlideStep;
@@ -112,29 +119,31 @@ Engine::SlideLine Engine::slide_line(const State& s, const std::string& object, 
     q.head<2>() += d * u;
     if (o.x() - rx < sc.x_min || o.x() + rx > sc.x_max || o.y() - ry < sc.y_min || o.y() + ry > sc.y_max ||
         !in_workspace(q.head<3>(), 0.0)) {
-      line.why = "it would leave the workspace";
+      why = "it would leave the workspace";
       break;
     }
     m->world().set_pose(object, moved);
     if (const auto hit = m->world().objects_touching(object); !hit.empty()) {
-      line.why = "it would hit " + hit.front();
+      why = "it would hit " + hit.front();
       break;
     }
     if (!without.valid(q, CheckMode::kAll, k == 0)) {
-      line.why = k == 0 ? "no room to stand at its face" : "the robot would hit something on the way";
+      why = k == 0 ? "no room to stand at its face" : "the robot would hit something on the way";
       break;
     }
     if (k == 0) continue;
     alone.world().set_pose(object, moved);
     if (alone.movables_along(lazy_path).empty()) {
-      take(d, moved, q);
-      line.clears = true;
-      return line;
+      out.clear();
+      take(d, moved, q, true);
+      return out;
     }
-    if (d <= kMaxPartial + 1e-9) take(d, moved, q);
+    if (partial && d <= kMaxPartial + 1e-9 && k % static_cast<int>(std::lround(kPartialStep / kSlideStep)) == 0) {
+      take(d, moved, q, false);
+    }
   }
-  if (line.why.empty()) line.why = "it stays on the path";
-  return line;
+  if (why.empty()) why = "it stays on the path";
+  return out;
 }
 
 std::vector<Branch> Engine::slide_aside(const State& s, const Blocker& blocker, Slide how, int parent, double budget) {
@@ -149,64 +158,73 @@ std::vector<Branch> Engine::slide_aside(const State& s, const Blocker& blocker, 
     failures_.push_back(object + ": not upright on the floor, cannot be " + verb + "ed");
     return out;
   }
-  const double drag = so->friction * so->mass * kGravity;
-  const double force = sc_.scene.robot.push_force;
+  const double drag = so->friction * so->mass * kGravity, force = sc_.scene.robot.push_force;
   if (drag >= force) {
-    failures_.push_back(object + ": too heavy to " + verb + " (sliding friction " + std::to_string(static_cast<int>(drag)) +
-                        " N, the robot exerts at most " + std::to_string(static_cast<int>(force)) + " N)");
+    failures_.push_back(object + ": too heavy to " + verb + " (sliding friction " + std::to_string(std::lround(drag)) +
+                        " N, the robot exerts at most " + std::to_string(std::lround(force)) + " N)");
     return out;
   }
-  // The acceleration the force left over gives the object; at most the base's own.
-  const double accel = so->mass > 0 ? std::min(limits_.base_linear_acceleration, (force - drag) / so->mass)
-                                    : limits_.base_linear_acceleration;
-  const motion::TimingModel timing = motion::TimingModel::planar_base(
-      std::min(sc_.scene.robot.push_speed, limits_.base_linear_velocity), accel, limits_.base_angular_velocity,
-      limits_.base_angular_acceleration);
-  const double contact = grasp_effort() + release_effort();
-  const double contact_time = sc_.scene.durations.grasp + sc_.scene.durations.release;
-  auto m = motion_for(s);
   for (const Eigen::Vector2d& u : slide_directions(so->shape, pose)) {
     std::string why;
     if (out_of_budget(why)) break;
-    const SlideLine line = slide_line(s, object, u, how, blocker.path);
-    if (line.distance <= 0.0) {
-      trace("%s %s along (%.2f, %.2f): none, %s", verb, object.c_str(), u.x(), u.y(), line.why.c_str());
-      continue;
+    const std::vector<SlideLine> lines = slide_lines(s, object, u, how, blocker.path, why);
+    if (lines.empty() || !lines.back().clears) {
+      trace("%s %s along (%.2f, %.2f): %zu slides not off the path (%s)", verb, object.c_str(), u.x(), u.y(), lines.size(),
+            why.c_str());
     }
-    if (!line.clears) {
-      trace("%s %s along (%.2f, %.2f): %.2f m, not off the path (%s)", verb, object.c_str(), u.x(), u.y(), line.distance,
-            line.why.c_str());
+    for (const SlideLine& line : lines) {
+      if (Branch b = slide(s, object, line, how, parent, budget, blocker.target); b.cost < kInf) out.push_back(std::move(b));
     }
-    const motion::Trajectory slide =
-        motion::time_parameterize({line.contact.head<3>(), line.end.head<3>()}, timing);
-    const double slide_effort = effort_->motion(slide, {0.0, drag}) + contact;
-    const double rest = slide_effort + effort_bound(line.end, blocker.target);
-    if (effort_bound(s.q, line.contact) + rest >= budget) {
-      ++sol_.stats.branches_pruned;
-      continue;
-    }
-    auto drive = query(*m, motion::Group::kBase, s.q, line.contact.head<3>(), CheckMode::kAll, 0.0,
-                       kShortLook * opt_.query_time, budget - rest);
-    if (!drive.exact()) {
-      trace("%s %s along (%.2f, %.2f): no way to its face (%s)", verb, object.c_str(), u.x(), u.y(),
-            motion::to_string(drive.status).c_str());
-      continue;
-    }
-    Branch b;
-    b.cost = drive.effort + slide_effort;
-    b.actions.push_back({"move-base", {"current", std::string(verb) + "-" + object}, drive.trajectory.duration(), drive.effort,
-                         drive.path, drive.trajectory, {}, Isometry::Identity()});
-    b.actions.push_back({verb, {object}, slide.duration() + contact_time, slide_effort, {line.contact, line.end}, slide,
-                         object, line.object_end});
-    b.end = s;
-    b.end.q = line.end;
-    b.end.poses[object] = line.object_end;
-    b.moved.push_back(object);
-    b.node = add_node(std::string(verb) + "ed " + object, b.cost, parent, std::string(verb) + "(" + object + ")");
-    trace("%s %s %.2f m along (%.2f, %.2f): cost %.2f", verb, object.c_str(), line.distance, u.x(), u.y(), b.cost);
-    out.push_back(std::move(b));
   }
   return out;
+}
+
+// The timing of a slide: the push speed, and the acceleration the force left
+// over after friction gives the object (at most the base's own).
+motion::TimingModel Engine::slide_timing(const io::SceneObject& o) const {
+  const double drag = o.friction * o.mass * kGravity, force = sc_.scene.robot.push_force;
+  const double accel = o.mass > 0 ? std::min(limits_.base_linear_acceleration, (force - drag) / o.mass)
+                                  : limits_.base_linear_acceleration;
+  return motion::TimingModel::planar_base(std::min(sc_.scene.robot.push_speed, limits_.base_linear_velocity), accel,
+                                          limits_.base_angular_velocity, limits_.base_angular_acceleration);
+}
+
+Branch Engine::slide(const State& s, const std::string& object, const SlideLine& line, Slide how, int parent,
+                     double budget, const Eigen::VectorXd& target) {
+  Branch b;
+  const std::string verb = how == Slide::kPush ? "push" : "pull";
+  const io::SceneObject& so = *sc_.scene.find_object(object);
+  const motion::Trajectory slide = motion::time_parameterize({line.contact.head<3>(), line.end.head<3>()}, slide_timing(so));
+  const double contact = grasp_effort() + release_effort();
+  const double effort = effort_->motion(slide, {0.0, so.friction * so.mass * kGravity}) + contact;
+  const double rest = effort + effort_bound(line.end, target);
+  if (effort_bound(s.q, line.contact) + rest >= budget) {
+    ++sol_.stats.branches_pruned;
+    return b;
+  }
+  auto m = motion_for(s);
+  auto drive = query(*m, motion::Group::kBase, s.q, line.contact.head<3>(), CheckMode::kAll, 0.0,
+                     kShortLook * opt_.query_time, budget - rest);
+  if (!drive.exact()) {
+    trace("%s %s %.2f m: no way to its face (%s)", verb.c_str(), object.c_str(), line.distance,
+          motion::to_string(drive.status).c_str());
+    return b;
+  }
+  b.cost = drive.effort + effort;
+  b.actions.push_back({"move-base", {"current", verb + "-" + object}, drive.trajectory.duration(), drive.effort, drive.path,
+                       drive.trajectory, {}, Isometry::Identity()});
+  // Its duration counts making and breaking contact, as a grasp and a release do.
+  const double contact_time = sc_.scene.durations.grasp + sc_.scene.durations.release;
+  b.actions.push_back({verb, {object}, slide.duration() + contact_time, effort, {line.contact, line.end}, slide, object,
+                       line.object_end});
+  b.end = s;
+  b.end.q = line.end;
+  b.end.poses[object] = line.object_end;
+  b.moved.push_back(object);
+  b.node = add_node(verb + "ed " + object, b.cost, parent, verb + "(" + object + ")");
+  trace("%s %s %.2f m to (%.2f, %.2f): cost %.2f", verb.c_str(), object.c_str(), line.distance,
+        line.object_end.translation().x(), line.object_end.translation().y(), b.cost);
+  return b;
 }
 
 }  // namespace ctamp::tamp::detail
