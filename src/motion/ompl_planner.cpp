@@ -80,7 +80,11 @@ void to_state(const MotionSpace& m, const Eigen::VectorXd& q, ob::State* s) {
   if (m.has_base) {
     auto* se2 = c->as<ob::SE2StateSpace::StateType>(sub++);
     se2->setXY(q[0], q[1]);
-    se2->setYaw(q[2]);
+    // OMPL's SO2 holds the yaw in [-pi, pi): pi itself (a heading computed
+    // by atan2) or one just past it would fail satisfiesBounds.
+    double yaw = std::remainder(q[2], 2.0 * M_PI);
+    if (yaw >= M_PI) yaw -= 2.0 * M_PI;
+    se2->setYaw(yaw);
     k = 3;
   }
   if (!m.joint_lower.empty()) {

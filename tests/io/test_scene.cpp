@@ -545,6 +545,40 @@ TEST_F(SceneTest, GraspableButFixed) {
                {4, 72, "objects[0].graspable", "a graspable object must be movable"});
 }
 
+// How an object may be moved: every way with `movable: true` (the engine
+// keeps what its size allows), exactly those listed otherwise.
+TEST_F(SceneTest, WaysToMoveAnObject) {
+  const Scene sc = load(kHead +
+                        "objects:\n"
+                        "  - {name: a, shape: box, size: [1, 1, 1], pose: [0, 0, 0.5, 0], movable: true}\n"
+                        "  - {name: b, shape: box, size: [1, 1, 1], pose: [2, 0, 0.5, 0], movable: [push, pull], mass: 30, friction: 0.3}\n"
+                        "  - {name: c, shape: box, size: [1, 1, 1], pose: [4, 0, 0.5, 0], movable: [grasp]}\n"
+                        "  - {name: d, shape: box, size: [1, 1, 1], pose: [6, 0, 0.5, 0]}\n");
+  const SceneObject &a = sc.objects[0], &b = sc.objects[1], &c = sc.objects[2], &d = sc.objects[3];
+  EXPECT_TRUE(a.graspable && a.pushable && a.pullable && !a.ways_given);
+  EXPECT_TRUE(b.movable && !b.graspable && b.pushable && b.pullable && b.ways_given);
+  EXPECT_DOUBLE_EQ(b.friction, 0.3);
+  EXPECT_DOUBLE_EQ(b.mass, 30.0);
+  EXPECT_TRUE(c.movable && c.graspable && !c.pushable && !c.pullable);
+  EXPECT_FALSE(d.movable || d.graspable || d.pushable || d.pullable);
+  EXPECT_DOUBLE_EQ(a.friction, 0.5);  // the default
+  const Scene r = load("robot: {urdf: robot.urdf, push_speed: 0.3, push_force: 150}\ntask: {domain: domain.pddl, goal: \"(done)\"}\n");
+  EXPECT_DOUBLE_EQ(r.robot.push_speed, 0.3);
+  EXPECT_DOUBLE_EQ(r.robot.push_force, 150.0);
+  EXPECT_DOUBLE_EQ(sc.robot.push_force, 200.0);  // the default
+}
+
+TEST_F(SceneTest, UnknownWayToMove) {
+  expect_error(kHead + "objects:\n  - {name: a, shape: sphere, radius: 1, pose: [0, 0, 0, 0], movable: [push, roll]}\n",
+               {4, 77, "objects[0].movable[1]", "unknown way to move an object 'roll' (known: grasp, push, pull)"});
+  expect_error(kHead + "objects:\n  - {name: a, shape: sphere, radius: 1, pose: [0, 0, 0, 0], movable: []}\n",
+               {4, 70, "objects[0].movable", "list at least one of grasp, push, pull"});
+  expect_error(kHead + "objects:\n  - {name: a, shape: sphere, radius: 1, pose: [0, 0, 0, 0], movable: [push], graspable: true}\n",
+               {4, 89, "objects[0].graspable", "give 'grasp' in the list of 'movable' instead"});
+  expect_error(kHead + "objects:\n  - {name: a, shape: sphere, radius: 1, pose: [0, 0, 0, 0], movable: true, friction: -1}\n",
+               {4, 86, "objects[0].friction", "must be >= 0"});
+}
+
 // ---- errors: surfaces, locations, task, durations ----
 
 TEST_F(SceneTest, SurfaceOfUnknownObject) {

@@ -166,3 +166,23 @@ TEST(RobotMotion, ThinPostOnTheStraightLineIsNotSteppedOver) {
     }
   }
 }
+
+// A goal heading of exactly pi (what atan2 gives for the -x direction) or
+// just past it is the same heading as -pi: OMPL's SO2 holds [-pi, pi), and
+// the sampling planner must not refuse the goal as out of bounds.
+TEST(RobotMotion, AGoalHeadingOfPiOrJustPastItIsPlanned) {
+  seed_motion_planning(3);
+  Fixture f;
+  TimeEffort effort;
+  MotionQuery opt;
+  opt.planner = "rrtconnect";
+  opt.termination = Termination::after_seconds(20.0);
+  f.motion->set_grid_resolution(0.0);  // OMPL alone: no grid path first
+  for (const double yaw : {M_PI, 3.141593, -M_PI, 3.0 * M_PI}) {
+    // Round the wall: the straight line is blocked, so the planner itself runs.
+    const Eigen::Vector3d goal(2.5, 0, yaw);
+    const RobotMotionResult r = f.motion->plan(Group::kBase, f.q0, goal, CheckMode::kAll, opt, effort);
+    ASSERT_TRUE(r.exact()) << "yaw " << yaw << ": " << to_string(r.status);
+    EXPECT_NEAR(std::remainder(r.path.back()[2] - yaw, 2.0 * M_PI), 0.0, 1e-6);
+  }
+}

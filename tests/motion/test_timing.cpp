@@ -129,3 +129,14 @@ TEST(Effort, EnergyWithOneCoefficientCostsAnyGroup) {
   EnergyEffort per_channel({1.0, 2.0, 3.0});
   EXPECT_THROW(per_channel.motion(drive, {}), std::invalid_argument);
 }
+
+// Pushing an object: its sliding friction is work along the base's travel
+// (5 m here); time does not see it.
+TEST(Effort, DragForceIsWorkAlongTheLinearTravel) {
+  const auto base = TimingModel::planar_base(0.2, 0.5, 1.0, 1.0);
+  const Trajectory push = time_parameterize({vec({0, 0, 0}), vec({3, 4, 0})}, base);
+  const auto energy = make_effort_model("energy", 3);
+  EXPECT_NEAR(energy->motion(push, {0.0, 100.0}) - energy->motion(push, {}), 100.0 * 5.0, 1e-9);
+  TimeEffort time;
+  EXPECT_DOUBLE_EQ(time.motion(push, {0.0, 100.0}), push.duration());
+}

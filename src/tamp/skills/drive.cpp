@@ -119,6 +119,7 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
 
 std::vector<Branch> Engine::move_aside(const State& s, const Blocker& blocker, int parent, double budget) {
   std::vector<Branch> out;
+  const std::size_t failures_before = failures_.size();
   for (const std::string& name : skills_.actions()) {
     context_node = parent;
     SkillResult r = skills_.find(name)->clear(*this, s, blocker, budget);
@@ -135,6 +136,8 @@ std::vector<Branch> Engine::move_aside(const State& s, const Blocker& blocker, i
       out.push_back(std::move(b));
     }
   }
+  // Why an object stays where it is, also when the plan is found another way.
+  for (std::size_t i = failures_before; i < failures_.size(); ++i) trace("not moved aside: %s", failures_[i].c_str());
   return out;
 }
 
