@@ -34,6 +34,7 @@
 using namespace ctamp;
 using bench::Box;
 using bench::Instance;
+using bench::make_furniture;
 using bench::make_corridor;
 using bench::make_rearrange;
 using bench::make_room;
@@ -141,6 +142,40 @@ double straight_bound(const io::LoadedScene& ls, const Instance& in) {
 }
 
 // Checks a solution for things no correct engine does; returns descriptions.
+// A push or pull replayed on its own: the object moves exactly as the base
+// does, on a straight line without turning, and neither it nor the robot
+// (against everything but the object) touches anything on the way; `rm`
+// then has the object where the slide leaves it.
+std::vector<std::string> check_slide(const io::LoadedScene& ls, motion::RobotMotion& rm, const tamp::SolvedAction& a,
+                                     std::size_t i) {
+  std::vector<std::string> out;
+  const std::string at = "action " + std::to_string(i) + " (" + a.name + " " + a.object + ")";
+  if (a.path.size() != 2 || !rm.world().has_object(a.object)) return {at + ": not a straight slide of an object of the scene"};
+  const geometry::Isometry before = rm.world().pose(a.object);
+  const Eigen::Vector2d moved = a.object_pose.translation().head<2>() - before.translation().head<2>();
+  const Eigen::Vector2d drove = a.path.back().head<2>() - a.path.front().head<2>();
+  if ((moved - drove).norm() > 1e-6 || !a.object_pose.linear().isApprox(before.linear(), 1e-9) ||
+      std::abs(std::remainder(a.path.back()[2] - a.path.front()[2], 2 * M_PI)) > 1e-9) {
+    out.push_back(at + ": the object does not move rigidly with the base");
+  }
+  motion::RobotMotion without(ls.model, ls.groups, rm.world(), limits_of(ls));
+  without.world().remove_object(a.object);
+  constexpr int kSamples = 50;
+  for (int k = 0; k <= kSamples && out.empty(); ++k) {
+    const double t = static_cast<double>(k) / kSamples;
+    geometry::Isometry p = before;
+    p.translation().head<2>() += t * moved;
+    rm.world().set_pose(a.object, p);
+    if (const auto hit = rm.world().objects_touching(a.object); !hit.empty()) {
+      out.push_back(at + ": the object hits " + hit.front() + " at " + num(t) + " of the way");
+    } else if (!without.valid(a.path.front() + t * (a.path.back() - a.path.front()), geometry::CheckMode::kAll)) {
+      out.push_back(at + ": the robot collides at " + num(t) + " of the way");
+    }
+  }
+  rm.world().set_pose(a.object, a.object_pose);
+  return out;
+}
+
 std::vector<std::string> check_solution(const io::LoadedScene& ls, const Instance& in, const tamp::Solution& s,
                                         const Options& o, tamp::Mode mode) {
   std::vector<std::string> out;
@@ -193,6 +228,10 @@ std::vector<std::string> check_solution(const io::LoadedScene& ls, const Instanc
     if (a.name == "place") {
       carrying = false;
       if (rm.world().has_object(a.object)) rm.world().set_pose(a.object, a.object_pose);
+    }
+    if (a.name == "push" || a.name == "pull") {
+      for (const auto& b : check_slide(ls, rm, a, i)) out.push_back(b);
+      continue;
     }
     if (a.name != "move-base" || carrying) continue;
     for (std::size_t w = 0; w < a.path.size(); ++w) {
@@ -271,7 +310,7 @@ Run solve_isolated(const io::LoadedScene& ls, const Instance& in, tamp::Mode mod
     if (r.exception) r.anomalies.push_back(r.message);
     try {
       for (auto& b : check_solution(ls, in, sol, o, mode)) r.anomalies.push_back(b);
-      if (mode == tamp::Mode::kBlockedOnly && r.solved() && r.n_moved > 0 && !in.detour_exists && (in.family == "corridor" || in.family == "rooms") && detour_found(ls, in, 10.0)) {
+      if (mode == tamp::Mode::kBlockedOnly && r.solved() && r.n_moved > 0 && !in.detour_exists && (in.family == "corridor" || in.family == "rooms" || in.family == "furniture") && detour_found(ls, in, 10.0)) {
         r.anomalies.push_back("the baseline moved [" + r.moved +
                               "] although an independent 10 s RRTConnect query finds a detour");
       }
@@ -436,9 +475,9 @@ int main(int argc, char** argv) {
   int seeds = 20;
   std::uint64_t first_seed = 1;
   Options o;
-  std::string families = "corridor,rooms,table,transport,rearrange", csv_file, svg_file, dump_dir, scenes_dir;
+  std::string families = "corridor,rooms,table,transport,rearrange,furniture", csv_file, svg_file, dump_dir, scenes_dir;
   bool exhaustive = true;
-  std::vector<int> corridor_k{1, 2, 3}, room_n{1, 5, 10, 20, 50}, table_n{1, 5, 10, 20},
+  std::vector<int> corridor_k{1, 2, 3}, room_n{1, 5, 10, 20, 50}, table_n{1, 5, 10, 20}, furniture_n{1, 5, 10, 20},
       transport_n{0, 10, 20, 40}, rearrange_n{1, 2, 4, 8};
   std::vector<double> ratios{1.0, 1.5, 2.0, 3.0};
   app.add_option("--seeds", seeds, "seeds per family and size")->capture_default_str();
@@ -449,10 +488,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--query-time", o.query_time, "time per motion query (s)")->capture_default_str();
   app.add_option("--effort", o.effort, "effort model: time or energy")->capture_default_str();
-  app.add_option("--families", families, "comma-separated: corridor, rooms, table, transport, rearrange")->capture_default_str();
+  app.add_option("--families", families, "comma-separated: corridor, rooms, table, transport, rearrange, furniture")->capture_default_str();
   app.add_option("--corridor-k", corridor_k, "boards in the corridor")->delimiter(',')->capture_default_str();
   app.add_option("--ratios", ratios, "target detour/direct length ratios")->delimiter(',')->capture_default_str();
   app.add_option("--room-n", room_n, "boards in the random rooms")->delimiter(',')->capture_default_str();
+  app.add_option("--furniture-n", furniture_n, "pieces of furniture in the divided rooms")->delimiter(',')->capture_default_str();
   app.add_option("--table-n", table_n, "cups around the can on the table")->delimiter(',')->capture_default_str();
   app.add_option("--transport-n", transport_n, "distractors in the transport scenes")->delimiter(',')->capture_default_str();
   app.add_option("--rearrange-n", rearrange_n, "objects to rearrange")->delimiter(',')->capture_default_str();
@@ -464,6 +504,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   const bool do_corridor = families.find("corridor") != std::string::npos;
   const bool do_rooms = families.find("rooms") != std::string::npos;
+  const bool do_furniture = families.find("furniture") != std::string::npos;
   const bool do_table = families.find("table") != std::string::npos;
   const bool do_transport = families.find("transport") != std::string::npos;
   const bool do_rearrange = families.find("rearrange") != std::string::npos;
@@ -478,6 +519,9 @@ int main(int argc, char** argv) {
     }
     if (do_rooms) {
       for (int n : room_n) instances.push_back(make_room(n, s));
+    }
+    if (do_furniture) {
+      for (int n : furniture_n) instances.push_back(make_furniture(n, s));
     }
     if (do_table) {
       for (int n : table_n) instances.push_back(make_table(n, s));

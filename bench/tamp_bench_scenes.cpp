@@ -59,7 +59,11 @@ std::string to_yaml(const Instance& in, const std::vector<Box>& boxes) {
       y << ", shape: box, size: [" << b.sx << ", " << b.sy << ", " << b.sz << "]";
     }
     y << ", pose: [" << b.x << ", " << b.y << ", " << b.z << ", " << b.yaw << "], movable: " << (b.movable ? "true" : "false");
-    if (b.movable) y << ", graspable: true, mass: " << b.mass;
+    if (b.movable && b.friction >= 0) {
+      y << ", mass: " << b.mass << ", friction: " << b.friction;
+    } else if (b.movable) {
+      y << ", graspable: true, mass: " << b.mass;
+    }
     y << "}\n";
   }
   if (!in.goal.empty()) {
@@ -173,6 +177,65 @@ Instance make_room(int n, std::uint64_t seed) {
     if (!far_from_ends(b, 0.8)) continue;
     bool clash = false;
     for (const auto& o : in.boxes) clash = clash || rects_overlap(o, b, 0.05);
+    if (clash) continue;
+    in.boxes.push_back(b);
+    ++i;
+  }
+  return in;
+}
+
+Instance make_furniture(int n, std::uint64_t seed) {
+  Instance in;
+  in.family = "furniture";
+  in.size = n;
+  in.seed = seed;
+  in.sx = -4;
+  in.gx = 4;
+  in.x_min = -5;
+  in.x_max = 5;
+  in.y_min = -6;
+  in.y_max = 6;
+  std::mt19937_64 rng(seed * 7919 + static_cast<std::uint64_t>(n) * 31);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  // The dividing wall: a doorway |y| < 0.75 on the direct line, a far opening
+  // 5 < y < 6 (driving round is about twice the direct way).
+  const double door = 0.75;
+  in.boxes.push_back(wall_y("wall_south", 0.0, in.y_min, -door));
+  in.boxes.push_back(wall_y("wall_mid", 0.0, door, 5.0));
+  auto far_from_ends = [&](const Box& b, double keep) {
+    const double r = 0.5 * std::hypot(b.sx, b.sy);
+    return std::hypot(b.x - in.sx, b.y - in.sy) - r > keep && std::hypot(b.x - in.gx, b.y - in.gy) - r > keep;
+  };
+  // One piece of furniture i: a quarter thin boards (grasped), the rest
+  // 0.3-1.5 m wide, 5-65 kg (at friction 0.3-0.6, the heaviest beyond the
+  // robot's 200 N), pushed or pulled as the engine finds best.
+  auto piece = [&](int i) {
+    Box b;
+    b.name = "piece" + std::to_string(i);
+    b.movable = true;
+    if (u01(rng) < 0.25) {
+      b.sx = 0.08, b.sy = 0.6 + 0.6 * u01(rng), b.sz = 0.5, b.mass = 1.0 + 1.5 * u01(rng);
+    } else {
+      b.sx = 0.3 + 1.2 * u01(rng), b.sy = 0.3 + (std::min(1.5, 2.0 * b.sx) - 0.3) * u01(rng), b.sz = 0.4 + 0.6 * u01(rng);
+      b.mass = 5 + 60 * u01(rng) * u01(rng);
+      b.friction = 0.3 + 0.3 * u01(rng);
+    }
+    b.z = 0.5 * b.sz + 0.001;
+    return b;
+  };
+  // The first piece stands in the doorway, turned to fit it.
+  for (int i = 0, tries = 0; i < n && tries < 20000; ++tries) {
+    Box b = piece(i);
+    if (i == 0) {
+      b.yaw = b.sx > b.sy ? 0.5 * M_PI : 0.0;
+      if (std::min(b.sx, b.sy) > 1.4) continue;
+      b.x = (0.5 * std::min(b.sx, b.sy) + 0.15) * (u01(rng) < 0.5 ? -1 : 1), b.y = 0.2 * (u01(rng) - 0.5);
+    } else {
+      b.x = -4.3 + 8.6 * u01(rng), b.y = -5.3 + 10.6 * u01(rng), b.yaw = -M_PI + 2 * M_PI * u01(rng);
+      if (!far_from_ends(b, 0.9)) continue;
+    }
+    bool clash = false;
+    for (const auto& o : in.boxes) clash = clash || rects_overlap(o, b, i == 0 ? 0.0 : 0.05);
     if (clash) continue;
     in.boxes.push_back(b);
     ++i;

@@ -7,7 +7,11 @@
 //   transport: a can in a ring of four cups on one table, to be put on a second
 //              table, then back to the start; n distractors on the other tables;
 //   rearrange: n objects on the left table, goal: all of them on the right one,
-//              then back to the start.
+//              then back to the start;
+//   furniture: a room split by a wall with a doorway on the direct line and a
+//              far opening (about twice the direct way); n pieces 0.3-1.5 m wide (boxes, tables, sofas,
+//              crates: pushed or pulled, the heaviest not at all) and thin
+//              boards (grasped), one of them in the doorway.
 #include <cstdint>
 #include <sstream>
 #include <string>
@@ -22,6 +26,7 @@ struct Box {
   bool movable;
   double mass;
   bool cylinder = false;  // then sx is the radius and sz the length
+  double friction = -1;   // >= 0: furniture (`movable: true` with its friction: the engine picks the way)
 };
 
 struct Instance {
@@ -58,5 +63,6 @@ Instance make_room(int n, std::uint64_t seed);
 Instance make_table(int n, std::uint64_t seed);
 Instance make_transport(int distractors, std::uint64_t seed);
 Instance make_rearrange(int n, std::uint64_t seed);
+Instance make_furniture(int n, std::uint64_t seed);
 
 }  // namespace ctamp::bench

@@ -161,13 +161,16 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
   // With a reused placement still valid, a few fresh samples beside it are
   // enough: that is where the replan saves its time.
   int wanted = 6 * opt_.placements_per_object;
-  for (int attempt = 0; attempt < max_attempts && found < wanted; ++attempt) {
+  std::map<std::string, int> dropped_for;  // why sampled placements were dropped, for the failure message
+  int attempts = 0;
+  for (int attempt = 0; attempt < max_attempts && found < wanted; ++attempt, ++attempts) {
     std::string why;
     if (out_of_budget(why)) break;
     Isometry place = Isometry::Identity();
     const bool hinted = attempt < hint_tries;
     const std::size_t hint = hinted ? static_cast<std::size_t>(attempt / kTriesPerHint) : 0;
     auto dropped = [&](const char* why) {
+      ++dropped_for[why];
       if (hinted) {
         trace("placement hint for %s at (%.2f, %.2f) dropped: %s", object.c_str(), place.translation().x(),
               place.translation().y(), why);
@@ -378,7 +381,12 @@ std::vector<Branch> Engine::relocate(const State& s, const std::string& object,
     best_refined = std::min(best_refined, b.cost + std::max(base_bound(b.end.q, target), cand.way_on));
     best.push_back(std::move(b));
   }
-  if (found == 0) failures_.push_back(object + ": no free, reachable placement away from the path");
+  if (found == 0) {
+    std::string tally;
+    for (const auto& [why, n] : dropped_for) tally += (tally.empty() ? "" : ", ") + std::to_string(n) + " " + why;
+    failures_.push_back(object + ": no free, reachable placement away from the path (" + std::to_string(attempts) +
+                        " sampled" + (tally.empty() ? "" : ": " + tally) + ")");
+  }
   return best;
 }
 
