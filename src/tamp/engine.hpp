@@ -312,6 +312,12 @@ class Engine : public SkillContext {
   std::vector<std::pair<std::string, std::vector<std::string>>> task_plan(const pddl::Problem& problem, bool optimal = true);
   Branch refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,
                      const std::string& target_name);
+  // The ways to move the first object of `lazy.blocking` (not in `stuck`)
+  // that can be; each object tried without one, or pruned, is added to `stuck`.
+  std::vector<Branch> blocker_moves(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
+                                    int parent, double cost_so_far, int depth, std::vector<std::string>& stuck);
+  // Lazy routes tried past the movables no skill can move (refine_move).
+  static constexpr int kRoutes = 3;
   // Every skill's ways to move `blocker.object` aside (Skill::clear), as branches.
   std::vector<Branch> move_aside(const State& s, const Blocker& blocker, int parent, double budget);
   // True if the scene lets the engine push (pull) `o`: listed in its `movable`,
@@ -331,6 +337,7 @@ class Engine : public SkillContext {
   std::vector<SlideLine> slide_lines(const State& s, const std::string& object, const Eigen::Vector2d& u, Slide how,
                                      const std::vector<Eigen::VectorXd>& lazy_path, std::string& why);
   motion::TimingModel slide_timing(const io::SceneObject& o) const;
+  Branch back_off(const State& s, const std::string& object);
   // One slide refined: the drive to the face (every collision checked), the
   // contact, the slide, the release; cost inf when no drive within `budget`.
   Branch slide(const State& s, const std::string& object, const SlideLine& line, Slide how, int parent, double budget,

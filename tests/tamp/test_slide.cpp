@@ -117,3 +117,16 @@ TEST(Slide, EnergyCountsTheFrictionWork) {
                               energy->action(motion::DiscreteAction::kRelease);
   EXPECT_NEAR(push->effort - without_drag, 0.4 * 10 * 9.81 * distance, 1e-6);
 }
+
+// The crate on the direct line is too heavy to move; the light box closing the
+// side door is off that line: found once the crate counts as a wall.
+TEST(Slide, ABlockerOffTheDirectPathIsFoundPastOneNoSkillCanMove) {
+  const io::Scene sc = scene("side_door.yaml");
+  const tamp::Solution effort = run(sc, tamp::Mode::kEffort);
+  ASSERT_EQ(effort.status, tamp::Status::kSolved) << effort.message;
+  EXPECT_EQ(effort.moved_objects, std::vector<std::string>{"box"});
+  const tamp::Solution base = run(sc, tamp::Mode::kBlockedOnly);
+  ASSERT_EQ(base.status, tamp::Status::kSolved) << base.message;
+  EXPECT_TRUE(base.moved_objects.empty());
+  EXPECT_LT(effort.total_effort, 0.7 * base.total_effort);
+}

@@ -22,12 +22,16 @@ constexpr double kMaxSlide = 2.5;
 // least is for the way on to tell.
 constexpr double kPartialStep = 0.5;
 constexpr double kMaxPartial = 1.5;
+// A clearing slide is also offered this much longer (m), where free.
+constexpr double kClearMargin = 0.3;
 // Gap (m) between the robot and the face it works on at contact: the bodies
 // do not overlap in the model (a bumper's give, the fingers' reach).
 constexpr double kContactGap = 0.02;
 // The farthest the robot's base centre stands from a face it slides (m):
 // the contact search looks no further.
 constexpr double kMaxStandoff = 2.0;
+// How far the robot backs off a face it let go of (m): room to turn.
+constexpr double kBackOff = 0.25;
 // An object rests on the floor when its lowest point is this close to z = 0 (m).
 constexpr double kFloorTolerance = 0.02;
 
@@ -106,6 +110,7 @@ std::vector<Engine::SlideLine> Engine::slide_lines(const State& s, const std::st
   const double rx = reach_along(so.shape, pose, {1.0, 0.0}), ry = reach_along(so.shape, pose, {0.0, 1.0});
   const io::Scene& sc = sc_.scene;
   const bool partial = pose.isApprox(so.pose, 1e-9);
+  double clear_at = 0.0;  // the least slide that clears the path, once found
   auto take = [&](double d, const Isometry& moved, const Eigen::VectorXd& q, bool clears) {
     line.end = q, line.object_end = moved, line.distance = d, line.clears = clears;
     out.push_back(line);
@@ -132,16 +137,28 @@ std::vector<Engine::SlideLine> Engine::slide_lines(const State& s, const std::st
       break;
     }
     if (k == 0) continue;
+    if (clear_at > 0) {
+      // Past the least clearing slide by kClearMargin, free all the way: also
+      // offered, since the way on from where the robot then stands is not the
+      // lazy path it was cleared of.
+      if (d >= clear_at + kClearMargin - 1e-9) {
+        take(d, moved, q, true);
+        return out;
+      }
+      continue;
+    }
     alone.world().set_pose(object, moved);
     if (alone.movables_along(lazy_path).empty()) {
       out.clear();
       take(d, moved, q, true);
-      return out;
+      clear_at = d;
+      continue;
     }
     if (partial && d <= kMaxPartial + 1e-9 && k % static_cast<int>(std::lround(kPartialStep / kSlideStep)) == 0) {
       take(d, moved, q, false);
     }
   }
+  if (clear_at > 0) return out;
   if (why.empty()) why = "it stays on the path";
   return out;
 }
@@ -189,6 +206,26 @@ motion::TimingModel Engine::slide_timing(const io::SceneObject& o) const {
                                           limits_.base_angular_velocity, limits_.base_angular_acceleration);
 }
 
+// The robot from `s` straight back by kBackOff, away from the face it faces,
+// if that is free (cost inf otherwise).
+Branch Engine::back_off(const State& s, const std::string& object) {
+  Branch b;
+  Eigen::VectorXd to = s.q;
+  to.head<2>() -= kBackOff * Eigen::Vector2d(std::cos(s.q[2]), std::sin(s.q[2]));
+  auto m = motion_for(s);
+  const int n = static_cast<int>(std::ceil(kBackOff / kSlideStep));
+  for (int k = 1; k <= n; ++k) {
+    if (!m->valid(s.q + (to - s.q) * (static_cast<double>(k) / n), CheckMode::kAll, false)) return b;
+  }
+  const motion::Trajectory t = motion::time_parameterize({s.q.head<3>(), to.head<3>()}, m->timing(motion::Group::kBase));
+  b.cost = effort_->motion(t, {});
+  b.actions.push_back({"move-base", {"current", "clear-of-" + object}, t.duration(), b.cost, {s.q, to}, t, {},
+                       Isometry::Identity()});
+  b.end = s;
+  b.end.q = to;
+  return b;
+}
+
 Branch Engine::slide(const State& s, const std::string& object, const SlideLine& line, Slide how, int parent,
                      double budget, const Eigen::VectorXd& target) {
   Branch b;
@@ -221,6 +258,13 @@ Branch Engine::slide(const State& s, const std::string& object, const SlideLine&
   b.end.q = line.end;
   b.end.poses[object] = line.object_end;
   b.moved.push_back(object);
+  // Contact over, the robot backs off: standing 2 cm from the face, it could
+  // not turn without touching it.
+  if (auto back = back_off(b.end, object); back.cost < kInf) {
+    b.cost += back.cost;
+    b.end = back.end;
+    b.actions.push_back(std::move(back.actions.front()));
+  }
   b.node = add_node(verb + "ed " + object, b.cost, parent, verb + "(" + object + ")");
   trace("%s %s %.2f m to (%.2f, %.2f): cost %.2f", verb.c_str(), object.c_str(), line.distance,
         line.object_end.translation().x(), line.object_end.translation().y(), b.cost);

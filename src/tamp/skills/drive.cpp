@@ -63,29 +63,30 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
     failures_.push_back("carrying " + s.held + " to " + target_name + ": no relocation of what is in the way with the hand full");
     return best;
   }
-  // The first object along the path that can be relocated; each of its
-  // placements is a branch, most promising first (its cost plus the straight
-  // line on to the target).
+  // The first object along the path that can be moved aside; each way found
+  // is a branch, most promising first (its cost plus the straight line on to
+  // the target). Where no object of the path can be (too heavy, boxed in, not
+  // worth it), another route may pass other movables: the lazy query again,
+  // with those objects as walls, up to kRoutes times.
   std::vector<Branch> moves;
-  for (const auto& contact : lazy.blocking) {
-    // Before sampling anything: moving it aside costs at least a grasp and a
-    // release (or making and breaking contact), and a drive that passes
-    // within reach of it (1.1 m) on the way; a slid object may be wider than
-    // that reach, so for one only the straight line counts.
-    const io::SceneObject* so = sc_.scene.find_object(contact.object);
-    const bool slid = so && (may_slide(*so, Slide::kPush) || may_slide(*so, Slide::kPull));
-    const Eigen::Vector2d a = s.q.head<2>(), o = s.poses.at(contact.object).translation().head<2>(), t = target.head<2>();
-    double bound = effort_->action(motion::DiscreteAction::kGrasp) + effort_->action(motion::DiscreteAction::kRelease);
-    const double via = slid ? 0.0 : (o - a).norm() + (t - o).norm() - 2.0 * kPickRadius;
-    bound += effort_->dwell(std::max(base_bound(s.q, target), via / limits_.base_linear_velocity));
-    if (cost_so_far + bound >= incumbent_) {
-      trace("depth %d: prune relocating %s before sampling (%.2f + bound %.2f >= c* %.2f)", depth, contact.object.c_str(),
-            cost_so_far, bound, incumbent_);
-      ++sol_.stats.branches_pruned;
-      continue;
+  std::vector<std::string> walls;
+  motion::RobotMotionResult route = lazy;
+  for (int r = 0; r < kRoutes; ++r) {
+    const std::size_t walls_before = walls.size();
+    moves = blocker_moves(s, route, target, parent, cost_so_far, depth, walls);
+    if (!moves.empty() || walls.size() == walls_before) break;
+    auto m2 = motion_for(s);
+    for (const std::string& w : walls) {
+      const geometry::Shape shape = m2->world().shape(w);
+      const Isometry at = m2->world().pose(w);
+      m2->world().remove_object(w);
+      m2->world().add_object(w, shape, at, false);
     }
-    moves = move_aside(s, {contact.object, lazy.path, target}, parent, incumbent_ - cost_so_far);
-    if (!moves.empty()) break;
+    route = query(*m2, motion::Group::kBase, s.q, target, CheckMode::kStaticOnly, carried);
+    // A route past no other movable is the detour, planned above.
+    if (!route.exact() || route.blocking.empty()) break;
+    trace("depth %d: another route, past %s (%zu objects in the way for good)", depth, route.blocking.front().object.c_str(),
+          walls.size());
   }
   std::sort(moves.begin(), moves.end(), [&](const Branch& a, const Branch& b) {
     return a.cost + base_bound(a.end.q, target) < b.cost + base_bound(b.end.q, target);
@@ -116,6 +117,34 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
   return best;
 }
 
+
+std::vector<Branch> Engine::blocker_moves(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
+                                          int parent, double cost_so_far, int depth, std::vector<std::string>& stuck) {
+  for (const auto& contact : lazy.blocking) {
+    if (std::find(stuck.begin(), stuck.end(), contact.object) != stuck.end()) continue;
+    // Before sampling anything: moving it aside costs at least a grasp and a
+    // release (or making and breaking contact), and a drive that passes
+    // within reach of it (1.1 m) on the way; a slid object may be wider than
+    // that reach, so for one only the straight line counts.
+    const io::SceneObject* so = sc_.scene.find_object(contact.object);
+    const bool slid = so && (may_slide(*so, Slide::kPush) || may_slide(*so, Slide::kPull));
+    const Eigen::Vector2d a = s.q.head<2>(), o = s.poses.at(contact.object).translation().head<2>(), t = target.head<2>();
+    double bound = effort_->action(motion::DiscreteAction::kGrasp) + effort_->action(motion::DiscreteAction::kRelease);
+    const double via = slid ? 0.0 : (o - a).norm() + (t - o).norm() - 2.0 * kPickRadius;
+    bound += effort_->dwell(std::max(base_bound(s.q, target), via / limits_.base_linear_velocity));
+    if (cost_so_far + bound >= incumbent_) {
+      trace("depth %d: prune relocating %s before sampling (%.2f + bound %.2f >= c* %.2f)", depth, contact.object.c_str(),
+            cost_so_far, bound, incumbent_);
+      ++sol_.stats.branches_pruned;
+      stuck.push_back(contact.object);
+      continue;
+    }
+    std::vector<Branch> moves = move_aside(s, {contact.object, lazy.path, target}, parent, incumbent_ - cost_so_far);
+    if (!moves.empty()) return moves;
+    stuck.push_back(contact.object);
+  }
+  return {};
+}
 
 std::vector<Branch> Engine::move_aside(const State& s, const Blocker& blocker, int parent, double budget) {
   std::vector<Branch> out;
