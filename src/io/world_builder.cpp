@@ -10,6 +10,24 @@ namespace {
 }
 }  // namespace
 
+// The workspace's edges as walls just outside it: the base bounds hold only
+// the base's centre, and every part of the robot, and of what it carries or
+// pushes, must stay inside too. Named so that no scene object can be.
+std::vector<SceneObject> workspace_edges(const Scene& scene) {
+  constexpr double kThick = 0.1, kHigh = 10.0;  // m: any height the robot reaches
+  const double w = scene.x_max - scene.x_min + 2 * kThick, h = scene.y_max - scene.y_min + 2 * kThick;
+  const double cx = 0.5 * (scene.x_min + scene.x_max), cy = 0.5 * (scene.y_min + scene.y_max);
+  auto edge = [&](const std::string& side, double x, double y, double sx, double sy) {
+    SceneObject e;
+    e.name = "workspace edge " + side;
+    e.shape = geometry::Shape::box(sx, sy, kHigh);
+    e.pose.translation() << x, y, 0.5 * kHigh;
+    return e;
+  };
+  return {edge("x_min", scene.x_min - 0.5 * kThick, cy, kThick, h), edge("x_max", scene.x_max + 0.5 * kThick, cy, kThick, h),
+          edge("y_min", cx, scene.y_min - 0.5 * kThick, w, kThick), edge("y_max", cx, scene.y_max + 0.5 * kThick, w, kThick)};
+}
+
 LoadedScene build_scene(const Scene& scene) {
   LoadedScene out;
   out.scene = scene;
@@ -68,6 +86,8 @@ LoadedScene build_scene(const Scene& scene) {
     out.poses[name] = q;
   }
   for (const auto& o : scene.objects) out.world.add_object(o.name, o.shape, o.pose, o.movable);
+  const auto edges = workspace_edges(scene);
+  for (const auto& e : edges) out.world.add_object(e.name, e.shape, e.pose, false);
   out.world.set_robot(m.collision_bodies(), m.num_links());
   m.exempt_self_collision(out.world);
   for (const auto& [a, b] : r.disabled_collisions) out.world.disable_self_collision(m.link_index(a), m.link_index(b));
@@ -75,7 +95,9 @@ LoadedScene build_scene(const Scene& scene) {
   robot::forward_kinematics(m, out.q_start, data);
   if (out.world.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) {
     std::string names;
-    for (const auto& o : scene.objects) {
+    std::vector<SceneObject> all = scene.objects;
+    all.insert(all.end(), edges.begin(), edges.end());
+    for (const auto& o : all) {
       // Which objects: check each alone.
       geometry::CollisionWorld one;
       one.add_object(o.name, o.shape, o.pose, o.movable);

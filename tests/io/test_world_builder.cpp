@@ -56,6 +56,25 @@ TEST(WorldBuilder, RefusesARobotStartingInCollision) {
   EXPECT_NE(msg.find("starts in collision with crate, lid"), std::string::npos) << msg;
 }
 
+// The workspace (default x, y in [-5, 5]) bounds the whole robot, not only its
+// base's centre: its edges are walls of the world.
+TEST(WorldBuilder, TheWorkspaceEdgesAreWalls) {
+  const std::string msg = error_of(scene("", kTwoBoxes, "[-4.95, 0, 0]"));
+  EXPECT_NE(msg.find("starts in collision with workspace edge x_min"), std::string::npos) << msg;
+  const io::LoadedScene ls = io::build_scene(scene("", kTwoBoxes));
+  for (const char* side : {"x_min", "x_max", "y_min", "y_max"}) {
+    const std::string name = std::string("workspace edge ") + side;
+    ASSERT_TRUE(ls.world.has_object(name));
+    EXPECT_FALSE(ls.world.is_movable(name));
+  }
+  // Just outside: an object at the edge touches it, one 2 cm inside does not.
+  geometry::CollisionWorld w = ls.world;
+  w.set_pose("crate", geometry::Isometry(Eigen::Translation3d(4.78, 0, 0.2)));
+  EXPECT_TRUE(w.objects_touching("crate").empty());
+  w.set_pose("crate", geometry::Isometry(Eigen::Translation3d(4.85, 0, 0.2)));
+  EXPECT_EQ(w.objects_touching("crate"), std::vector<std::string>{"workspace edge x_max"});
+}
+
 TEST(WorldBuilder, ChecksArmValuesAndNames) {
   EXPECT_EQ(error_of(scene("  arm: {elbow: 0.1}\n", kTwoBoxes)),
             "robot.arm.elbow | no 1-dof joint 'elbow' in the URDF");

@@ -20,7 +20,9 @@ struct LoadedScene {
   std::shared_ptr<const robot::RobotModel> model;
   robot::PlanningGroups groups;
   Eigen::VectorXd q_start;          ///< base pose and arm values of the scene, the rest neutral
-  geometry::CollisionWorld world;   ///< objects plus the robot's bodies (adjacent links disabled)
+  /// Objects plus the robot's bodies (adjacent links disabled), and the
+  /// workspace's edges as static walls ("workspace edge x_min", ...).
+  geometry::CollisionWorld world;
   /// robot.poses as full configurations: q_start with the pose's joints set.
   std::map<std::string, Eigen::VectorXd> poses;
   std::vector<std::string> warnings;
@@ -33,5 +35,10 @@ struct LoadedScene {
 /// collision (naming the objects) or in self collision, and named poses with
 /// unknown joints, values outside the limits or in self collision.
 LoadedScene build_scene(const Scene& scene);
+
+/// The workspace's four edges as static boxes just outside it (0.1 m thick,
+/// 10 m high), so that no part of the robot or of what it moves leaves the
+/// workspace: the base's bounds hold only its centre.
+std::vector<SceneObject> workspace_edges(const Scene& scene);
 
 }  // namespace ctamp::io
