@@ -49,7 +49,8 @@ std::string to_yaml(const Instance& in, const std::vector<Box>& boxes) {
     << "  base: [" << in.sx << ", " << in.sy << ", 0]\n"
     << "  arm_root: arm_base_link\n  tool: tool_link\n  gripper: [left_finger_joint]\n"
     << "  base_velocity: {linear: 0.5, angular: 1.0}\n  base_acceleration: {linear: 0.5, angular: 1.0}\n"
-    << "workspace: {x: [" << in.x_min << ", " << in.x_max << "], y: [" << in.y_min << ", " << in.y_max << "]}\n"
+    << "workspace: {x: [" << in.x_min - kBodyMargin << ", " << in.x_max + kBodyMargin << "], y: [" << in.y_min - kBodyMargin
+    << ", " << in.y_max + kBodyMargin << "]}\n"
     << "objects:\n";
   for (const auto& b : boxes) {
     y << "  - {name: " << b.name;
@@ -120,7 +121,7 @@ Instance make_corridor(int k, double ratio, std::uint64_t seed) {
   in.ratio_geom = detour_len(lo) / direct;
   in.y_min = -3.0;
   in.y_max = std::max(3.0, yd + detour_half + 1.5);
-  const double w0 = in.y_min - 0.3, w1 = in.y_max + 0.3;  // walls reach past the workspace
+  const double w0 = in.y_min - 0.3 - kBodyMargin, w1 = in.y_max + 0.3 + kBodyMargin;  // walls reach past the workspace
   std::uniform_real_distribution<double> umass(1.0, 2.5);
   for (int i = 0; i < k; ++i) {
     const std::string g = "gate" + std::to_string(i);
@@ -200,7 +201,7 @@ Instance make_furniture(int n, std::uint64_t seed) {
   // The dividing wall: a doorway |y| < 0.75 on the direct line, a far opening
   // 5 < y < 6 (driving round is about twice the direct way).
   const double door = 0.75;
-  in.boxes.push_back(wall_y("wall_south", 0.0, in.y_min, -door));
+  in.boxes.push_back(wall_y("wall_south", 0.0, in.y_min - kBodyMargin, -door));
   in.boxes.push_back(wall_y("wall_mid", 0.0, door, 5.0));
   auto far_from_ends = [&](const Box& b, double keep) {
     const double r = 0.5 * std::hypot(b.sx, b.sy);

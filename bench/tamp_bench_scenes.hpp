@@ -20,6 +20,12 @@
 
 namespace ctamp::bench {
 
+/// The families were laid out when the workspace bounded only the robot's
+/// base centre; the workspace edges are now walls (io::workspace_edges), so a
+/// scene file's workspace is the layout's rectangle grown by this (m, about
+/// the robot's half width): the same room for the robot as before.
+constexpr double kBodyMargin = 0.5;
+
 struct Box {
   std::string name;
   double sx, sy, sz, x, y, z, yaw;

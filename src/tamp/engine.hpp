@@ -313,9 +313,13 @@ class Engine : public SkillContext {
   Branch refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,
                      const std::string& target_name);
   // The ways to move the first object of `lazy.blocking` (not in `stuck`)
-  // that can be; each object tried without one, or pruned, is added to `stuck`.
+  // that can be; each object tried that no skill can move at all is added to `stuck`.
   std::vector<Branch> blocker_moves(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
                                     int parent, double cost_so_far, int depth, std::vector<std::string>& stuck);
+  // False when no shipped skill can move `object` from where `s` has it: not
+  // movable, no grasp fits and too heavy or not on the floor to slide (with a
+  // user's skills registered: always true).
+  bool movable_at_all(const State& s, const std::string& object) const;
   // Lazy routes tried past the movables no skill can move (refine_move).
   static constexpr int kRoutes = 3;
   // Every skill's ways to move `blocker.object` aside (Skill::clear), as branches.

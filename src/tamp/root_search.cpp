@@ -146,7 +146,10 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
             sc_.scene.task.goal;
       return finish(limited || budget ? Status::kLimitReached : Status::kUnsolvable, msg + (why.empty() ? "" : ": " + why), t0);
     }
-    return finish(budget ? Status::kLimitReached : Status::kUnsolvable, msg + (why.empty() ? "" : " (" + why + ")"), t0);
+    // Unsolvable only with a proof: a sampling failure may have missed a way.
+    const bool proven = !budget && r.reason == FailureReason::kProven;
+    if (!proven && why.empty() && !budget) why = "sampling found no refinement; not a proof that none exists";
+    return finish(proven ? Status::kUnsolvable : Status::kLimitReached, msg + (why.empty() ? "" : " (" + why + ")"), t0);
   }
   for (int e : r.edges) {
     Branch& b = refiner.done[static_cast<std::size_t>(tree.edge(e).tag)];

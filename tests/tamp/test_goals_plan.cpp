@@ -147,7 +147,9 @@ TEST(GoalsPlan, ASurfaceTooSmallForTheObjectIsUnsolvableWithTheReason) {
   const tamp::Solution s = tamp::solve(ls, test_support::scaled(opt));
   EXPECT_EQ(s.status, tamp::Status::kUnsolvable) << s.message;
   EXPECT_NE(s.message.find("no refinement of (place green coaster)"), std::string::npos) << s.message;
-  EXPECT_NE(s.message.find("no place to carry green"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("green needs a surface over 0.08 m across (its footprint's diagonal); coaster is 0.02 x 0.02 m"),
+            std::string::npos)
+      << s.message;
 }
 
 // SolverOptions::baseline_first: the effort mode starts its branch and bound

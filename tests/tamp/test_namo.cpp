@@ -147,7 +147,9 @@ TEST(ClutteredTable, UnreachableCanIsReportedAfterEveryRound) {
   tamp::SolverOptions opt;
   opt.time_limit = 60;
   const tamp::Solution s = tamp::solve(ls, test_support::scaled(opt));
-  EXPECT_EQ(s.status, tamp::Status::kUnsolvable) << s.message;
+  // Sampling found none: not a proof, so "limit reached", saying so.
+  EXPECT_EQ(s.status, tamp::Status::kLimitReached) << s.message;
+  EXPECT_NE(s.message.find("not a proof"), std::string::npos) << s.message;
   EXPECT_NE(s.message.find("none sampled in 4 rounds"), std::string::npos) << s.message;
   EXPECT_NE(s.message.find("round 4: no base pose sampled"), std::string::npos) << s.message;
   EXPECT_TRUE(s.actions.empty());

@@ -112,7 +112,10 @@ class Search {
   void fail(int v, const TreeAction& a, double b, const std::string& why, FailureReason reason) {
     tree_.add_dead_edge(v, a, b, EdgeStatus::kFailed, why, reason);
     result_.why = why;
-    result_.reason = reason;
+    // The search's failure is a proof only if every failure met is one.
+    if (reason == FailureReason::kBudget || (reason == FailureReason::kSampling && result_.reason == FailureReason::kProven)) {
+      result_.reason = reason;
+    }
     if (std::find(result_.failures.begin(), result_.failures.end(), why) == result_.failures.end()) {
       result_.failures.push_back(why);
     }

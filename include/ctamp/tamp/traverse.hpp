@@ -85,7 +85,8 @@ struct TraverseResult {
   int reused = 0;                  ///< refinements taken from edges already in the tree
   int pruned = 0;                  ///< edges pruned against c*
   bool exhausted = false;          ///< the budget ran out before the tree was searched
-  /// When not solved: why (the last failure), and of what kind.
+  /// When not solved: why (the last failure), and of what kind: kProven only
+  /// when every failure met was proven, kBudget when any ran out of budget.
   std::string why;
   FailureReason reason = FailureReason::kProven;
   std::vector<std::string> failures;  ///< every distinct failure met, in order

@@ -70,6 +70,23 @@ bool Engine::may_slide(const io::SceneObject& o, Slide how) const {
   }
 }
 
+bool Engine::movable_at_all(const State& s, const std::string& object) const {
+  const io::SceneObject* o = sc_.scene.find_object(object);
+  if (!user_actions_.empty()) return true;  // a user's skill may move what the shipped ones cannot
+  if (!o || !o->movable) return false;
+  if (o->graspable) {
+    try {
+      if (!robot::grasps_for(o->shape).empty()) return true;
+    } catch (const std::exception&) {
+    }
+  }
+  if (!may_slide(*o, Slide::kPush) && !may_slide(*o, Slide::kPull)) return false;
+  const Isometry pose = s.poses.at(object);
+  const bool on_floor = pose.linear()(2, 2) >= 0.999 &&
+                        std::abs(pose.translation().z() - o->shape.half_extents().z()) <= kFloorTolerance;
+  return on_floor && o->friction * o->mass * kGravity < sc_.scene.robot.push_force;
+}
+
 std::vector<Engine::SlideLine> Engine::slide_lines(const State& s, const std::string& object, const Eigen::Vector2d& u,
                                                   Slide how, const std::vector<Eigen::VectorXd>& lazy_path, std::string& why) {
   std::vector<SlideLine> out;

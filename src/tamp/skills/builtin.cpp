@@ -119,10 +119,28 @@ class PlaceSkill : public BuiltinSkill {
     }
     return {e_.release_effort(), workspace()};
   }
-  SkillResult refine(SkillContext&, const WorldState& s, const TreeAction& a, double) override {
+  SkillResult refine(SkillContext& c, const WorldState& s, const TreeAction& a, double) override {
+    if (std::string why = too_small(c, a.args[0], a.args[1]); !why.empty()) return {{}, FailureReason::kProven, why};
     return with_alternatives([&](std::vector<Branch>* alts) {
       return e_.place_on(State(s, e_.context_node), a.args[1], e_.context_node, alts);
     });
+  }
+
+ private:
+  // A placement keeps the object's footprint circle (its half diagonal) on
+  // the surface: a surface narrower than that circle holds no placement.
+  static std::string too_small(const SkillContext& c, const std::string& object, const std::string& surface) {
+    const io::SceneObject* o = c.scene().scene.find_object(object);
+    if (!o) return "";
+    const double across = 2.0 * o->shape.half_extents().head<2>().norm();
+    for (const io::Surface& sf : c.scene().scene.surfaces) {
+      if (sf.name != surface || (sf.x_max - sf.x_min > across && sf.y_max - sf.y_min > across)) continue;
+      char b[256];
+      std::snprintf(b, sizeof b, "%s needs a surface over %.2f m across (its footprint's diagonal); %s is %.2f x %.2f m",
+                    object.c_str(), across, surface.c_str(), sf.x_max - sf.x_min, sf.y_max - sf.y_min);
+      return b;
+    }
+    return "";
   }
 };
 

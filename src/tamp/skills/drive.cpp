@@ -65,9 +65,9 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
   }
   // The first object along the path that can be moved aside; each way found
   // is a branch, most promising first (its cost plus the straight line on to
-  // the target). Where no object of the path can be (too heavy, boxed in, not
-  // worth it), another route may pass other movables: the lazy query again,
-  // with those objects as walls, up to kRoutes times.
+  // the target). Where an object of the path can be moved by no way at all
+  // (too heavy to slide, too wide to grasp), another route may pass other
+  // movables: the lazy query again, with those objects as walls, up to kRoutes times.
   std::vector<Branch> moves;
   std::vector<std::string> walls;
   motion::RobotMotionResult route = lazy;
@@ -136,12 +136,11 @@ std::vector<Branch> Engine::blocker_moves(const State& s, const motion::RobotMot
       trace("depth %d: prune relocating %s before sampling (%.2f + bound %.2f >= c* %.2f)", depth, contact.object.c_str(),
             cost_so_far, bound, incumbent_);
       ++sol_.stats.branches_pruned;
-      stuck.push_back(contact.object);
       continue;
     }
     std::vector<Branch> moves = move_aside(s, {contact.object, lazy.path, target}, parent, incumbent_ - cost_so_far);
     if (!moves.empty()) return moves;
-    stuck.push_back(contact.object);
+    if (!movable_at_all(s, contact.object)) stuck.push_back(contact.object);
   }
   return {};
 }
