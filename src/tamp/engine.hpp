@@ -338,6 +338,12 @@ class Engine : public SkillContext {
     bool clears = false;  // the object ends off the lazy path
     std::string why;
   };
+  // A motion layer with `object` as the only object of its world.
+  std::unique_ptr<motion::RobotMotion> alone_with(const State& s, const std::string& object) const;
+  std::optional<Eigen::VectorXd> contact_pose(const State& s, const std::string& object, const Eigen::Vector2d& u, Slide how,
+                                              const motion::RobotMotion& alone) const;
+  std::string slide_step_blocked(motion::RobotMotion& m, const motion::RobotMotion& without, const std::string& object,
+                                 const Isometry& moved, const Eigen::VectorXd& q, bool first) const;
   std::vector<SlideLine> slide_lines(const State& s, const std::string& object, const Eigen::Vector2d& u, Slide how,
                                      const std::vector<Eigen::VectorXd>& lazy_path, std::string& why);
   motion::TimingModel slide_timing(const io::SceneObject& o) const;

@@ -87,92 +87,96 @@ bool Engine::movable_at_all(const State& s, const std::string& object) const {
   return on_floor && o->friction * o->mass * kGravity < sc_.scene.robot.push_force;
 }
 
-std::vector<Engine::SlideLine> Engine::slide_lines(const State& s, const std::string& object, const Eigen::Vector2d& u,
-                                                  Slide how, const std::vector<Eigen::VectorXd>& lazy_path, std::string& why) {
-  std::vector<SlideLine> out;
-  SlideLine line;
-  const io::SceneObject& so = *sc_.scene.find_object(object);
-  const Isometry pose = s.poses.at(object);
+std::unique_ptr<motion::RobotMotion> Engine::alone_with(const State& s, const std::string& object) const {
   auto m = motion_for(s);
-  // The robot faces the object: behind it for a push, in front of it for a pull.
-  const Eigen::Vector2d side = how == Slide::kPush ? -u : u;
+  for (const std::string& n : m->world().object_names()) {
+    if (n != object) m->world().remove_object(n);
+  }
+  return m;
+}
+
+// The robot faces the object: behind it for a push, in front of it for a
+// pull, at the nearest stand-off where it clears the object (searched with
+// the object alone in the world: the rest is checked along the slide).
+std::optional<Eigen::VectorXd> Engine::contact_pose(const State& s, const std::string& object, const Eigen::Vector2d& u,
+                                                    Slide how, const motion::RobotMotion& alone) const {
+  const Isometry pose = s.poses.at(object);
+  const Eigen::Vector2d side = how == Slide::kPush ? -u : u, p = pose.translation().head<2>();
   Eigen::VectorXd c = s.q;
-  c.head<3>() << 0.0, 0.0, std::atan2(-side.y(), -side.x());
-  const Eigen::Vector2d p = pose.translation().head<2>();
+  c[2] = std::atan2(-side.y(), -side.x());
   auto at = [&](double t) {
     c.head<2>() = p + side * t;
     return c;
   };
-  // The nearest stand-off at which the robot clears the object: searched with
-  // the object alone in the world (the rest is checked along the slide).
-  motion::RobotMotion alone(sc_.model, sc_.groups, m->world(), limits_);
-  for (const std::string& n : alone.world().object_names()) {
-    if (n != object) alone.world().remove_object(n);
-  }
-  double lo = reach_along(so.shape, pose, u), hi = lo + kMaxStandoff;
-  if (!alone.valid(at(hi), CheckMode::kAll, false)) return why = "no stand-off clears it", out;
+  double lo = reach_along(sc_.scene.find_object(object)->shape, pose, u), hi = lo + kMaxStandoff;
+  if (!alone.valid(at(hi), CheckMode::kAll, false)) return std::nullopt;
   while (hi - lo > 1e-3) {
     const double mid = 0.5 * (lo + hi);
     (alone.valid(at(mid), CheckMode::kAll, false) ? hi : lo) = mid;
   }
-  line.contact = at(hi + kContactGap);
-  // Step along u until the lazy path is clear of the object; every step's
-  // object pose and robot pose must be free. A slide that never clears it
-  // (an object in a doorway pushed through, a sofa pulled out of one) still
-  // may open the way round it: those up to kMaxPartial are offered, for an
-  // object still where the scene has it (once moved, a slide must clear the
-  // path: else the branches slide it back and forth).
+  return at(hi + kContactGap);
+}
+
+// Why one step of a slide (the object at `moved`, the robot at `q`) is not
+// free, or "" when it is: the object inside the workspace and touching
+// nothing, the robot touching nothing but it.
+std::string Engine::slide_step_blocked(motion::RobotMotion& m, const motion::RobotMotion& without, const std::string& object,
+                                       const Isometry& moved, const Eigen::VectorXd& q, bool first) const {
+  const io::SceneObject& so = *sc_.scene.find_object(object);
+  const Eigen::Vector2d o = moved.translation().head<2>();
+  const double rx = reach_along(so.shape, moved, {1.0, 0.0}), ry = reach_along(so.shape, moved, {0.0, 1.0});
+  const io::Scene& sc = sc_.scene;
+  if (o.x() - rx < sc.x_min || o.x() + rx > sc.x_max || o.y() - ry < sc.y_min || o.y() + ry > sc.y_max ||
+      !in_workspace(q.head<3>(), 0.0)) {
+    return "it would leave the workspace";
+  }
+  m.world().set_pose(object, moved);
+  if (const auto hit = m.world().objects_touching(object); !hit.empty()) return "it would hit " + hit.front();
+  if (!without.valid(q, CheckMode::kAll, first)) return first ? "no room to stand at its face" : "the robot would hit something on the way";
+  return "";
+}
+
+std::vector<Engine::SlideLine> Engine::slide_lines(const State& s, const std::string& object, const Eigen::Vector2d& u,
+                                                  Slide how, const std::vector<Eigen::VectorXd>& lazy_path, std::string& why) {
+  std::vector<SlideLine> out;
+  auto alone = alone_with(s, object);
+  const std::optional<Eigen::VectorXd> contact = contact_pose(s, object, u, how, *alone);
+  if (!contact) return why = "no stand-off clears it", out;
+  // Step along u until the lazy path is clear of the object. A slide that
+  // never clears it (an object in a doorway pushed through, a sofa pulled out
+  // of one) still may open the way round it: those up to kMaxPartial are
+  // offered, for an object still where the scene has it (once moved, a slide
+  // must clear the path: else the branches slide it back and forth).
+  auto m = motion_for(s);
   motion::RobotMotion without(sc_.model, sc_.groups, m->world(), limits_);
   without.world().remove_object(object);
-  const double rx = reach_along(so.shape, pose, {1.0, 0.0}), ry = reach_along(so.shape, pose, {0.0, 1.0});
-  const io::Scene& sc = sc_.scene;
-  const bool partial = pose.isApprox(so.pose, 1e-9);
+  const Isometry pose = s.poses.at(object);
+  const bool partial = pose.isApprox(sc_.scene.find_object(object)->pose, 1e-9);
+  const int partial_every = static_cast<int>(std::lround(kPartialStep / kSlideStep));
   double clear_at = 0.0;  // the least slide that clears the path, once found
-  auto take = [&](double d, const Isometry& moved, const Eigen::VectorXd& q, bool clears) {
-    line.end = q, line.object_end = moved, line.distance = d, line.clears = clears;
-    out.push_back(line);
-  };
   for (int k = 0; k * kSlideStep <= kMaxSlide + 1e-9; ++k) {
     const double d = k * kSlideStep;
-    Isometry moved = pose;
-    moved.translation().head<2>() += d * u;
-    const Eigen::Vector2d o = moved.translation().head<2>();
-    Eigen::VectorXd q = line.contact;
-    q.head<2>() += d * u;
-    if (o.x() - rx < sc.x_min || o.x() + rx > sc.x_max || o.y() - ry < sc.y_min || o.y() + ry > sc.y_max ||
-        !in_workspace(q.head<3>(), 0.0)) {
-      why = "it would leave the workspace";
-      break;
-    }
-    m->world().set_pose(object, moved);
-    if (const auto hit = m->world().objects_touching(object); !hit.empty()) {
-      why = "it would hit " + hit.front();
-      break;
-    }
-    if (!without.valid(q, CheckMode::kAll, k == 0)) {
-      why = k == 0 ? "no room to stand at its face" : "the robot would hit something on the way";
-      break;
-    }
+    SlideLine line{*contact, *contact, pose, d, false, ""};
+    line.object_end.translation().head<2>() += d * u;
+    line.end.head<2>() += d * u;
+    if (why = slide_step_blocked(*m, without, object, line.object_end, line.end, k == 0); !why.empty()) break;
     if (k == 0) continue;
     if (clear_at > 0) {
       // Past the least clearing slide by kClearMargin, free all the way: also
       // offered, since the way on from where the robot then stands is not the
       // lazy path it was cleared of.
-      if (d >= clear_at + kClearMargin - 1e-9) {
-        take(d, moved, q, true);
-        return out;
-      }
-      continue;
+      if (d < clear_at + kClearMargin - 1e-9) continue;
+      line.clears = true;
+      out.push_back(line);
+      return out;
     }
-    alone.world().set_pose(object, moved);
-    if (alone.movables_along(lazy_path).empty()) {
-      out.clear();
-      take(d, moved, q, true);
+    alone->world().set_pose(object, line.object_end);
+    line.clears = alone->movables_along(lazy_path).empty();
+    if (line.clears) {
+      out.assign(1, line);
       clear_at = d;
-      continue;
-    }
-    if (partial && d <= kMaxPartial + 1e-9 && k % static_cast<int>(std::lround(kPartialStep / kSlideStep)) == 0) {
-      take(d, moved, q, false);
+    } else if (partial && d <= kMaxPartial + 1e-9 && k % partial_every == 0) {
+      out.push_back(line);
     }
   }
   if (clear_at > 0) return out;
