@@ -69,6 +69,22 @@ TEST(Execution, FaultFreeRunExecutesThePlanAsPlanned) {
   EXPECT_NEAR(r.truth.q[0], 3.0, 0.05);
 }
 
+// A push executed: the crate slides with the base in the simulated world to
+// where the plan put it, no event along the way, the plan's effort spent.
+TEST(Execution, APushMovesTheCrateWithTheBase) {
+  const Outcome r = run("namo/crate.yaml", "");
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_EQ(r.report.replans, 0);
+  EXPECT_TRUE(r.report.events.empty()) << describe(r);
+  EXPECT_NEAR(r.report.executed_effort, r.report.planned_effort, 1e-6);
+  EXPECT_TRUE(r.accounting.ok) << describe(r);
+  const auto pushed = std::find_if(r.report.executed.begin(), r.report.executed.end(),
+                                   [](const ExecutedAction& a) { return a.name == "push"; });
+  ASSERT_NE(pushed, r.report.executed.end());
+  EXPECT_GT(r.truth.find("crate")->pose.translation().x(), 0.15 + 0.4);  // through the doorway
+  EXPECT_NEAR(r.truth.q[0], 3.0, 0.05);
+}
+
 TEST(Execution, DroppedObjectIsReplannedOnce) {
   const Outcome r = run(kLong, "faults:\n  - {type: drop, at: 0.3}\n");
   ASSERT_EQ(r.log.size(), 1u);

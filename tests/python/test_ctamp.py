@@ -48,6 +48,21 @@ def test_actions_carry_paths_times_and_place_poses():
     assert sol.stats["motion_queries"] > 0
 
 
+def test_a_push_moves_the_crate_rigidly_with_the_base():
+    scene = ctamp.load_scene(os.path.join(EXAMPLES, "namo", "crate.yaml"))
+    sol = ctamp.solve(scene, seed=1, time_limit=60)
+    assert sol.solved, sol.message
+    pushes = [a for a in sol.actions if a.name == "push"]
+    assert len(pushes) == 1 and pushes[0].object == "crate"
+    push = pushes[0]
+    assert push.path.shape[0] == 2
+    drove = push.path[-1][:2] - push.path[0][:2]
+    crate = sol.final_state.objects["crate"]
+    assert crate[:2] == pytest.approx(list(np.array([0.0, 0.0]) + drove), abs=1e-9)
+    assert crate[:2] == pytest.approx(push.object_pose[:2])
+    assert push.duration > push.times[-1]  # making and breaking contact count too
+
+
 def test_a_misspelt_goal_is_a_scene_error_with_its_place():
     scene = ctamp.load_scene(NAMO)
     scene.goal = "(robot-at nowhere)"
