@@ -3,6 +3,7 @@
 // branch reaches, a branch, and the Engine that holds one solve's model and
 // data. Not installed: the public face is ctamp/tamp/solver.hpp.
 #include <algorithm>
+#include <functional>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -342,10 +343,18 @@ class Engine : public SkillContext {
   std::unique_ptr<motion::RobotMotion> alone_with(const State& s, const std::string& object) const;
   std::optional<Eigen::VectorXd> contact_pose(const State& s, const std::string& object, const Eigen::Vector2d& u, Slide how,
                                               const motion::RobotMotion& alone) const;
+  // `hit` (if given) receives the object the slid one would hit.
   std::string slide_step_blocked(motion::RobotMotion& m, const motion::RobotMotion& without, const std::string& object,
-                                 const Isometry& moved, const Eigen::VectorXd& q, bool first) const;
+                                 const Isometry& moved, const Eigen::VectorXd& q, bool first, std::string* hit) const;
+  // Stilman's order: `other` stops the slide of `blocker.object` along `u`;
+  // `other` is slid off that sweep first, then the object is slid (branches
+  // of both moves).
+  std::vector<Branch> clear_sweep(const State& s, const Blocker& blocker, Slide how, const Eigen::Vector2d& u,
+                                  const std::string& other, int parent, double budget);
+  bool clearing_sweep_ = false;  // inside clear_sweep: no second level
   std::vector<SlideLine> slide_lines(const State& s, const std::string& object, const Eigen::Vector2d& u, Slide how,
-                                     const std::vector<Eigen::VectorXd>& lazy_path, std::string& why);
+                                     const std::function<bool(const Isometry&)>& off, bool partial, std::string& why,
+                                     std::string* hit = nullptr);
   motion::TimingModel slide_timing(const io::SceneObject& o) const;
   Branch back_off(const State& s, const std::string& object);
   // One slide refined: the drive to the face (every collision checked), the

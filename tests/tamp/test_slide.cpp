@@ -130,3 +130,19 @@ TEST(Slide, ABlockerOffTheDirectPathIsFoundPastOneNoSkillCanMove) {
   EXPECT_TRUE(base.moved_objects.empty());
   EXPECT_LT(effort.total_effort, 0.7 * base.total_effort);
 }
+
+// Stilman's order: the crate (push only) can go only north, where the box
+// stands; the box is pulled away first, then the crate pushed.
+TEST(Slide, TwoPiecesAreMovedInTheRightOrder) {
+  const io::Scene sc = scene("stilman.yaml");
+  const tamp::Solution effort = run(sc, tamp::Mode::kEffort);
+  ASSERT_EQ(effort.status, tamp::Status::kSolved) << effort.message;
+  EXPECT_EQ(effort.moved_objects, (std::vector<std::string>{"box", "crate"}));
+  const tamp::SolvedAction* push = find_action(effort, "push");
+  ASSERT_NE(push, nullptr);
+  EXPECT_EQ(push->object, "crate");
+  EXPECT_GT(push->object_pose.translation().y(), 0.5);  // north, where the box stood
+  const tamp::Solution base = run(sc, tamp::Mode::kBlockedOnly);
+  ASSERT_EQ(base.status, tamp::Status::kSolved) << base.message;
+  EXPECT_LT(effort.total_effort, base.total_effort);
+}

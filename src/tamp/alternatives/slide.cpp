@@ -121,7 +121,7 @@ std::optional<Eigen::VectorXd> Engine::contact_pose(const State& s, const std::s
 // free, or "" when it is: the object inside the workspace and touching
 // nothing, the robot touching nothing but it.
 std::string Engine::slide_step_blocked(motion::RobotMotion& m, const motion::RobotMotion& without, const std::string& object,
-                                       const Isometry& moved, const Eigen::VectorXd& q, bool first) const {
+                                       const Isometry& moved, const Eigen::VectorXd& q, bool first, std::string* hit) const {
   const io::SceneObject& so = *sc_.scene.find_object(object);
   const Eigen::Vector2d o = moved.translation().head<2>();
   const double rx = reach_along(so.shape, moved, {1.0, 0.0}), ry = reach_along(so.shape, moved, {0.0, 1.0});
@@ -131,27 +131,29 @@ std::string Engine::slide_step_blocked(motion::RobotMotion& m, const motion::Rob
     return "it would leave the workspace";
   }
   m.world().set_pose(object, moved);
-  if (const auto hit = m.world().objects_touching(object); !hit.empty()) return "it would hit " + hit.front();
+  if (const auto touching = m.world().objects_touching(object); !touching.empty()) {
+    if (hit) *hit = touching.front();
+    return "it would hit " + touching.front();
+  }
   if (!without.valid(q, CheckMode::kAll, first)) return first ? "no room to stand at its face" : "the robot would hit something on the way";
   return "";
 }
 
 std::vector<Engine::SlideLine> Engine::slide_lines(const State& s, const std::string& object, const Eigen::Vector2d& u,
-                                                  Slide how, const std::vector<Eigen::VectorXd>& lazy_path, std::string& why) {
+                                                  Slide how, const std::function<bool(const Isometry&)>& off, bool partial,
+                                                  std::string& why, std::string* hit) {
   std::vector<SlideLine> out;
   auto alone = alone_with(s, object);
   const std::optional<Eigen::VectorXd> contact = contact_pose(s, object, u, how, *alone);
   if (!contact) return why = "no stand-off clears it", out;
-  // Step along u until the lazy path is clear of the object. A slide that
-  // never clears it (an object in a doorway pushed through, a sofa pulled out
-  // of one) still may open the way round it: those up to kMaxPartial are
-  // offered, for an object still where the scene has it (once moved, a slide
-  // must clear the path: else the branches slide it back and forth).
+  // Step along u until the object is out of the way (`off`). A slide that
+  // never is (an object in a doorway pushed through, a sofa pulled out of
+  // one) still may open the way round it: with `partial`, those up to
+  // kMaxPartial are offered.
   auto m = motion_for(s);
   motion::RobotMotion without(sc_.model, sc_.groups, m->world(), limits_);
   without.world().remove_object(object);
   const Isometry pose = s.poses.at(object);
-  const bool partial = pose.isApprox(sc_.scene.find_object(object)->pose, 1e-9);
   const int partial_every = static_cast<int>(std::lround(kPartialStep / kSlideStep));
   double clear_at = 0.0;  // the least slide that clears the path, once found
   for (int k = 0; k * kSlideStep <= kMaxSlide + 1e-9; ++k) {
@@ -159,7 +161,7 @@ std::vector<Engine::SlideLine> Engine::slide_lines(const State& s, const std::st
     SlideLine line{*contact, *contact, pose, d, false, ""};
     line.object_end.translation().head<2>() += d * u;
     line.end.head<2>() += d * u;
-    if (why = slide_step_blocked(*m, without, object, line.object_end, line.end, k == 0); !why.empty()) break;
+    if (why = slide_step_blocked(*m, without, object, line.object_end, line.end, k == 0, hit); !why.empty()) break;
     if (k == 0) continue;
     if (clear_at > 0) {
       // Past the least clearing slide by kClearMargin, free all the way: also
@@ -170,8 +172,7 @@ std::vector<Engine::SlideLine> Engine::slide_lines(const State& s, const std::st
       out.push_back(line);
       return out;
     }
-    alone->world().set_pose(object, line.object_end);
-    line.clears = alone->movables_along(lazy_path).empty();
+    line.clears = off(line.object_end);
     if (line.clears) {
       out.assign(1, line);
       clear_at = d;
@@ -202,18 +203,74 @@ std::vector<Branch> Engine::slide_aside(const State& s, const Blocker& blocker, 
                         " N, the robot exerts at most " + std::to_string(std::lround(force)) + " N)");
     return out;
   }
+  // Off the lazy path: the robot along it meets the object no more. Partial
+  // slides only for an object still where the scene has it (once moved, a
+  // slide must clear the path: else the branches slide it back and forth).
+  auto alone = alone_with(s, object);
+  auto off_path = [&](const Isometry& moved) {
+    alone->world().set_pose(object, moved);
+    return alone->movables_along(blocker.path).empty();
+  };
+  const bool partial = pose.isApprox(so->pose, 1e-9);
   for (const Eigen::Vector2d& u : slide_directions(so->shape, pose)) {
-    std::string why;
+    std::string why, hit;
     if (out_of_budget(why)) break;
-    const std::vector<SlideLine> lines = slide_lines(s, object, u, how, blocker.path, why);
-    if (lines.empty() || !lines.back().clears) {
+    const std::vector<SlideLine> lines = slide_lines(s, object, u, how, off_path, partial, why, &hit);
+    const bool clears = !lines.empty() && lines.back().clears;
+    if (!clears) {
       trace("%s %s along (%.2f, %.2f): %zu slides not off the path (%s)", verb, object.c_str(), u.x(), u.y(), lines.size(),
             why.c_str());
     }
     for (const SlideLine& line : lines) {
       if (Branch b = slide(s, object, line, how, parent, budget, blocker.target); b.cost < kInf) out.push_back(std::move(b));
     }
+    // Stilman's order: another movable stops the slide; it goes first.
+    if (!clears && !hit.empty() && hit != object && !clearing_sweep_ && sc_.scene.find_object(hit)) {
+      for (Branch& b : clear_sweep(s, blocker, how, u, hit, parent, budget)) out.push_back(std::move(b));
+    }
   }
+  return out;
+}
+
+std::vector<Branch> Engine::clear_sweep(const State& s, const Blocker& blocker, Slide how, const Eigen::Vector2d& u,
+                                        const std::string& other, int parent, double budget) {
+  std::vector<Branch> out;
+  const io::SceneObject& mo = *sc_.scene.find_object(other);
+  if (!movable_at_all(s, other)) return out;
+  // `other` is out of the way once the object, slid along u as far as a
+  // slide goes, touches it nowhere.
+  auto pair = alone_with(s, blocker.object);
+  pair->world().add_object(other, mo.shape, s.poses.at(other), true);
+  const Isometry from = s.poses.at(blocker.object);
+  auto off_sweep = [&](const Isometry& moved) {
+    pair->world().set_pose(other, moved);
+    for (int k = 0; k * kSlideStep <= kMaxSlide + 1e-9; ++k) {
+      Isometry p = from;
+      p.translation().head<2>() += k * kSlideStep * u;
+      pair->world().set_pose(blocker.object, p);
+      if (!pair->world().objects_touching(blocker.object).empty()) return false;
+    }
+    return true;
+  };
+  clearing_sweep_ = true;
+  for (const Slide first_how : {Slide::kPush, Slide::kPull}) {
+    if (!may_slide(mo, first_how)) continue;
+    for (const Eigen::Vector2d& v : slide_directions(mo.shape, s.poses.at(other))) {
+      std::string why;
+      for (const SlideLine& line : slide_lines(s, other, v, first_how, off_sweep, false, why)) {
+        Branch first = slide(s, other, line, first_how, parent, budget, blocker.target);
+        if (first.cost == kInf) continue;
+        for (Branch& then : slide_aside(first.end, blocker, how, first.node, budget - first.cost)) {
+          then.cost += first.cost;
+          then.actions.insert(then.actions.begin(), first.actions.begin(), first.actions.end());
+          then.moved.insert(then.moved.begin(), other);
+          out.push_back(std::move(then));
+        }
+      }
+    }
+  }
+  clearing_sweep_ = false;
+  trace("%s cleared off the sweep of %s first: %zu ways", other.c_str(), blocker.object.c_str(), out.size());
   return out;
 }
 
