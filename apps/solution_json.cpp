@@ -20,8 +20,9 @@ std::vector<double> pose_xyz_yaw(const geometry::Isometry& p) {
 nlohmann::json action_json(const tamp::SolvedAction& a) {
   nlohmann::json ja{{"name", a.name}, {"args", a.args}, {"duration", a.duration}, {"effort", a.effort}};
   if (!a.object.empty()) ja["object"] = a.object;
-  const bool moves_object = a.name == "place" || a.name == "push" || a.name == "pull";
+  const bool moves_object = a.name == "place" || a.slide;
   if (moves_object && !a.object.empty()) ja["object_pose"] = pose_xyz_yaw(a.object_pose);
+  if (a.slide) ja["slide"] = true;
   nlohmann::json path = nlohmann::json::array();
   for (const auto& q : a.path) path.push_back(as_vector(q));
   ja["path"] = path;

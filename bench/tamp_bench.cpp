@@ -229,7 +229,7 @@ std::vector<std::string> check_solution(const io::LoadedScene& ls, const Instanc
       carrying = false;
       if (rm.world().has_object(a.object)) rm.world().set_pose(a.object, a.object_pose);
     }
-    if (a.name == "push" || a.name == "pull") {
+    if (a.slide) {
       for (const auto& b : check_slide(ls, rm, a, i)) out.push_back(b);
       continue;
     }

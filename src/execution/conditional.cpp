@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ctamp/execution/world.hpp"
+#include "ctamp/io/world_builder.hpp"
 #include "ctamp/robot/kinematics.hpp"
 
 namespace ctamp::execution {
@@ -16,7 +17,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // A push or pull is a base motion with the object sliding along.
 bool is_motion(const tamp::SolvedAction& a) {
-  return a.name == "move-base" || a.name == "move-arm" || a.name == "push" || a.name == "pull";
+  return a.name == "move-base" || a.name == "move-arm" || a.slide;
 }
 
 std::string fmt(double v) {
@@ -83,8 +84,11 @@ io::LoadedScene rebase(const io::LoadedScene& base, const WorldState& state) {
   out.scene.robot.base = {state.q[0], state.q[1], state.q[2]};
   out.q_start = state.q;
   out.warnings.clear();
+  // What is no longer in the world goes; the workspace's edges stay.
+  std::vector<std::string> edges;
+  for (const auto& e : io::workspace_edges(base.scene)) edges.push_back(e.name);
   for (const auto& name : base.world.object_names()) {
-    if (!state.find(name)) out.world.remove_object(name);
+    if (!state.find(name) && std::find(edges.begin(), edges.end(), name) == edges.end()) out.world.remove_object(name);
   }
   for (const auto& o : state.objects) {
     if (out.world.has_object(o.name)) {
@@ -115,8 +119,8 @@ WorldState state_after(const io::LoadedScene& base, const WorldState& start,
       if (!s.held.empty()) {
         if (auto* o = s.find(s.held)) o->pose = tool_at(s.q) * in_tool;
       }
-      if (!a.object.empty()) {
-        if (auto* o = s.find(a.object)) o->pose = a.object_pose;  // slid
+      if (a.slide) {
+        if (auto* o = s.find(a.object)) o->pose = a.object_pose;
       }
     } else if (a.name == "pick") {
       s.held = a.object;

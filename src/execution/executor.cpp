@@ -18,7 +18,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // A push or pull (is_slide) is a base motion with its object sliding along.
-bool is_slide(const tamp::SolvedAction& a) { return a.name == "push" || a.name == "pull"; }
+bool is_slide(const tamp::SolvedAction& a) { return a.slide; }
 bool is_motion(const tamp::SolvedAction& a) { return a.name == "move-base" || a.name == "move-arm" || is_slide(a); }
 
 double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
@@ -53,6 +53,7 @@ class Executor {
       : scene_(scene), world_(world), opt_(options), touch_(touch_links(*scene.model)) {
     const auto tucked = scene.poses.find("tucked");
     opt_.solver.tucked = tucked != scene.poses.end() ? tucked->second : scene.q_start;
+    opt_.solver.slides = opt_.solver.slides && world.can_slide();
     belief_ = initial_state(scene);
   }
 

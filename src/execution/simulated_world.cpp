@@ -94,12 +94,18 @@ StepStatus SimulatedWorld::slide_to(const Eigen::VectorXd& q, const std::string&
   };
   const geometry::Isometry before = o->pose, after = planar(q) * planar(state_.q).inverse() * before;
   world_.set_pose(object, after);
-  StepStatus st = world_.objects_touching(object).empty() ? move_to(q, dt) : StepStatus::kCollision;
-  if (st == StepStatus::kOk) {
-    o->pose = after;
-  } else {
+  if (!world_.objects_touching(object).empty()) {
     world_.set_pose(object, before);
     fire_due(false);
+    return StepStatus::kCollision;
+  }
+  o->pose = after;
+  // move_to may fire faults that add objects (and move this vector's
+  // elements): `o` is not used past it.
+  const StepStatus st = move_to(q, dt);
+  if (st != StepStatus::kOk) {
+    world_.set_pose(object, before);
+    if (io::SceneObject* again = state_.find(object)) again->pose = before;
   }
   return st;
 }

@@ -97,6 +97,7 @@ void bind_solution(py::module_& m) {
       .def_readonly("duration", &tamp::SolvedAction::duration, "s")
       .def_readonly("effort", &tamp::SolvedAction::effort)
       .def_readonly("object", &tamp::SolvedAction::object)
+      .def_readonly("slide", &tamp::SolvedAction::slide)
       .def_property_readonly("path", [](const tamp::SolvedAction& a) { return rows(a.path); },
                              "full configurations, one row each (joint_names)")
       .def_property_readonly("times", [](const tamp::SolvedAction& a) { return a.trajectory.times(); },

@@ -39,6 +39,15 @@ inline constexpr double kPickRadius = 1.1;
 // machine, a sanitizer build) scales them too.
 inline constexpr double kShortLook = 0.2;
 
+// True while in scope: a re-entrancy guard that holds when an exception leaves.
+struct ScopedFlag {
+  explicit ScopedFlag(bool& f) : flag(f) { flag = true; }
+  ~ScopedFlag() { flag = false; }
+  ScopedFlag(const ScopedFlag&) = delete;
+  ScopedFlag& operator=(const ScopedFlag&) = delete;
+  bool& flag;
+};
+
 struct State : WorldState {
   State() = default;
   State(WorldState w, int node) : WorldState(std::move(w)), export_node(node) {}
@@ -313,6 +322,10 @@ class Engine : public SkillContext {
   std::vector<std::pair<std::string, std::vector<std::string>>> task_plan(const pddl::Problem& problem, bool optimal = true);
   Branch refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,
                      const std::string& target_name);
+  // refine_move's branches that move an object of `lazy.blocking` aside, on
+  // other lazy routes past what no skill can move where needed.
+  std::vector<Branch> moves_for(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
+                                int parent, double cost_so_far, int depth);
   // The ways to move the first object of `lazy.blocking` (not in `stuck`)
   // that can be; each object tried that no skill can move at all is added to `stuck`.
   std::vector<Branch> blocker_moves(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
@@ -352,6 +365,7 @@ class Engine : public SkillContext {
   std::vector<Branch> clear_sweep(const State& s, const Blocker& blocker, Slide how, const Eigen::Vector2d& u,
                                   const std::string& other, int parent, double budget);
   bool clearing_sweep_ = false;  // inside clear_sweep: no second level
+  bool moving_aside_ = false;    // inside a skill's clear (move_aside): no second one
   std::vector<SlideLine> slide_lines(const State& s, const std::string& object, const Eigen::Vector2d& u, Slide how,
                                      const std::function<bool(const Isometry&)>& off, bool partial, std::string& why,
                                      std::string* hit = nullptr);

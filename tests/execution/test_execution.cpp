@@ -85,6 +85,24 @@ TEST(Execution, APushMovesTheCrateWithTheBase) {
   EXPECT_NEAR(r.truth.q[0], 3.0, 0.05);
 }
 
+// A World that cannot slide objects gets plans without pushes or pulls.
+TEST(Execution, AWorldThatCannotSlideGetsPlansWithoutSlides) {
+  struct NoSlides : SimulatedWorld {
+    using SimulatedWorld::SimulatedWorld;
+    bool can_slide() const override { return false; }
+  };
+  const io::LoadedScene ls = io::build_scene(io::load_scene(kExamples + "/namo/crate.yaml"));
+  NoSlides sim(ls, {}, {});
+  ExecutionOptions opt;
+  opt.solver.time_limit = 60;
+  opt.solver = test_support::scaled(opt.solver);
+  const ExecutionReport r = execute(ls, sim, opt);
+  ASSERT_TRUE(r.succeeded) << r.message;
+  EXPECT_EQ(r.replans, 0);
+  for (const auto& a : r.executed) EXPECT_NE(a.name, "push");
+  EXPECT_NEAR(sim.truth().find("crate")->pose.translation().x(), 0.0, 1e-9);  // left where it was
+}
+
 TEST(Execution, DroppedObjectIsReplannedOnce) {
   const Outcome r = run(kLong, "faults:\n  - {type: drop, at: 0.3}\n");
   ASSERT_EQ(r.log.size(), 1u);

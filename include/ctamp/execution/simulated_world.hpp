@@ -43,6 +43,7 @@ class SimulatedWorld : public World {
   void begin_action(const tamp::SolvedAction& action) override;
   StepStatus move_to(const Eigen::VectorXd& q, double dt) override;
   StepStatus slide_to(const Eigen::VectorXd& q, const std::string& object, double dt) override;
+  bool can_slide() const override { return true; }
   StepStatus grasp(const std::string& object, double duration) override;
   StepStatus release(double duration) override;
   Observation observe() const override;

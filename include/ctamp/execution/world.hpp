@@ -48,6 +48,8 @@ class World {
     (void)q, (void)object, (void)dt;
     return StepStatus::kCollision;
   }
+  /// True if slide_to is supported: the executor's plans push and pull only then.
+  virtual bool can_slide() const { return false; }
   /// Closes the gripper on `object` (taking `duration` s).
   virtual StepStatus grasp(const std::string& object, double duration) = 0;
   /// Opens the gripper: the held object stays where it is.

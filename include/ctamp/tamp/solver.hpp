@@ -60,6 +60,10 @@ struct SolverOptions {
   /// the baseline's planning time. False: c* starts at infinity (the paper's
   /// Traverse as written).
   bool baseline_first = true;
+  /// Push and pull objects out of the way (the domain's push and pull). Off
+  /// for a robot or a World that cannot (execute() turns it off for a World
+  /// whose can_slide() is false).
+  bool slides = true;
   int placements_per_object = 3;     ///< placement samples tried per blocking object
   int max_relocations = 3;           ///< depth: objects moved on one branch
   std::string planner = "rrtconnect"; ///< motion planner for every query
@@ -100,7 +104,10 @@ struct SolvedAction {
   std::vector<Eigen::VectorXd> path; ///< full robot configurations (motions only)
   motion::Trajectory trajectory;     ///< motions only
   std::string object;                ///< pick/place: the object
-  geometry::Isometry object_pose = geometry::Isometry::Identity();  ///< place: where it ends
+  geometry::Isometry object_pose = geometry::Isometry::Identity();  ///< place, push, pull: where it ends
+  /// A push or pull: `object` slides over the floor rigidly with the base
+  /// along `path` (two base poses); the executor plays it with World::slide_to.
+  bool slide = false;
 };
 
 struct SolverStats {

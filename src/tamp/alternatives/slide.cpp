@@ -60,7 +60,9 @@ double reach_along(const geometry::Shape& shape, const Isometry& pose, const Eig
 }  // namespace
 
 bool Engine::may_slide(const io::SceneObject& o, Slide how) const {
-  if (!o.movable || !(how == Slide::kPush ? o.pushable : o.pullable)) return false;
+  if (!opt_.slides || !o.movable || !(how == Slide::kPush ? o.pushable : o.pullable)) return false;
+  if (!skills_.find(how == Slide::kPush ? "push" : "pull")) return false;  // a domain without the action
+  if (std::find(placed_for_goal_.begin(), placed_for_goal_.end(), o.name) != placed_for_goal_.end()) return false;
   if (o.ways_given || !o.graspable) return true;
   // `movable: true`: slid only when no grasp fits the gripper.
   try {
@@ -72,8 +74,8 @@ bool Engine::may_slide(const io::SceneObject& o, Slide how) const {
 
 bool Engine::movable_at_all(const State& s, const std::string& object) const {
   const io::SceneObject* o = sc_.scene.find_object(object);
+  if (!o || !o->movable || !s.poses.count(object)) return false;
   if (!user_actions_.empty()) return true;  // a user's skill may move what the shipped ones cannot
-  if (!o || !o->movable) return false;
   if (o->graspable) {
     try {
       if (!robot::grasps_for(o->shape).empty()) return true;
@@ -131,7 +133,9 @@ std::string Engine::slide_step_blocked(motion::RobotMotion& m, const motion::Rob
     return "it would leave the workspace";
   }
   m.world().set_pose(object, moved);
-  if (const auto touching = m.world().objects_touching(object); !touching.empty()) {
+  // Where it starts it may touch a wall or a neighbour: a slide away from
+  // them is still one (the first step is checked, not the start).
+  if (const auto touching = m.world().objects_touching(object); !first && !touching.empty()) {
     if (hit) *hit = touching.front();
     return "it would hit " + touching.front();
   }
@@ -225,7 +229,8 @@ std::vector<Branch> Engine::slide_aside(const State& s, const Blocker& blocker, 
       if (Branch b = slide(s, object, line, how, parent, budget, blocker.target); b.cost < kInf) out.push_back(std::move(b));
     }
     // Stilman's order: another movable stops the slide; it goes first.
-    if (!clears && !hit.empty() && hit != object && !clearing_sweep_ && sc_.scene.find_object(hit)) {
+    const io::SceneObject* other = hit.empty() || hit == object ? nullptr : sc_.scene.find_object(hit);
+    if (!clears && other && other->movable && s.poses.count(hit) && !clearing_sweep_) {
       for (Branch& b : clear_sweep(s, blocker, how, u, hit, parent, budget)) out.push_back(std::move(b));
     }
   }
@@ -252,7 +257,7 @@ std::vector<Branch> Engine::clear_sweep(const State& s, const Blocker& blocker, 
     }
     return true;
   };
-  clearing_sweep_ = true;
+  const ScopedFlag inside(clearing_sweep_);
   for (const Slide first_how : {Slide::kPush, Slide::kPull}) {
     if (!may_slide(mo, first_how)) continue;
     for (const Eigen::Vector2d& v : slide_directions(mo.shape, s.poses.at(other))) {
@@ -269,7 +274,6 @@ std::vector<Branch> Engine::clear_sweep(const State& s, const Blocker& blocker, 
       }
     }
   }
-  clearing_sweep_ = false;
   trace("%s cleared off the sweep of %s first: %zu ways", other.c_str(), blocker.object.c_str(), out.size());
   return out;
 }
@@ -331,7 +335,7 @@ Branch Engine::slide(const State& s, const std::string& object, const SlideLine&
   // Its duration counts making and breaking contact, as a grasp and a release do.
   const double contact_time = sc_.scene.durations.grasp + sc_.scene.durations.release;
   b.actions.push_back({verb, {object}, slide.duration() + contact_time, effort, {line.contact, line.end}, slide, object,
-                       line.object_end});
+                       line.object_end, true});
   b.end = s;
   b.end.q = line.end;
   b.end.poses[object] = line.object_end;

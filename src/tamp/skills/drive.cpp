@@ -63,43 +63,19 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
     failures_.push_back("carrying " + s.held + " to " + target_name + ": no relocation of what is in the way with the hand full");
     return best;
   }
-  // The first object along the path that can be moved aside; each way found
-  // is a branch, most promising first (its cost plus the straight line on to
-  // the target). Where an object of the path can be moved by no way at all
-  // (too heavy to slide, too wide to grasp), another route may pass other
-  // movables: the lazy query again, with those objects as walls, up to kRoutes times.
-  std::vector<Branch> moves;
-  std::vector<std::string> walls;
-  motion::RobotMotionResult route = lazy;
-  for (int r = 0; r < kRoutes; ++r) {
-    const std::size_t walls_before = walls.size();
-    moves = blocker_moves(s, route, target, parent, cost_so_far, depth, walls);
-    if (!moves.empty() || walls.size() == walls_before) break;
-    auto m2 = motion_for(s);
-    for (const std::string& w : walls) {
-      const geometry::Shape shape = m2->world().shape(w);
-      const Isometry at = m2->world().pose(w);
-      m2->world().remove_object(w);
-      m2->world().add_object(w, shape, at, false);
-    }
-    route = query(*m2, motion::Group::kBase, s.q, target, CheckMode::kStaticOnly, carried);
-    // A route past no other movable is the detour, planned above.
-    if (!route.exact() || route.blocking.empty()) break;
-    trace("depth %d: another route, past %s (%zu objects in the way for good)", depth, route.blocking.front().object.c_str(),
-          walls.size());
-  }
+  std::vector<Branch> moves = moves_for(s, lazy, target, parent, cost_so_far, depth);
   std::sort(moves.begin(), moves.end(), [&](const Branch& a, const Branch& b) {
     return a.cost + base_bound(a.end.q, target) < b.cost + base_bound(b.end.q, target);
   });
   for (Branch& moved : moves) {
     if (cost_so_far + moved.cost + effort_bound(moved.end.q, target) >= incumbent_) {
-      trace("depth %d: prune relocation (%.2f + %.2f + bound %.2f >= c* %.2f)", depth, cost_so_far, moved.cost,
+      trace("depth %d: prune moving aside (%.2f + %.2f + bound %.2f >= c* %.2f)", depth, cost_so_far, moved.cost,
             effort_bound(moved.end.q, target), incumbent_);
       ++sol_.stats.branches_pruned;
       continue;
     }
     Branch rest = refine_move(moved.end, target, depth + 1, cost_so_far + moved.cost, moved.node, target_name);
-    trace("depth %d: relocation %.2f then the rest %.2f (c* %.2f)", depth, moved.cost, rest.cost, incumbent_);
+    trace("depth %d: moved aside for %.2f, then the rest %.2f (c* %.2f)", depth, moved.cost, rest.cost, incumbent_);
     if (rest.cost == kInf) continue;
     const double total = moved.cost + rest.cost;
     if (total < best.cost) {
@@ -117,6 +93,36 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
   return best;
 }
 
+
+// The first object along the path that can be moved aside; each way found
+// is a branch, most promising first (its cost plus the straight line on to
+// the target). Where an object of the path can be moved by no way at all
+// (too heavy to slide, too wide to grasp), another route may pass other
+// movables: the lazy query again, with those objects as walls, up to kRoutes times.
+std::vector<Branch> Engine::moves_for(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
+                                      int parent, double cost_so_far, int depth) {
+  std::vector<Branch> moves;
+  std::vector<std::string> walls;
+  motion::RobotMotionResult route = lazy;
+  for (int r = 0; r < kRoutes; ++r) {
+    const std::size_t walls_before = walls.size();
+    moves = blocker_moves(s, route, target, parent, cost_so_far, depth, walls);
+    if (!moves.empty() || walls.size() == walls_before) break;
+    auto m2 = motion_for(s);
+    for (const std::string& w : walls) {
+      const geometry::Shape shape = m2->world().shape(w);
+      const Isometry at = m2->world().pose(w);
+      m2->world().remove_object(w);
+      m2->world().add_object(w, shape, at, false);
+    }
+    route = query(*m2, motion::Group::kBase, s.q, target, CheckMode::kStaticOnly, carried_mass(s));
+    // A route past no other movable is the detour, planned by the caller.
+    if (!route.exact() || route.blocking.empty()) break;
+    trace("depth %d: another route, past %s (%zu objects in the way for good)", depth, route.blocking.front().object.c_str(),
+          walls.size());
+  }
+  return moves;
+}
 
 std::vector<Branch> Engine::blocker_moves(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
                                           int parent, double cost_so_far, int depth, std::vector<std::string>& stuck) {
@@ -147,10 +153,20 @@ std::vector<Branch> Engine::blocker_moves(const State& s, const motion::RobotMot
 
 std::vector<Branch> Engine::move_aside(const State& s, const Blocker& blocker, int parent, double budget) {
   std::vector<Branch> out;
+  // A skill's clear may drive (SkillContext::drive), which searches with a c*
+  // of its own: the outer search's c* and node are kept, and no second move
+  // aside starts inside one.
+  if (moving_aside_) return out;
   const std::size_t failures_before = failures_.size();
+  const double incumbent = incumbent_;
   for (const std::string& name : skills_.actions()) {
     context_node = parent;
-    SkillResult r = skills_.find(name)->clear(*this, s, blocker, budget);
+    SkillResult r;
+    {
+      const ScopedFlag inside(moving_aside_);
+      r = skills_.find(name)->clear(*this, s, blocker, budget);
+    }
+    incumbent_ = incumbent;
     if (r.outcomes.empty() && !r.why.empty()) failures_.push_back(r.why);
     for (SkillOutcome& o : r.outcomes) {
       const int node = o.ktree_node >= 0 ? o.ktree_node
