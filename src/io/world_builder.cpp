@@ -28,6 +28,23 @@ std::vector<SceneObject> workspace_edges(const Scene& scene) {
           edge("y_min", cx, scene.y_min - 0.5 * kThick, w, kThick), edge("y_max", cx, scene.y_max + 0.5 * kThick, w, kThick)};
 }
 
+namespace {
+// The objects of `objects` the robot at `link_poses` collides with, each
+// checked alone ("" when none; `statics_only`: only the fixed ones).
+std::string colliding(const robot::RobotModel& m, const std::vector<SceneObject>& objects,
+                      const std::vector<geometry::Isometry>& link_poses, bool statics_only) {
+  std::string names;
+  for (const auto& o : objects) {
+    if (statics_only && o.movable) continue;
+    geometry::CollisionWorld one;
+    one.add_object(o.name, o.shape, o.pose, o.movable);
+    one.set_robot(m.collision_bodies(), m.num_links());
+    if (one.robot_in_collision(link_poses, geometry::CheckMode::kAll)) names += (names.empty() ? "" : ", ") + o.name;
+  }
+  return names;
+}
+}  // namespace
+
 LoadedScene build_scene(const Scene& scene) {
   LoadedScene out;
   out.scene = scene;
@@ -97,14 +114,28 @@ LoadedScene build_scene(const Scene& scene) {
     std::string names;
     std::vector<SceneObject> all = scene.objects;
     all.insert(all.end(), edges.begin(), edges.end());
-    for (const auto& o : all) {
-      // Which objects: check each alone.
-      geometry::CollisionWorld one;
-      one.add_object(o.name, o.shape, o.pose, o.movable);
-      one.set_robot(m.collision_bodies(), m.num_links());
-      if (one.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) names += (names.empty() ? "" : ", ") + o.name;
+    fail(scene, "robot.base", "the robot starts in collision with " + colliding(m, all, data.link_poses, false));
+  }
+  // A location the robot cannot stand at (a wall, a table, outside the
+  // workspace) is a mistake of the scene, not a task that has no plan.
+  const auto tucked = out.poses.find("tucked");
+  std::vector<SceneObject> fixed = edges;
+  for (const auto& o : scene.objects) {
+    if (!o.movable) fixed.push_back(o);
+  }
+  for (std::size_t i = 0; i < scene.locations.size(); ++i) {
+    const Location& l = scene.locations[i];
+    if (!l.base) continue;
+    // Base poses are the first three coordinates, as the engine reads them.
+    if (out.groups.base_joint < 0 || m.joints()[static_cast<std::size_t>(out.groups.base_joint)].q_index != 0) break;
+    Eigen::VectorXd q = tucked != out.poses.end() ? tucked->second : out.q_start;
+    q[0] = l.base->x, q[1] = l.base->y, q[2] = l.base->yaw;
+    robot::forward_kinematics(m, q, data);
+    const std::string names = colliding(m, fixed, data.link_poses, true);
+    if (!names.empty()) {
+      fail(scene, "locations[" + std::to_string(i) + "].base",
+           "the robot standing at '" + l.name + "' collides with " + names);
     }
-    fail(scene, "robot.base", "the robot starts in collision with " + names);
   }
   // The colliding link pairs, for the message: a user with a robot of their
   // own learns which pair to disable or which joint value to change.

@@ -75,6 +75,20 @@ TEST(WorldBuilder, TheWorkspaceEdgesAreWalls) {
   EXPECT_EQ(w.objects_touching("crate"), std::vector<std::string>{"workspace edge x_max"});
 }
 
+// A location the robot cannot stand at is a mistake of the scene, named.
+TEST(WorldBuilder, ALocationInsideAWallIsRefusedNamingTheWall) {
+  const std::string wall = "  - {name: wall, shape: box, size: [0.3, 4, 1], pose: [1, 0, 0.5, 0]}\n";
+  io::Scene sc = scene("", wall);
+  io::Location inside, clear;
+  inside.name = "pantry", inside.base = io::BasePose{1.0, 0.5, 0.0};
+  clear.name = "hall", clear.base = io::BasePose{-2.0, 0.0, 0.0};
+  sc.locations = {clear, inside};
+  const std::string msg = error_of(sc);
+  EXPECT_EQ(msg, "locations[1].base | the robot standing at 'pantry' collides with wall") << msg;
+  sc.locations = {clear};
+  EXPECT_EQ(error_of(sc), "no error");
+}
+
 TEST(WorldBuilder, ChecksArmValuesAndNames) {
   EXPECT_EQ(error_of(scene("  arm: {elbow: 0.1}\n", kTwoBoxes)),
             "robot.arm.elbow | no 1-dof joint 'elbow' in the URDF");
