@@ -37,6 +37,27 @@ bool rects_overlap(const Box& a, const Box& b, double margin) {
   return true;
 }
 
+// A room from x = -5 to 5 crossed from (-4, 0) to (4, 0), `half_height` to each side.
+Instance crossed_room(const std::string& family, int n, std::uint64_t seed, double half_height) {
+  Instance in;
+  in.family = family;
+  in.size = n;
+  in.seed = seed;
+  in.sx = -4;
+  in.gx = 4;
+  in.x_min = -5;
+  in.x_max = 5;
+  in.y_min = -half_height;
+  in.y_max = half_height;
+  return in;
+}
+
+// True if the box keeps `keep` (m) clear of the start and the goal.
+bool far_from_ends(const Instance& in, const Box& b, double keep) {
+  const double r = 0.5 * std::hypot(b.sx, b.sy);
+  return std::hypot(b.x - in.sx, b.y - in.sy) - r > keep && std::hypot(b.x - in.gx, b.y - in.gy) - r > keep;
+}
+
 }  // namespace
 
 std::string to_yaml(const Instance& in, const std::vector<Box>& boxes) {
@@ -143,29 +164,16 @@ Instance make_corridor(int k, double ratio, std::uint64_t seed) {
 
 
 Instance make_room(int n, std::uint64_t seed) {
-  Instance in;
-  in.family = "rooms";
-  in.size = n;
-  in.seed = seed;
-  in.sx = -4;
-  in.gx = 4;
-  in.x_min = -5;
-  in.x_max = 5;
-  in.y_min = -3.5;
-  in.y_max = 3.5;
+  Instance in = crossed_room("rooms", n, seed, 3.5);
   std::mt19937_64 rng(seed * 104729 + static_cast<std::uint64_t>(n));
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  auto far_from_ends = [&](const Box& b, double keep) {
-    const double r = 0.5 * std::hypot(b.sx, b.sy);
-    return std::hypot(b.x - in.sx, b.y - in.sy) - r > keep && std::hypot(b.x - in.gx, b.y - in.gy) - r > keep;
-  };
   // Three short static walls, axis aligned.
   for (int w = 0, tries = 0; w < 3 && tries < 1000; ++tries) {
     const double len = 1.0 + 1.5 * u01(rng);
     const bool vertical = u01(rng) < 0.5;
     Box b{"wall" + std::to_string(w), vertical ? 0.2 : len, vertical ? len : 0.2, 1.0, -2.8 + 5.6 * u01(rng),
           -2.6 + 5.2 * u01(rng), 0.5, 0.0, false, 0.0};
-    if (!far_from_ends(b, 1.0)) continue;
+    if (!far_from_ends(in, b, 1.0)) continue;
     bool clash = false;
     for (const auto& o : in.boxes) clash = clash || rects_overlap(o, b, 0.5);
     if (clash) continue;
@@ -175,7 +183,7 @@ Instance make_room(int n, std::uint64_t seed) {
   for (int i = 0, tries = 0; i < n && tries < 20000; ++tries) {
     Box b{"board" + std::to_string(i), 0.08, 0.6 + 0.6 * u01(rng), 0.5, -3.3 + 6.6 * u01(rng), -2.6 + 5.2 * u01(rng),
           0.251, -M_PI + 2 * M_PI * u01(rng), true, 1.0 + 1.5 * u01(rng)};
-    if (!far_from_ends(b, 0.8)) continue;
+    if (!far_from_ends(in, b, 0.8)) continue;
     bool clash = false;
     for (const auto& o : in.boxes) clash = clash || rects_overlap(o, b, 0.05);
     if (clash) continue;
@@ -186,16 +194,7 @@ Instance make_room(int n, std::uint64_t seed) {
 }
 
 Instance make_furniture(int n, std::uint64_t seed) {
-  Instance in;
-  in.family = "furniture";
-  in.size = n;
-  in.seed = seed;
-  in.sx = -4;
-  in.gx = 4;
-  in.x_min = -5;
-  in.x_max = 5;
-  in.y_min = -6;
-  in.y_max = 6;
+  Instance in = crossed_room("furniture", n, seed, 6.0);
   std::mt19937_64 rng(seed * 7919 + static_cast<std::uint64_t>(n) * 31);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   // The dividing wall: a doorway |y| < 0.75 on the direct line, a far opening
@@ -203,10 +202,6 @@ Instance make_furniture(int n, std::uint64_t seed) {
   const double door = 0.75;
   in.boxes.push_back(wall_y("wall_south", 0.0, in.y_min - kBodyMargin, -door));
   in.boxes.push_back(wall_y("wall_mid", 0.0, door, 5.0));
-  auto far_from_ends = [&](const Box& b, double keep) {
-    const double r = 0.5 * std::hypot(b.sx, b.sy);
-    return std::hypot(b.x - in.sx, b.y - in.sy) - r > keep && std::hypot(b.x - in.gx, b.y - in.gy) - r > keep;
-  };
   // One piece of furniture i: a quarter thin boards (grasped), the rest
   // 0.3-1.5 m wide, 5-65 kg (at friction 0.3-0.6, the heaviest beyond the
   // robot's 200 N), pushed or pulled as the engine finds best.
@@ -233,7 +228,7 @@ Instance make_furniture(int n, std::uint64_t seed) {
       b.x = (0.5 * std::min(b.sx, b.sy) + 0.15) * (u01(rng) < 0.5 ? -1 : 1), b.y = 0.2 * (u01(rng) - 0.5);
     } else {
       b.x = -4.3 + 8.6 * u01(rng), b.y = -5.3 + 10.6 * u01(rng), b.yaw = -M_PI + 2 * M_PI * u01(rng);
-      if (!far_from_ends(b, 0.9)) continue;
+      if (!far_from_ends(in, b, 0.9)) continue;
     }
     bool clash = false;
     for (const auto& o : in.boxes) clash = clash || rects_overlap(o, b, i == 0 ? 0.0 : 0.05);

@@ -43,6 +43,31 @@ std::string colliding(const robot::RobotModel& m, const std::vector<SceneObject>
   }
   return names;
 }
+
+// A location the robot cannot stand at (a wall, a table, outside the
+// workspace) is a mistake of the scene, not a task that has no plan.
+void check_locations(const Scene& scene, const LoadedScene& out, const std::vector<SceneObject>& edges) {
+  const robot::RobotModel& m = *out.model;
+  // Base poses are the first three coordinates, as the engine reads them.
+  if (out.groups.base_joint < 0 || m.joints()[static_cast<std::size_t>(out.groups.base_joint)].q_index != 0) return;
+  const auto tucked = out.poses.find("tucked");
+  std::vector<SceneObject> fixed = edges;
+  for (const auto& o : scene.objects) {
+    if (!o.movable) fixed.push_back(o);
+  }
+  robot::KinematicsData data = m.make_data();
+  for (std::size_t i = 0; i < scene.locations.size(); ++i) {
+    const Location& l = scene.locations[i];
+    if (!l.base) continue;
+    Eigen::VectorXd q = tucked != out.poses.end() ? tucked->second : out.q_start;
+    q[0] = l.base->x, q[1] = l.base->y, q[2] = l.base->yaw;
+    robot::forward_kinematics(m, q, data);
+    const std::string names = colliding(m, fixed, data.link_poses, true);
+    if (!names.empty()) {
+      fail(scene, "locations[" + std::to_string(i) + "].base", "the robot standing at '" + l.name + "' collides with " + names);
+    }
+  }
+}
 }  // namespace
 
 LoadedScene build_scene(const Scene& scene) {
@@ -116,27 +141,7 @@ LoadedScene build_scene(const Scene& scene) {
     all.insert(all.end(), edges.begin(), edges.end());
     fail(scene, "robot.base", "the robot starts in collision with " + colliding(m, all, data.link_poses, false));
   }
-  // A location the robot cannot stand at (a wall, a table, outside the
-  // workspace) is a mistake of the scene, not a task that has no plan.
-  const auto tucked = out.poses.find("tucked");
-  std::vector<SceneObject> fixed = edges;
-  for (const auto& o : scene.objects) {
-    if (!o.movable) fixed.push_back(o);
-  }
-  for (std::size_t i = 0; i < scene.locations.size(); ++i) {
-    const Location& l = scene.locations[i];
-    if (!l.base) continue;
-    // Base poses are the first three coordinates, as the engine reads them.
-    if (out.groups.base_joint < 0 || m.joints()[static_cast<std::size_t>(out.groups.base_joint)].q_index != 0) break;
-    Eigen::VectorXd q = tucked != out.poses.end() ? tucked->second : out.q_start;
-    q[0] = l.base->x, q[1] = l.base->y, q[2] = l.base->yaw;
-    robot::forward_kinematics(m, q, data);
-    const std::string names = colliding(m, fixed, data.link_poses, true);
-    if (!names.empty()) {
-      fail(scene, "locations[" + std::to_string(i) + "].base",
-           "the robot standing at '" + l.name + "' collides with " + names);
-    }
-  }
+  check_locations(scene, out, edges);
   // The colliding link pairs, for the message: a user with a robot of their
   // own learns which pair to disable or which joint value to change.
   auto pairs = [&]() {

@@ -334,6 +334,9 @@ class Engine : public SkillContext {
   // movable, no grasp fits and too heavy or not on the floor to slide (with a
   // user's skills registered: always true).
   bool movable_at_all(const State& s, const std::string& object) const;
+  // Why `o` at `pose` cannot be slid (`verb`: "pushed", "pulled", "slid"):
+  // not upright on the floor, or too heavy for the robot's force; "" if it can.
+  std::string why_not_slid(const io::SceneObject& o, const Isometry& pose, const std::string& verb) const;
   // Lazy routes tried past the movables no skill can move (refine_move).
   static constexpr int kRoutes = 3;
   // Every skill's ways to move `blocker.object` aside (Skill::clear), as branches.

@@ -83,10 +83,20 @@ bool Engine::movable_at_all(const State& s, const std::string& object) const {
     }
   }
   if (!may_slide(*o, Slide::kPush) && !may_slide(*o, Slide::kPull)) return false;
-  const Isometry pose = s.poses.at(object);
-  const bool on_floor = pose.linear()(2, 2) >= 0.999 &&
-                        std::abs(pose.translation().z() - o->shape.half_extents().z()) <= kFloorTolerance;
-  return on_floor && o->friction * o->mass * kGravity < sc_.scene.robot.push_force;
+  return why_not_slid(*o, s.poses.at(object), "slid").empty();
+}
+
+std::string Engine::why_not_slid(const io::SceneObject& o, const Isometry& pose, const std::string& verb) const {
+  const double bottom = pose.translation().z() - o.shape.half_extents().z();
+  if (pose.linear()(2, 2) < 0.999 || std::abs(bottom) > kFloorTolerance) {
+    return o.name + ": not upright on the floor, cannot be " + verb;
+  }
+  const double drag = o.friction * o.mass * kGravity, force = sc_.scene.robot.push_force;
+  if (drag >= force) {
+    return o.name + ": too heavy to " + verb.substr(0, verb.size() - 2) + " (sliding friction " +
+           std::to_string(std::lround(drag)) + " N, the robot exerts at most " + std::to_string(std::lround(force)) + " N)";
+  }
+  return "";
 }
 
 std::unique_ptr<motion::RobotMotion> Engine::alone_with(const State& s, const std::string& object) const {
@@ -196,15 +206,8 @@ std::vector<Branch> Engine::slide_aside(const State& s, const Blocker& blocker, 
   const io::SceneObject* so = sc_.scene.find_object(object);
   if (!so || !may_slide(*so, how)) return out;
   const Isometry pose = s.poses.at(object);
-  const double bottom = pose.translation().z() - so->shape.half_extents().z();
-  if (pose.linear()(2, 2) < 0.999 || std::abs(bottom) > kFloorTolerance) {
-    failures_.push_back(object + ": not upright on the floor, cannot be " + verb + "ed");
-    return out;
-  }
-  const double drag = so->friction * so->mass * kGravity, force = sc_.scene.robot.push_force;
-  if (drag >= force) {
-    failures_.push_back(object + ": too heavy to " + verb + " (sliding friction " + std::to_string(std::lround(drag)) +
-                        " N, the robot exerts at most " + std::to_string(std::lround(force)) + " N)");
+  if (std::string why = why_not_slid(*so, pose, std::string(verb) + "ed"); !why.empty()) {
+    failures_.push_back(why);
     return out;
   }
   // Off the lazy path: the robot along it meets the object no more. Partial
