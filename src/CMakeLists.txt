@@ -21,7 +21,7 @@ if(NOT CTAMP_SYMBOLIC_ONLY)
     PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS fcl assimp::assimp)
   ctamp_add_module(robot SOURCES robot/urdf_loader.cpp robot/robot_model.cpp robot/self_collision.cpp robot/reachability.cpp robot/kinematics.cpp
     PUBLIC_DEPS ctamp::geometry PRIVATE_DEPS urdfdom::urdfdom_model)
-  ctamp_add_module(io SOURCES io/scene.cpp io/world_builder.cpp
+  ctamp_add_module(io SOURCES io/scene.cpp io/scene_robot.cpp io/world_builder.cpp
     PUBLIC_DEPS ctamp::robot PRIVATE_DEPS yaml-cpp)
   target_link_libraries(ctamp_ctamp INTERFACE ctamp::geometry ctamp::robot ctamp::io)
 endif()
