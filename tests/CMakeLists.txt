@@ -83,14 +83,16 @@ endif()
 
 if(TARGET ctamp::io)
   ctamp_add_gtest(test_scene SOURCES io/test_scene.cpp io/test_world_builder.cpp LIBS ctamp::io)
-  target_compile_definitions(test_scene PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  target_compile_definitions(test_scene PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+                             CTAMP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   ctamp_add_gtest(test_fuzz_regressions_io SOURCES io/test_fuzz_regressions.cpp LIBS ctamp::io)
   target_include_directories(test_fuzz_regressions_io PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 endif()
 
 if(TARGET ctamp::robot)
-  ctamp_add_gtest(test_robot SOURCES robot/test_robot.cpp LIBS ctamp::robot)
-  target_compile_definitions(test_robot PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  ctamp_add_gtest(test_robot SOURCES robot/test_robot.cpp robot/test_srdf.cpp LIBS ctamp::robot)
+  target_compile_definitions(test_robot PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+                             CTAMP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 endif()
 
 if(TARGET ctamp::motion)
@@ -106,8 +108,10 @@ if(TARGET ctamp::tamp)
   target_compile_definitions(test_goal PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
   ctamp_add_gtest(test_tamp SOURCES tamp/test_namo.cpp tamp/test_goals_plan.cpp tamp/test_skills.cpp tamp/test_slide.cpp LIBS ctamp::tamp LABEL integration)
   target_compile_definitions(test_tamp PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-  ctamp_add_gtest(test_execution SOURCES execution/test_execution.cpp LIBS ctamp::execution LABEL integration)
-  target_compile_definitions(test_execution PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  ctamp_add_gtest(test_execution SOURCES execution/test_execution.cpp execution/test_other_robot.cpp
+                  LIBS ctamp::execution LABEL integration)
+  target_compile_definitions(test_execution PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
+                             CTAMP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   add_test(NAME cli_execute COMMAND ${CMAKE_COMMAND} -DPLAN=$<TARGET_FILE:ctamp-plan>
            -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_execute
            -P ${CMAKE_CURRENT_SOURCE_DIR}/execution/cli_execute.cmake)

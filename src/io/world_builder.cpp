@@ -1,6 +1,7 @@
 #include "ctamp/io/world_builder.hpp"
 
 #include "ctamp/robot/robot_model.hpp"
+#include "ctamp/robot/srdf.hpp"
 
 namespace ctamp::io {
 
@@ -70,9 +71,11 @@ void check_locations(const Scene& scene, const LoadedScene& out, const std::vect
 }
 }  // namespace
 
-LoadedScene build_scene(const Scene& scene) {
-  LoadedScene out;
-  out.scene = scene;
+namespace {
+// The robot model and its groups: the URDF, the tool frame the scene puts on
+// a link, and from the SRDF what the scene leaves out (arm root, tool,
+// gripper, disabled pairs, group states named by robot.poses).
+void load_robot(const Scene& scene, LoadedScene& out, std::vector<std::pair<std::string, std::string>>& disabled) {
   const RobotSpec& r = scene.robot;
   try {
     robot::UrdfOptions opt;
@@ -81,14 +84,57 @@ LoadedScene build_scene(const Scene& scene) {
   } catch (const robot::RobotModelError& e) {
     fail(scene, "robot.urdf", e.what());
   }
-  const robot::RobotModel& m = *out.model;
-  if (r.arm_root.empty() || r.tool.empty()) fail(scene, "robot", "arm_root and tool are needed to plan the arm");
+  std::string arm_root = r.arm_root, tool = r.tool;
+  std::vector<std::string> gripper = r.gripper;
+  disabled = r.disabled_collisions;
+  if (!r.srdf.empty()) {
+    try {
+      const robot::Srdf srdf = robot::read_srdf(r.srdf);
+      robot::check_srdf(srdf, *out.model);
+      for (const auto& p : srdf.disabled_pairs) disabled.emplace_back(p.link1, p.link2);
+      if (arm_root.empty() || tool.empty() || gripper.empty()) {
+        const robot::SrdfArm arm = robot::srdf_arm(srdf, *out.model);
+        if (arm_root.empty()) arm_root = arm.arm_root;
+        if (tool.empty()) tool = arm.tool;
+        if (gripper.empty()) gripper = arm.gripper_joints;
+      }
+      for (const auto& [name, state] : r.pose_states) {
+        const robot::SrdfGroupState* s = srdf.group_state(state);
+        if (!s) fail(scene, "robot.poses." + name, "no group state '" + state + "' in " + r.srdf);
+        out.scene.robot.poses[name] = s->values;
+      }
+    } catch (const robot::SrdfError& e) {
+      fail(scene, "robot.srdf", e.what());
+    }
+  }
+  if (arm_root.empty() || tool.empty()) fail(scene, "robot", "arm_root and tool are needed to plan the arm (or robot.srdf)");
+  // What was taken from the SRDF is the scene's from here on (a rebuild of
+  // out.scene reads the SRDF again and finds the same).
+  out.scene.robot.arm_root = arm_root, out.scene.robot.tool = tool, out.scene.robot.gripper = gripper;
+  if (r.tool_offset) {
+    try {
+      out.model = out.model->with_frame(kToolFrame, tool, *r.tool_offset);
+    } catch (const robot::RobotModelError& e) {
+      fail(scene, "robot.tool.link", e.what());
+    }
+    tool = kToolFrame;
+  }
   try {
-    out.groups = robot::make_groups(m, r.arm_root, r.tool, r.gripper);
+    out.groups = robot::make_groups(*out.model, arm_root, tool, gripper);
   } catch (const robot::RobotModelError& e) {
     fail(scene, "robot.arm_root", e.what());
   }
-  for (const auto& [a, b] : r.disabled_collisions) {
+}
+}  // namespace
+
+LoadedScene build_scene(const Scene& scene) {
+  LoadedScene out;
+  out.scene = scene;
+  std::vector<std::pair<std::string, std::string>> disabled;
+  load_robot(scene, out, disabled);
+  const RobotSpec& r = out.scene.robot;
+  const robot::RobotModel& m = *out.model;
+  for (const auto& [a, b] : disabled) {
     if (m.link_index(a) < 0 || m.link_index(b) < 0) {
       fail(scene, "robot.disabled_collisions", "unknown link in the pair (" + a + ", " + b + ")");
     }
@@ -132,7 +178,7 @@ LoadedScene build_scene(const Scene& scene) {
   for (const auto& e : edges) out.world.add_object(e.name, e.shape, e.pose, false);
   out.world.set_robot(m.collision_bodies(), m.num_links());
   m.exempt_self_collision(out.world);
-  for (const auto& [a, b] : r.disabled_collisions) out.world.disable_self_collision(m.link_index(a), m.link_index(b));
+  for (const auto& [a, b] : disabled) out.world.disable_self_collision(m.link_index(a), m.link_index(b));
   robot::KinematicsData data = m.make_data();
   robot::forward_kinematics(m, out.q_start, data);
   if (out.world.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) {

@@ -42,6 +42,31 @@ void check_size(const RobotModel& model, const Eigen::VectorXd& q, const char* w
 
 }  // namespace
 
+std::shared_ptr<const RobotModel> RobotModel::with_frame(const std::string& name, const std::string& parent_link,
+                                                         const Isometry& origin) const {
+  const int parent = link_index(parent_link);
+  if (parent < 0) throw RobotModelError("no link '" + parent_link + "' in the robot '" + name_ + "'");
+  if (link_index(name) >= 0) throw RobotModelError("the robot '" + name_ + "' already has a link '" + name + "'");
+  std::shared_ptr<RobotModel> m(new RobotModel(*this));
+  // Its own caches: the proofs and maps are per model, and this one has a link more.
+  m->self_collision_ = make_self_collision_cache();
+  m->reachability_ = make_reachability_cache();
+  Joint j;
+  j.name = name + "_joint";
+  while (joint_index(j.name) >= 0) j.name = "ctamp_" + j.name;
+  j.parent_link = parent;
+  j.child_link = num_links();
+  j.origin = origin;
+  Link l;
+  l.name = name;
+  l.parent_joint = num_joints();
+  m->links_.push_back(std::move(l));
+  m->joints_.push_back(std::move(j));
+  // Appended last: its parent link is posed by an earlier joint.
+  m->joint_order_.push_back(num_joints());
+  return m;
+}
+
 int RobotModel::link_index(const std::string& name) const {
   for (std::size_t i = 0; i < links_.size(); ++i) {
     if (links_[i].name == name) return static_cast<int>(i);

@@ -10,6 +10,8 @@
 #include <console_bridge/console.h>
 #include <tinyxml.h>
 
+#include "xml_depth.hpp"
+
 #include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
@@ -26,6 +28,8 @@
 namespace ctamp::robot {
 
 namespace fs = std::filesystem;
+using detail::kMaxXmlDepth;
+using detail::line_too_deep;
 
 namespace {
 
@@ -98,69 +102,6 @@ std::string join(const std::vector<std::string>& items, const char* sep) {
 bool regular_file_exists(const fs::path& p) {
   std::error_code ec;
   return fs::is_regular_file(p, ec);
-}
-
-// TinyXML parses nested elements by recursion: a hostile file nested some ten
-// thousand levels deep overflows the stack. URDF needs five levels; this many
-// is far more than any robot description and far less than a stack holds.
-constexpr int kMaxXmlDepth = 256;
-
-// The line of the first element start tag nested deeper than `limit`, or 0.
-// Skips comments, CDATA, processing instructions, declarations and quoted
-// attribute values the way TinyXML reads them; errs on the side of counting
-// an element (unknown '<' constructs count as one level).
-int line_too_deep(const std::string& xml, int limit) {
-  int depth = 0, line = 1;
-  const std::size_t n = xml.size();
-  auto skip_to = [&](std::size_t& i, const char* end) {
-    const std::size_t k = xml.find(end, i);
-    const std::size_t stop = k == std::string::npos ? n : k + std::char_traits<char>::length(end);
-    line += static_cast<int>(std::count(xml.begin() + static_cast<std::ptrdiff_t>(i),
-                                        xml.begin() + static_cast<std::ptrdiff_t>(stop), '\n'));
-    i = stop;
-  };
-  std::size_t i = 0;
-  while (i < n) {
-    const char c = xml[i];
-    if (c == '\n') ++line;
-    if (c != '<') {
-      ++i;
-      continue;
-    }
-    if (xml.compare(i, 4, "<!--") == 0) {
-      skip_to(i, "-->");
-    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
-      skip_to(i, "]]>");
-    } else if (xml.compare(i, 2, "<?") == 0) {
-      skip_to(i, "?>");
-    } else if (xml.compare(i, 2, "<!") == 0 || xml.compare(i, 2, "</") == 0) {
-      if (xml[i + 1] == '/' && depth > 0) --depth;
-      skip_to(i, ">");
-    } else {
-      // A start tag: up to '>' outside quoted attribute values ('=' then a quote).
-      const int tag_line = line;
-      ++i;
-      bool self_closing = false, after_equals = false;
-      while (i < n && xml[i] != '>') {
-        const char t = xml[i];
-        if (t == '\n') ++line;
-        if (after_equals && (t == '"' || t == '\'')) {
-          const char quote[2] = {t, '\0'};
-          ++i;
-          skip_to(i, quote);
-          after_equals = false;
-          continue;
-        }
-        if (t == '=') after_equals = true;
-        else if (t != ' ' && t != '\t' && t != '\r' && t != '\n') after_equals = false;
-        self_closing = t == '/';
-        ++i;
-      }
-      if (i < n) ++i;  // '>'
-      if (!self_closing && ++depth > limit) return tag_line;
-    }
-  }
-  return 0;
 }
 
 }  // namespace

@@ -376,7 +376,7 @@ TEST_F(SceneTest, UrdfFileNotFound) {
 
 TEST_F(SceneTest, UnknownRobotKey) {
   expect_error("task: {domain: domain.pddl, goal: \"(done)\"}\nrobot:\n  urdf: robot.urdf\n  bse: [0, 0, 0]\n",
-               {4, 3, "robot.bse", "unknown key 'bse' (allowed: urdf, package_paths, base,"});
+               {4, 3, "robot.bse", "unknown key 'bse' (allowed: urdf, srdf, package_paths, base,"});
 }
 
 TEST_F(SceneTest, RobotBaseWrongLength) {

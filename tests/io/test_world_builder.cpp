@@ -1,4 +1,8 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 
 #include "ctamp/io/world_builder.hpp"
 
@@ -138,4 +142,86 @@ TEST(WorldBuilder, NamedPosesAreFullConfigurationsAndChecked) {
   const std::string msg = error_of(scene("  poses: {carry: {arm_joint_2: 3.5}}\n", kTwoBoxes));
   EXPECT_EQ(msg.substr(0, 31), "robot.poses.carry.arm_joint_2 |");
   EXPECT_NE(msg.find("outside the joint limits"), std::string::npos) << msg;
+}
+
+namespace {
+const std::string kTestData = CTAMP_TEST_DATA_DIR;
+
+// A scene around the test robot side_grip (its hand approaches along x and
+// closes along z); `robot_extra` goes into the robot section.
+io::Scene side_grip(const std::string& robot_extra) {
+  const std::string text = "robot:\n  urdf: robots/side_grip/side_grip.urdf\n  base: [0, 0, 0]\n" + robot_extra +
+                           "task:\n  domain: " + kExamples + "/../pddl/mobile_manipulator/domain.pddl\n"
+                           "  goal: \"(hand-empty)\"\n";
+  return io::load_scene_string(text, kTestData, "scene.yaml");
+}
+
+std::string scene_error(const std::string& robot_extra) {
+  try {
+    return error_of(side_grip(robot_extra));
+  } catch (const io::SceneError& e) {
+    return e.what();
+  }
+}
+}  // namespace
+
+TEST(WorldBuilder, AToolGivenAsAMapIsAFrameWithTheSceneAxes) {
+  const io::LoadedScene ls = io::build_scene(side_grip(
+      "  srdf: robots/side_grip/side_grip.srdf\n  tool: {link: hand, approach: x, closing: z, xyz: [0.04, 0, 0]}\n"));
+  const int tool = ls.model->link_index(io::kToolFrame);
+  ASSERT_GE(tool, 0);
+  EXPECT_EQ(ls.groups.tool_link, tool);
+  robot::KinematicsData d = ls.model->make_data();
+  robot::forward_kinematics(*ls.model, ls.q_start, d);
+  const auto& hand = d.link_poses[static_cast<std::size_t>(ls.model->link_index("hand"))];
+  const auto& frame = d.link_poses[static_cast<std::size_t>(tool)];
+  // The tool frame's z is the hand's x, its y the hand's z, 4 cm out along x.
+  EXPECT_TRUE(frame.linear().col(2).isApprox(hand.linear().col(0), 1e-12));
+  EXPECT_TRUE(frame.linear().col(1).isApprox(hand.linear().col(2), 1e-12));
+  EXPECT_TRUE(frame.translation().isApprox(hand * Eigen::Vector3d(0.04, 0, 0), 1e-12));
+}
+
+TEST(WorldBuilder, TheSrdfGivesArmGripperPairsAndNamedPoses) {
+  const io::LoadedScene ls = io::build_scene(
+      side_grip("  srdf: robots/side_grip/side_grip.srdf\n  tool: {link: hand, approach: x, closing: z}\n"
+                "  poses: {tucked: stow, carry: transport}\n"));
+  EXPECT_EQ(ls.scene.robot.arm_root, "shoulder_mount");
+  EXPECT_EQ(ls.scene.robot.gripper, std::vector<std::string>{"finger_a_joint"});
+  EXPECT_EQ(ls.groups.arm_joints.size(), 7u);
+  ASSERT_EQ(ls.poses.count("carry"), 1u);
+  EXPECT_DOUBLE_EQ(ls.poses.at("carry")[ls.model->joints()[ls.model->joint_index("a4_joint")].q_index], 1.0);
+}
+
+// The SRDF's disabled pairs are exempt from self collision: a pose with the
+// forearm folded onto the upper arm is refused naming the pair, and accepted
+// once an SRDF disables it.
+TEST(WorldBuilder, TheSrdfsDisabledPairsAreNotChecked) {
+  const std::string folded = "  arm_root: shoulder_mount\n  tool: hand\n  gripper: [finger_a_joint]\n"
+                             "  arm: {a2_joint: 0.3, a4_joint: 1.4}\n";
+  EXPECT_NE(scene_error(folded).find("the robot starts in self collision: a2 and a4"), std::string::npos)
+      << scene_error(folded);
+  const auto dir = std::filesystem::temp_directory_path() / ("ctamp_srdf_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "fold.srdf") << "<robot name=\"side_grip\">\n"
+                                      "  <disable_collisions link1=\"a4\" link2=\"a2\" reason=\"User\"/>\n</robot>\n";
+  EXPECT_EQ(scene_error(folded + "  srdf: " + (dir / "fold.srdf").string() + "\n"), "no error");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(WorldBuilder, ToolAndSrdfMistakesNameTheKey) {
+  EXPECT_NE(scene_error("  tool: {link: hand, approach: x, closing: -x}\n")
+                .find("robot.tool.closing: the closing axis must be perpendicular to the approach axis"),
+            std::string::npos);
+  EXPECT_NE(scene_error("  tool: {link: hand, approach: w}\n").find("unknown axis 'w' (allowed: x, y, z, -x, -y, -z)"),
+            std::string::npos);
+  EXPECT_NE(scene_error("  arm_root: shoulder_mount\n  tool: {link: palm}\n").find("robot.tool.link | no link 'palm'"),
+            std::string::npos);
+  EXPECT_NE(scene_error("  tool: hand\n  poses: {tucked: stow}\n")
+                .find("robot.poses.tucked: names a group state, but robot.srdf is not given"),
+            std::string::npos);
+  EXPECT_NE(scene_error("  srdf: robots/side_grip/side_grip.srdf\n  poses: {tucked: folded}\n")
+                .find("robot.poses.tucked | no group state 'folded'"),
+            std::string::npos);
+  // Without an SRDF the arm must be named.
+  EXPECT_NE(scene_error("").find("arm_root and tool are needed"), std::string::npos);
 }

@@ -91,7 +91,19 @@ struct RobotSpec {
   /// `tucked` while the hand is empty and with `carry` while holding (default:
   /// the start arm and `tucked`).
   std::map<std::string, std::map<std::string, double>> poses;
-  std::string arm_root, tool;
+  /// Named poses given as the name of a group state of the SRDF.
+  std::map<std::string, std::string> pose_states;
+  /// MoveIt's SRDF of the robot (resolved path), or empty: the arm, gripper
+  /// and disabled link pairs where the scene does not give them, and group
+  /// states that `poses` may name.
+  std::string srdf;
+  std::string arm_root;
+  /// The link the tool frame is on (`robot.tool`). The tool frame approaches
+  /// along its z axis and closes the gripper along its y axis.
+  std::string tool;
+  /// Where on `tool` the tool frame sits, when `robot.tool` is a map
+  /// ({link, approach, closing, xyz, rpy}); none: the link's own frame.
+  std::optional<geometry::Isometry> tool_offset;
   std::vector<std::string> gripper;
   std::vector<std::pair<std::string, std::string>> disabled_collisions;  ///< link pairs
   std::map<std::string, double> velocity_limits;                       ///< per joint, overrides

@@ -28,6 +28,10 @@ struct LoadedScene {
   std::vector<std::string> warnings;
 };
 
+/// The link build_scene adds for a `robot.tool` given as a map: the tool frame
+/// on the named link, with the offset and axes of the scene.
+inline constexpr const char* kToolFrame = "ctamp_tool";
+
 /// Loads the URDF (a RobotModelError becomes a SceneError at robot.urdf), makes the
 /// groups (robot.arm_root / robot.tool / robot.gripper), sets the start configuration
 /// (unknown joints in robot.arm, values outside the limits and a base outside the

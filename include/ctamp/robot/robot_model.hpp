@@ -85,6 +85,13 @@ class RobotModel {
                                                             const UrdfOptions& options = {},
                                                             const std::string& source_name = "<string>");
 
+  /// This model with one more link, `name`, without geometry, on a fixed joint
+  /// at `origin` in `parent_link`'s frame: a frame the URDF lacks, such as a
+  /// tool frame with the axes the planner expects. Throws RobotModelError when
+  /// `parent_link` is not a link or `name` is taken.
+  std::shared_ptr<const RobotModel> with_frame(const std::string& name, const std::string& parent_link,
+                                               const Isometry& origin) const;
+
   const std::string& name() const { return name_; }
   int num_links() const { return static_cast<int>(links_.size()); }
   int num_joints() const { return static_cast<int>(joints_.size()); }
