@@ -202,7 +202,13 @@ int main(int argc, char** argv) {
   opt.mode = mode == "effort" ? tamp::Mode::kEffort : tamp::Mode::kBlockedOnly;
   opt.effort = effort;
   opt.seed = seed;
-  if (trace) opt.trace = [](const std::string& line) { std::fprintf(stderr, "trace: %s\n", line.c_str()); };
+  if (trace) {
+    opt.trace = [](const std::string& line) { std::fprintf(stderr, "trace: %s\n", line.c_str()); };
+    const robot::SelfCollisionProof p = ls.model->self_collision_proof();
+    std::fprintf(stderr, "trace: robot %s: %zu link pairs never collide, %s in %.2f s%s%s\n", ls.model->name().c_str(),
+                 p.pairs, p.from_cache ? "read from the cache" : "proven", p.seconds,
+                 p.cache_file.empty() ? " (no cache folder)" : " (", p.cache_file.empty() ? "" : (p.cache_file + ")").c_str());
+  }
   opt.time_limit = time_limit;
   opt.max_attempts = max_attempts;
   const ctamp::apps::StopOnSignal stop_on_signal(opt.stop);

@@ -25,7 +25,9 @@ function(ctamp_add_gtest name)
   target_compile_definitions(${name} PRIVATE
     CTAMP_BENCH_DIR="${CTAMP_BENCH_DIR}" CTAMP_TEST_DATA_DIR="${CTAMP_TEST_DATA_DIR}"
     CTAMP_PDDL_DIR="${CTAMP_PDDL_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${T_LABEL})
+  # The robot models' proofs are cached in the build tree, not the user's home.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${T_LABEL}
+                       ENVIRONMENT "CTAMP_CACHE_DIR=${CMAKE_BINARY_DIR}/test_cache")
 endfunction()
 
 ctamp_add_gtest(test_pddl_parser SOURCES pddl/test_parser.cpp pddl/test_parse_errors.cpp LIBS ctamp::pddl)
@@ -83,16 +85,14 @@ endif()
 
 if(TARGET ctamp::io)
   ctamp_add_gtest(test_scene SOURCES io/test_scene.cpp io/test_world_builder.cpp LIBS ctamp::io)
-  target_compile_definitions(test_scene PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
-                             CTAMP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_compile_definitions(test_scene PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
   ctamp_add_gtest(test_fuzz_regressions_io SOURCES io/test_fuzz_regressions.cpp LIBS ctamp::io)
   target_include_directories(test_fuzz_regressions_io PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 endif()
 
 if(TARGET ctamp::robot)
   ctamp_add_gtest(test_robot SOURCES robot/test_robot.cpp robot/test_srdf.cpp LIBS ctamp::robot)
-  target_compile_definitions(test_robot PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
-                             CTAMP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_compile_definitions(test_robot PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 endif()
 
 if(TARGET ctamp::motion)
@@ -110,8 +110,7 @@ if(TARGET ctamp::tamp)
   target_compile_definitions(test_tamp PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
   ctamp_add_gtest(test_execution SOURCES execution/test_execution.cpp execution/test_other_robot.cpp
                   LIBS ctamp::execution LABEL integration)
-  target_compile_definitions(test_execution PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples"
-                             CTAMP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_compile_definitions(test_execution PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
   add_test(NAME cli_execute COMMAND ${CMAKE_COMMAND} -DPLAN=$<TARGET_FILE:ctamp-plan>
            -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_execute
            -P ${CMAKE_CURRENT_SOURCE_DIR}/execution/cli_execute.cmake)

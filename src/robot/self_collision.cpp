@@ -10,14 +10,18 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <chrono>
+#include <sstream>
 
 #include "ctamp/robot/robot_model.hpp"
+#include "proof_cache.hpp"
 
 namespace ctamp::robot {
 
 struct RobotModel::SelfCollisionCache {
   std::once_flag once;
   std::vector<std::pair<int, int>> never;
+  SelfCollisionProof proof;
 };
 
 std::shared_ptr<RobotModel::SelfCollisionCache> RobotModel::make_self_collision_cache() {
@@ -173,10 +177,45 @@ std::vector<std::pair<int, int>> find_never_colliding(const RobotModel& m) {
 
 }  // namespace
 
+namespace {
+// Everything the proof's answer depends on besides the model.
+std::string proof_parameters() {
+  std::ostringstream os;
+  os << "margin " << kMargin << " samples " << kMaxSamples << " freedom " << kMaxFreedom;
+  return os.str();
+}
+}  // namespace
+
+// Read from the cache folder when this very model (fingerprint) was proven
+// before, else proven and stored: a robot with many links takes seconds.
+void RobotModel::prove_never_colliding() const {
+  const auto start = std::chrono::steady_clock::now();
+  SelfCollisionCache& c = *self_collision_;
+  const std::string dir = detail::cache_dir();
+  const std::string key = detail::model_fingerprint(*this, proof_parameters());
+  if (!dir.empty()) c.proof.cache_file = dir + "/never_colliding_" + key + ".txt";
+  if (auto cached = c.proof.cache_file.empty() ? std::nullopt : detail::load_pairs(c.proof.cache_file, key, *this)) {
+    c.never = std::move(*cached);
+    c.proof.from_cache = true;
+  } else {
+    c.never = find_never_colliding(*this);
+    if (!c.proof.cache_file.empty() && !detail::store_pairs(c.proof.cache_file, key, *this, c.never)) {
+      c.proof.cache_file.clear();
+    }
+  }
+  c.proof.pairs = c.never.size();
+  c.proof.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 std::vector<std::pair<int, int>> RobotModel::never_colliding_links() const {
   if (!self_collision_) return {};  // a moved-from model
-  std::call_once(self_collision_->once, [this] { self_collision_->never = find_never_colliding(*this); });
+  std::call_once(self_collision_->once, [this] { prove_never_colliding(); });
   return self_collision_->never;
+}
+
+SelfCollisionProof RobotModel::self_collision_proof() const {
+  never_colliding_links();
+  return self_collision_ ? self_collision_->proof : SelfCollisionProof{};
 }
 
 void RobotModel::exempt_self_collision(geometry::CollisionWorld& world) const {

@@ -28,6 +28,23 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// The proof tests prove: no never-colliding pairs read from the cache folder.
+class NoProofCache {
+ public:
+  NoProofCache() {
+    if (const char* d = std::getenv("CTAMP_CACHE_DIR")) old_ = d, had_ = true;
+    ::setenv("CTAMP_CACHE_DIR", "", 1);
+  }
+  ~NoProofCache() {
+    if (had_) ::setenv("CTAMP_CACHE_DIR", old_.c_str(), 1);
+    else ::unsetenv("CTAMP_CACHE_DIR");
+  }
+
+ private:
+  std::string old_;
+  bool had_ = false;
+};
+
 std::string robot_dir() { return std::string(CTAMP_EXAMPLES_DIR) + "/robots/mobile_manipulator"; }
 std::string robot_urdf() { return robot_dir() + "/mobile_manipulator.urdf"; }
 
@@ -952,6 +969,7 @@ TEST(GroupErrors, UnknownLinksAndJoints) {
 // post (proven, so self collision skips the pair); within +-pi it does at pi/2
 // (kept).
 TEST(SelfCollision, PairsProvenApartOnlyWhenTheyCannotMeet) {
+  const NoProofCache no_cache;
   auto urdf = [](double limit) {
     const std::string lim = std::to_string(limit);
     return wrap(
@@ -989,6 +1007,7 @@ TEST(SelfCollision, PairsProvenApartOnlyWhenTheyCannotMeet) {
 // configurations, and the neighbours one joint apart whose boxes always
 // overlap (torso and first arm link, the two fingers) are among those proven.
 TEST(SelfCollision, ProvenPairsNeverCollideOnTheMobileManipulator) {
+  const NoProofCache no_cache;
   const auto m = RobotModel::load_urdf(robot_urdf());
   const auto never = m->never_colliding_links();
   auto has = [&](const std::string& a, const std::string& b) {

@@ -2,6 +2,11 @@
 // tests/data/robots/side_grip (built unlike the shipped one).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "ctamp/robot/robot_model.hpp"
@@ -110,4 +115,45 @@ TEST(ToolFrame, IsALinkAtTheOffsetOfItsParent) {
   // Groups run down to the new frame.
   const PlanningGroups g = make_groups(*m, "shoulder_mount", "tool", {"finger_a_joint"});
   EXPECT_EQ(g.arm_joints.size(), 7u);
+}
+
+// The never-colliding pairs are proven once per model and read back from the
+// cache folder by a later load; a damaged file or an edited model is proven again.
+TEST(ProofCache, ASecondLoadReadsThePairsBack) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("ctamp_proof_cache_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const char* before = std::getenv("CTAMP_CACHE_DIR");
+  const std::string restore = before ? before : "";
+  ::setenv("CTAMP_CACHE_DIR", dir.c_str(), 1);
+  const std::string urdf = kRobot + "/side_grip.urdf";
+  const auto first = RobotModel::load_urdf(urdf);
+  const SelfCollisionProof p1 = first->self_collision_proof();
+  EXPECT_FALSE(p1.from_cache);
+  EXPECT_GT(p1.pairs, 0u);
+  ASSERT_TRUE(fs::exists(p1.cache_file)) << p1.cache_file;
+  const auto second = RobotModel::load_urdf(urdf);
+  const SelfCollisionProof p2 = second->self_collision_proof();
+  EXPECT_TRUE(p2.from_cache);
+  EXPECT_EQ(p2.cache_file, p1.cache_file);
+  EXPECT_EQ(second->never_colliding_links(), first->never_colliding_links());
+  // Cut short: not trusted, proven again and rewritten.
+  std::ifstream in(p1.cache_file);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ofstream(p1.cache_file) << text.substr(0, text.size() / 2);
+  const auto third = RobotModel::load_urdf(urdf);
+  EXPECT_FALSE(third->self_collision_proof().from_cache);
+  EXPECT_EQ(third->never_colliding_links(), first->never_colliding_links());
+  EXPECT_TRUE(RobotModel::load_urdf(urdf)->self_collision_proof().from_cache);
+  // Another model (a frame added) has a file of its own.
+  const auto framed = first->with_frame("tool", "hand", Isometry::Identity());
+  EXPECT_NE(framed->self_collision_proof().cache_file, p1.cache_file);
+  // Off: an empty CTAMP_CACHE_DIR.
+  ::setenv("CTAMP_CACHE_DIR", "", 1);
+  const SelfCollisionProof off = RobotModel::load_urdf(urdf)->self_collision_proof();
+  EXPECT_FALSE(off.from_cache);
+  EXPECT_TRUE(off.cache_file.empty());
+  if (before) ::setenv("CTAMP_CACHE_DIR", restore.c_str(), 1);
+  else ::unsetenv("CTAMP_CACHE_DIR");
+  fs::remove_all(dir);
 }

@@ -69,6 +69,18 @@ struct UrdfOptions {
 
 class RobotModel;
 
+/// How a model's never-colliding link pairs were found: proven now, or read
+/// from the cache folder ($CTAMP_CACHE_DIR, else $XDG_CACHE_HOME/ctamp, else
+/// ~/.cache/ctamp; CTAMP_CACHE_DIR set empty turns the cache off), where each
+/// model's pairs are kept under a fingerprint of its links, bodies, joints
+/// and limits, so an edited URDF or mesh is proven again.
+struct SelfCollisionProof {
+  std::size_t pairs = 0;   ///< pairs proven never to collide
+  double seconds = 0.0;    ///< wall-clock time of the proof, or of reading the cache
+  bool from_cache = false;
+  std::string cache_file;  ///< where the pairs are kept; empty: no cache
+};
+
 /// Mutable workspace for kinematics: one per thread.
 struct KinematicsData {
   std::vector<Isometry> link_poses;  ///< world pose of every link, after forward_kinematics
@@ -126,7 +138,10 @@ class RobotModel {
   /// assistant finds by sampling, here proven). Computed once per model, on
   /// first use; pairs with more freedom, or that come within 1 mm, are kept.
   /// Only the links' own bodies are proven apart, not what they carry.
+  /// The proof is cached on disk per model (see SelfCollisionProof).
   std::vector<std::pair<int, int>> never_colliding_links() const;
+  /// How never_colliding_links() was found (runs the proof if not yet run).
+  SelfCollisionProof self_collision_proof() const;
   /// Sets `world`'s self-collision exemptions for this robot: adjacent_links()
   /// disabled, never_colliding_links() skipped between the links' own bodies.
   void exempt_self_collision(geometry::CollisionWorld& world) const;
@@ -144,6 +159,7 @@ class RobotModel {
   int root_link_ = 0;
   int nq_ = 0;
   struct SelfCollisionCache;
+  void prove_never_colliding() const;
   // Shared by copies (they are the same model); filled on first use.
   std::shared_ptr<SelfCollisionCache> self_collision_ = make_self_collision_cache();
   static std::shared_ptr<SelfCollisionCache> make_self_collision_cache();
