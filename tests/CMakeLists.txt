@@ -140,3 +140,21 @@ find_package(Python3 COMPONENTS Interpreter)
     message(WARNING "ctamp: pytest or numpy not found: the Python tests are not added (Debian: python3-pytest python3-numpy)")
   endif()
 endif()
+
+# Every example's solution.json against docs/solution.schema.json (python3-jsonschema).
+if(TARGET ctamp-plan)
+  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import jsonschema" RESULT_VARIABLE _no_jsonschema OUTPUT_QUIET ERROR_QUIET)
+  if(_no_jsonschema EQUAL 0)
+    add_test(NAME solution_schema
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/schema/validate_solutions.py
+                     $<TARGET_FILE:ctamp-plan> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/solution_schema)
+    set_tests_properties(solution_schema PROPERTIES LABELS integration TIMEOUT 900
+                         ENVIRONMENT "CTAMP_CACHE_DIR=${CMAKE_BINARY_DIR}/test_cache")
+  else()
+    message(WARNING "ctamp: python3-jsonschema not found: solution.json is not checked against its schema")
+  endif()
+endif()

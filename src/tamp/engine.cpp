@@ -366,7 +366,9 @@ Solution Engine::run() {
   Solution s = run_plan(start_, t0);
   if (!prefix.actions.empty()) {
     s.actions.insert(s.actions.begin(), prefix.actions.begin(), prefix.actions.end());
-    s.moved_objects.insert(s.moved_objects.begin(), prefix.moved.begin(), prefix.moved.end());
+    std::vector<std::string> moved = prefix.moved;
+    add_moved(moved, s.moved_objects);
+    s.moved_objects = std::move(moved);
     if (s.status == Status::kSolved) s.total_effort += prefix.cost;
   }
   return s;

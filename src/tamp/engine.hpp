@@ -30,6 +30,13 @@ using geometry::Isometry;
 using Clock = std::chrono::steady_clock;
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Adds the objects of `more` not yet in `moved`, in order: an object slid
+// twice, or moved on two branches of the plan, is one moved object.
+inline void add_moved(std::vector<std::string>& moved, const std::vector<std::string>& more) {
+  for (const auto& o : more)
+    if (std::find(moved.begin(), moved.end(), o) == moved.end()) moved.push_back(o);
+}
 // The farthest a base pose stands from an object it picks or places (m).
 inline constexpr double kPickRadius = 1.1;
 // Exploratory queries (choosing a pick base, trying an approach, the way on
@@ -185,6 +192,9 @@ class Engine : public SkillContext {
   // The exported KTree node the skill being refined has reached (its calls to
   // drive and move_arm chain from it).
   int context_node = -1;
+  /// Set by refine_move when the static-only query proves (floor grid) that
+  /// no path exists with nothing carried: the drive's failure is a proof.
+  bool proven_no_path = false;
 
  private:
   // Traverse from `s` over the root plan TP(s, goal), each action refined by its skill.

@@ -154,7 +154,7 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
   for (int e : r.edges) {
     Branch& b = refiner.done[static_cast<std::size_t>(tree.edge(e).tag)];
     for (auto& a : b.actions) sol_.actions.push_back(std::move(a));
-    sol_.moved_objects.insert(sol_.moved_objects.end(), b.moved.begin(), b.moved.end());
+    add_moved(sol_.moved_objects, b.moved);
     // The exported nodes of this branch: back from where it ended to where it began.
     const int began = tree.node(tree.edge(e).from).state.export_node;
     for (int n = b.node; n >= 0 && n != began;) {

@@ -220,3 +220,16 @@ TEST(Namo, PlacementHintsAreRefinedFirst) {
     return l.find("placement hint for board at (0.00, 3.00) dropped: not free") != std::string::npos;
   }));
 }
+
+// Closed in by fixed walls: the floor grid proves that no way out exists, so
+// the answer is unsolvable (a proof), not a limit reached.
+TEST(Namo, AGoalOutsideAClosedRoomIsProvenUnsolvable) {
+  const io::LoadedScene ls =
+      io::build_scene(io::load_scene(std::string(CTAMP_TEST_DATA_DIR) + "/scenes/walled_in.yaml"));
+  tamp::SolverOptions opt;
+  const tamp::Solution sol = tamp::solve(ls, test_support::scaled(opt));
+  EXPECT_EQ(sol.status, tamp::Status::kUnsolvable) << sol.message;
+  EXPECT_NE(sol.message.find("no path exists"), std::string::npos) << sol.message;
+  ASSERT_FALSE(sol.failures.empty());
+  EXPECT_EQ(sol.failures.front().kind, "proven");
+}

@@ -17,6 +17,9 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
   const double carried = carried_mass(s);
   auto lazy = query(*m, motion::Group::kBase, s.q, target, CheckMode::kStaticOnly, carried);
   if (!lazy.exact()) {
+    // Among the fixed objects alone, with nothing carried, no way exists: no
+    // object moved can open one, so the step has none.
+    if (depth == 0 && lazy.status == motion::MotionStatus::kNoPath && s.held.empty()) proven_no_path = true;
     failures_.push_back("no path to " + target_name + " even ignoring movable objects (" + motion::to_string(lazy.status) + ")");
     return best;
   }
@@ -85,7 +88,7 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
       b.actions.insert(b.actions.end(), rest.actions.begin(), rest.actions.end());
       b.end = rest.end;
       b.moved = moved.moved;
-      b.moved.insert(b.moved.end(), rest.moved.begin(), rest.moved.end());
+      add_moved(b.moved, rest.moved);
       b.node = rest.node;
       best = std::move(b);
     }

@@ -81,7 +81,7 @@ bool Engine::grasp_from(const std::string& target, const robot::BaseSample& cand
     }
     total.cost += cleared.cost;
     total.actions.insert(total.actions.end(), cleared.actions.begin(), cleared.actions.end());
-    total.moved.insert(total.moved.end(), cleared.moved.begin(), cleared.moved.end());
+    add_moved(total.moved, cleared.moved);
     s = cleared.end;
     node = cleared.node;
   }
