@@ -584,6 +584,24 @@ bool CollisionWorld::self_collision_posed(std::vector<std::pair<int, int>>* pair
   return false;
 }
 
+std::vector<RobotContact> CollisionWorld::robot_contacts(const std::vector<Isometry>& link_poses, CheckMode mode) const {
+  impl_->pose_robot(link_poses);
+  std::vector<RobotContact> out;
+  auto hits_of = [&](fcl::CollisionObjectd* part, int link, const std::string& carried) {
+    Impl::HitData d;
+    d.world = impl_.get();
+    d.stop_at_first = false;
+    impl_->part_hits(part, impl_->static_mgr, d);
+    if (mode == CheckMode::kAll) impl_->part_hits(part, impl_->movable_mgr, d);
+    std::set<int> seen;
+    for (int slot : d.hits)
+      if (seen.insert(slot).second) out.push_back({link, carried, impl_->objects[slot]->name});
+  };
+  for (const Impl::Body& b : impl_->bodies) hits_of(b.fcl.get(), b.spec.link, "");
+  for (int slot : impl_->attached_slots) hits_of(impl_->objects[slot]->fcl.get(), -1, impl_->objects[slot]->name);
+  return out;
+}
+
 std::vector<std::string> CollisionWorld::touching_movables(const std::vector<Isometry>& link_poses) const {
   impl_->pose_robot(link_poses);
   std::set<std::string> names;

@@ -318,6 +318,7 @@ RobotMotionResult RobotMotion::plan(Group group, const Eigen::VectorXd& q_start,
     RobotMotionResult bad;
     bad.status = MotionStatus::kInvalidStart;
     bad.effort = std::numeric_limits<double>::infinity();
+    bad.collision = collision_at(q_start, mode);
     return bad;
   }
   const ValidityFn fn = [this, group, &q_start, mode, base_only](const Eigen::VectorXd& sub) {
@@ -357,12 +358,33 @@ RobotMotionResult RobotMotion::plan(Group group, const Eigen::VectorXd& q_start,
   r.planning_seconds = mr.planning_seconds;
   r.validity_checks = mr.validity_checks;
   r.effort = std::numeric_limits<double>::infinity();
+  if (mr.status == MotionStatus::kInvalidStart) r.collision = collision_at(q_start, mode);
+  if (mr.status == MotionStatus::kInvalidGoal) r.collision = collision_at(insert(group, q.goal, q_start), mode);
   if (!mr.exact()) return r;
   for (const Eigen::VectorXd& s : mr.path) r.path.push_back(insert(group, s, q_start));
   r.trajectory = time_parameterize(mr.path, timing(group));
   r.effort = effort.motion(r.trajectory, context);
   if (mode == geometry::CheckMode::kStaticOnly) r.blocking = movables_along(r.path, contact_step);
   return r;
+}
+
+std::string RobotMotion::collision_at(const Eigen::VectorXd& q, geometry::CheckMode mode) const {
+  robot::KinematicsData data = model_->make_data();
+  robot::forward_kinematics(*model_, q, data);
+  std::vector<std::string> parts;
+  for (const auto& c : world_.robot_contacts(data.link_poses, mode)) {
+    parts.push_back((c.link >= 0 ? model_->links()[static_cast<std::size_t>(c.link)].name : c.carried) + " and " + c.object);
+  }
+  for (const auto& [a, b] : world_.self_colliding_links(data.link_poses)) {
+    parts.push_back(model_->links()[static_cast<std::size_t>(a)].name + " and " + model_->links()[static_cast<std::size_t>(b)].name);
+  }
+  // Duplicates: a link with two bodies against one object.
+  std::vector<std::string> unique;
+  for (auto& p : parts)
+    if (std::find(unique.begin(), unique.end(), p) == unique.end()) unique.push_back(std::move(p));
+  std::string out;
+  for (const auto& p : unique) out += (out.empty() ? "" : ", ") + p;
+  return out;
 }
 
 std::vector<geometry::PathContact> RobotMotion::movables_along(const std::vector<Eigen::VectorXd>& path,

@@ -272,8 +272,9 @@ class Engine : public SkillContext {
     const auto t0 = Clock::now();
     auto r = m.plan(g, from, goal, mode, q, *effort_, {carried});
     sol_.stats.motion_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-    trace("query %s %s: %s, effort %.2f, %.2f s%s", g == motion::Group::kBase ? "base" : g == motion::Group::kArm ? "arm" : "body",
-          mode == CheckMode::kAll ? "full" : "lazy", motion::to_string(r.status).c_str(), r.effort,
+    trace("query %s %s: %s%s, effort %.2f, %.2f s%s", g == motion::Group::kBase ? "base" : g == motion::Group::kArm ? "arm" : "body",
+          mode == CheckMode::kAll ? "full" : "lazy", motion::to_string(r.status).c_str(),
+          r.collision.empty() ? "" : (" (" + r.collision + ")").c_str(), r.effort,
           std::chrono::duration<double>(Clock::now() - t0).count(),
           g == motion::Group::kBase ? (" (" + xy(from) + " to " + xy(goal) + ")").c_str() : "");
     sol_.stats.collision_checks += r.validity_checks;

@@ -34,7 +34,7 @@ SkillResult Engine::move_arm(const WorldState& s, const Eigen::VectorXd& q, cons
   auto rm = motion_for(from);
   const auto m = query(*rm, motion::Group::kArm, s.q, rm->extract(motion::Group::kArm, q), CheckMode::kAll, carried_mass(from));
   if (!m.exact()) {
-    r.why = "no arm motion to " + label + " (" + motion::to_string(m.status) + ")";
+    r.why = "no arm motion to " + label + " (" + motion::to_string(m.status) + (m.collision.empty() ? "" : ": " + m.collision) + ")";
     if (m.status == motion::MotionStatus::kInvalidGoal || m.status == motion::MotionStatus::kInvalidStart) {
       r.reason = FailureReason::kProven;
     }

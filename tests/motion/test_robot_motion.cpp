@@ -186,3 +186,21 @@ TEST(RobotMotion, AGoalHeadingOfPiOrJustPastItIsPlanned) {
     EXPECT_NEAR(std::remainder(r.path.back()[2] - yaw, 2.0 * M_PI), 0.0, 1e-6);
   }
 }
+
+// A query refused at its goal says what collides there: the base inside the
+// movable box names the box under a full check, nothing under a lazy one (the
+// box is not checked, so the goal is valid); a goal inside the wall names the wall.
+TEST(RobotMotion, AnInvalidGoalNamesWhatCollidesThere) {
+  Fixture f;
+  TimeEffort effort;
+  MotionQuery opt;
+  opt.termination = Termination::after_seconds(5.0);
+  const auto in_box = f.motion->plan(Group::kBase, f.q0, Eigen::Vector3d(0, 0, 0), CheckMode::kAll, opt, effort);
+  ASSERT_EQ(in_box.status, MotionStatus::kInvalidGoal);
+  EXPECT_NE(in_box.collision.find("base_link and box"), std::string::npos) << in_box.collision;
+  EXPECT_EQ(in_box.collision.find("wall"), std::string::npos) << in_box.collision;
+  const auto in_wall = f.motion->plan(Group::kBase, f.q0, Eigen::Vector3d(0, 1.25, 0), CheckMode::kStaticOnly, opt, effort);
+  ASSERT_EQ(in_wall.status, MotionStatus::kInvalidGoal);
+  EXPECT_NE(in_wall.collision.find("and wall_mid"), std::string::npos) << in_wall.collision;
+  EXPECT_EQ(f.motion->collision_at(f.q0, CheckMode::kAll), "");
+}

@@ -27,6 +27,14 @@ struct RobotBody {
   std::string name;  ///< for messages, e.g. "arm_link_3/collision[0]"
 };
 
+/// A robot part in contact with an object of the world: a link's body, or
+/// an object the robot carries (`link` -1).
+struct RobotContact {
+  int link = -1;
+  std::string carried;  ///< the carried object, when link is -1
+  std::string object;
+};
+
 /// Which objects a query considers.
 enum class CheckMode {
   kStaticOnly,  ///< walls, tables...: the lazy query of the paper ignores movables
@@ -100,6 +108,10 @@ class CollisionWorld {
   /// robot_in_collision, then (with `check_self`) robot_self_collision, the
   /// robot posed once for both: the validity check of the planners.
   bool robot_collides(const std::vector<Isometry>& link_poses, CheckMode mode, bool check_self) const;
+  /// What touches what where the robot (and what it carries) collides with
+  /// the objects of `mode`: every robot link (or carried object) and object
+  /// pair in contact, links in body order. For messages, not the hot path.
+  std::vector<RobotContact> robot_contacts(const std::vector<Isometry>& link_poses, CheckMode mode) const;
   /// Movable objects the robot touches in this configuration, by name, sorted.
   std::vector<std::string> touching_movables(const std::vector<Isometry>& link_poses) const;
   /// Smallest distance between the robot and the objects of `mode` (m); negative or 0 when in contact.

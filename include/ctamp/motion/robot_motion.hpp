@@ -39,6 +39,9 @@ struct RobotMotionResult {
   double effort = 0.0;                ///< under the effort model; +inf without an exact path
   /// Lazy queries only: movable objects the path crosses, in the order met.
   std::vector<geometry::PathContact> blocking;
+  /// kInvalidStart, kInvalidGoal: what collides there, e.g. "arm_link_5 and
+  /// table, arm_link_2 and arm_link_4" (link and object, or two links).
+  std::string collision;
   double planning_seconds = 0.0;
   std::uint64_t validity_checks = 0;
   bool exact() const { return status == MotionStatus::kExact; }
@@ -65,6 +68,9 @@ class RobotMotion {
   /// True if `q` is collision free against the objects of `mode`, without self
   /// collision, and carries what is attached in the world.
   bool valid(const Eigen::VectorXd& q, geometry::CheckMode mode) const;
+  /// What collides at q (the objects of `mode`, and self collision), as
+  /// RobotMotionResult::collision says it; empty when q is valid.
+  std::string collision_at(const Eigen::VectorXd& q, geometry::CheckMode mode) const;
   /// The same, optionally without the self-collision test (it does not change while only the base moves).
   bool valid(const Eigen::VectorXd& q, geometry::CheckMode mode, bool check_self) const;
 
