@@ -17,6 +17,7 @@
 #include "ctamp/io/scene.hpp"
 #include "ctamp/io/world_builder.hpp"
 #include "ctamp/tamp/solver.hpp"
+#include "ctamp/viewer/plan_html.hpp"
 
 #include "solution_json.hpp"
 #include "stop_on_signal.hpp"
@@ -157,7 +158,7 @@ int main(int argc, char** argv) {
   app.add_option("--time-limit", time_limit, "wall-clock budget (s)")->capture_default_str();
   app.add_option("--max-attempts", max_attempts, "motion queries allowed")->capture_default_str();
   app.add_option("--effort", effort, "time | energy")->capture_default_str();
-  app.add_option("--out", out_dir, "write solution.json and plan.svg here");
+  app.add_option("--out", out_dir, "write solution.json, plan.svg and plan.html (the 3-D viewer) here");
   app.add_option("--ktree", ktree_path, "write the KTree as Graphviz DOT here");
   bool execute = false;
   std::string faults_path, tree_path;
@@ -283,6 +284,13 @@ int main(int argc, char** argv) {
     const nlohmann::json j = ctamp::apps::solution_json(ls, sol, mode, effort);
     std::ofstream(out_dir + "/solution.json") << j.dump(2) << "\n";
     write_svg(out_dir + "/plan.svg", ls, sol);
+    try {
+      viewer::PlanHtmlOptions vo;
+      vo.mode = mode, vo.effort_model = effort;
+      std::ofstream(out_dir + "/plan.html") << viewer::plan_html(ls, sol, vo);
+    } catch (const viewer::ViewerError& e) {
+      std::cerr << "warning: " << e.what() << "\n";
+    }
     if (execute) {
       std::ofstream(out_dir + "/execution.json") << execution_json(report, accounting, *sim).dump(2) << "\n";
       write_execution_svg(out_dir + "/execution.svg", ls, report, sim->truth());

@@ -50,4 +50,15 @@ if(NOT CTAMP_SYMBOLIC_ONLY)
   ctamp_add_module(execution SOURCES execution/conditional.cpp execution/simulated_world.cpp execution/executor.cpp
     PUBLIC_DEPS ctamp::tamp)
   target_link_libraries(ctamp_ctamp INTERFACE ctamp::tamp ctamp::execution)
+
+  # The plan viewer (plan.html); three.js is read from disk when a page is written.
+  find_package(nlohmann_json REQUIRED)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/viewer/web.cmake)
+  ctamp_viewer_web(${CMAKE_CURRENT_BINARY_DIR}/viewer_web.cpp)
+  ctamp_add_module(viewer SOURCES viewer/plan_html.cpp viewer/plan_frames.cpp ${CMAKE_CURRENT_BINARY_DIR}/viewer_web.cpp
+    PUBLIC_DEPS ctamp::tamp PRIVATE_DEPS $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  target_include_directories(ctamp_viewer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
+  # The page's parts are longer than the 4095 characters ISO C++ promises for a literal.
+  set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/viewer_web.cpp PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
+  target_link_libraries(ctamp_ctamp INTERFACE ctamp::viewer)
 endif()

@@ -115,6 +115,20 @@ if(TARGET ctamp::tamp)
            -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_execute
            -P ${CMAKE_CURRENT_SOURCE_DIR}/execution/cli_execute.cmake)
   set_tests_properties(cli_execute PROPERTIES LABELS integration)
+  ctamp_add_gtest(test_viewer SOURCES viewer/test_viewer.cpp LIBS ctamp::viewer LABEL integration)
+  find_package(nlohmann_json REQUIRED)
+  target_link_libraries(test_viewer PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_viewer PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+  # The viewer in a real browser (Debian's chromium and libjs-three).
+  find_program(CTAMP_CHROMIUM NAMES chromium chromium-browser)
+  if(CTAMP_CHROMIUM AND EXISTS /usr/share/javascript/three/three.min.js)
+    add_test(NAME viewer_browser COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer/browser_test.py
+             $<TARGET_FILE:ctamp-plan> ${CTAMP_CHROMIUM} ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser)
+    set_tests_properties(viewer_browser PROPERTIES LABELS integration TIMEOUT 600
+                         ENVIRONMENT "CTAMP_CACHE_DIR=${CMAKE_BINARY_DIR}/test_cache")
+  else()
+    message(WARNING "ctamp: chromium or libjs-three not found: the viewer's browser test is not added (Debian: chromium libjs-three)")
+  endif()
   add_test(NAME cli_plan COMMAND ${CMAKE_COMMAND} -DPLAN=$<TARGET_FILE:ctamp-plan>
            -DEXAMPLES=${PROJECT_SOURCE_DIR}/examples -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_plan
            -P ${CMAKE_CURRENT_SOURCE_DIR}/tamp/cli_plan.cmake)

@@ -1,0 +1,111 @@
+// The plan viewer's data: the plan replayed in time (objects where the scene
+// has them at the start, where the plan leaves them at the end, a carried one
+// with the tool) and the page around it.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "../common/time_scale.hpp"
+#include "ctamp/robot/robot_model.hpp"
+#include "ctamp/viewer/plan_html.hpp"
+
+using namespace ctamp;
+
+namespace {
+
+struct Planned {
+  io::LoadedScene ls;
+  tamp::Solution sol;
+};
+
+const Planned& transport() {
+  static const Planned p = [] {
+    Planned r{io::build_scene(io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/transport/transport.yaml")), {}};
+    tamp::SolverOptions opt;
+    r.sol = tamp::solve(r.ls, test_support::scaled(opt));
+    return r;
+  }();
+  return p;
+}
+
+Eigen::Vector3d xyz(const std::array<double, 7>& p) { return {p[0], p[1], p[2]}; }
+
+}  // namespace
+
+TEST(PlanFrames, ObjectsStartWhereTheSceneHasThemAndEndWhereThePlanLeavesThem) {
+  const Planned& p = transport();
+  ASSERT_EQ(p.sol.status, tamp::Status::kSolved) << p.sol.message;
+  const viewer::PlanFrames f = viewer::sample_plan(p.ls, p.sol, 0.1);
+  ASSERT_EQ(f.action_starts.size(), p.sol.actions.size());
+  ASSERT_EQ(f.objects, p.sol.moved_objects);
+  ASSERT_GE(f.objects.size(), 2u);
+  for (std::size_t i = 1; i < f.times.size(); ++i) ASSERT_GT(f.times[i], f.times[i - 1]);
+  EXPECT_NEAR(f.times.back(), p.sol.total_effort, 1e-6);  // the time model: effort is duration
+  for (std::size_t k = 0; k < f.objects.size(); ++k) {
+    for (const auto& o : p.ls.scene.objects) {
+      if (o.name == f.objects[k]) {
+        EXPECT_LT((xyz(f.object_poses.front()[k]) - o.pose.translation()).norm(), 1e-9) << o.name;
+      }
+    }
+    const auto& end = p.sol.final_state.objects.at(f.objects[k]);
+    EXPECT_LT((xyz(f.object_poses.back()[k]) - Eigen::Vector3d(end[0], end[1], end[2])).norm(), 1e-3) << f.objects[k];
+  }
+}
+
+TEST(PlanFrames, ACarriedObjectKeepsItsPlaceInTheHand) {
+  const Planned& p = transport();
+  ASSERT_EQ(p.sol.status, tamp::Status::kSolved);
+  const viewer::PlanFrames f = viewer::sample_plan(p.ls, p.sol, 0.1);
+  // The can from its pick to its place: its distance to the tool link stays put.
+  std::size_t pick = 0, place = 0;
+  for (std::size_t i = 0; i < p.sol.actions.size(); ++i) {
+    if (p.sol.actions[i].object != "can") continue;
+    if (p.sol.actions[i].name == "pick") pick = i;
+    if (p.sol.actions[i].name == "place") place = i;
+  }
+  ASSERT_LT(pick, place);
+  const std::size_t can = static_cast<std::size_t>(std::find(f.objects.begin(), f.objects.end(), "can") - f.objects.begin());
+  robot::KinematicsData d = p.ls.model->make_data();
+  std::vector<double> gaps;
+  const double from = f.action_starts[pick + 1], to = f.action_starts[place];
+  Eigen::Vector3d first_can = Eigen::Vector3d::Zero(), last_can = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < f.times.size(); ++i) {
+    if (f.times[i] < from || f.times[i] > to) continue;
+    // The tool's pose from the sampled links: the configuration is not kept, so
+    // compare against the link the tool hangs under (the gripper palm).
+    const auto& links = f.link_poses[i];
+    const int palm = p.ls.model->link_index("gripper_palm");
+    const std::size_t at = static_cast<std::size_t>(std::find(f.links.begin(), f.links.end(), palm) - f.links.begin());
+    ASSERT_LT(at, links.size());
+    gaps.push_back((xyz(links[at]) - xyz(f.object_poses[i][can])).norm());
+    if (gaps.size() == 1) first_can = xyz(f.object_poses[i][can]);
+    last_can = xyz(f.object_poses[i][can]);
+  }
+  ASSERT_GT(gaps.size(), 10u);
+  for (double g : gaps) EXPECT_NEAR(g, gaps.front(), 1e-6);
+  EXPECT_GT((last_can - first_can).norm(), 0.5);  // and it really travelled
+}
+
+TEST(PlanHtml, IsOnePageWithTheDataAndThreeJsOrSaysWhatIsMissing) {
+  const Planned& p = transport();
+  const std::string page = viewer::plan_html(p.ls, p.sol);
+  EXPECT_EQ(page.find("@DATA@"), std::string::npos);
+  EXPECT_NE(page.find("OrbitControls"), std::string::npos);
+  const std::string open = "<script type=\"application/json\" id=\"ctamp-data\">";
+  const auto a = page.find(open) + open.size(), b = page.find("</script>", a);
+  const auto data = nlohmann::json::parse(page.substr(a, b - a));
+  EXPECT_EQ(data["actions"].size(), p.sol.actions.size());
+  EXPECT_EQ(data["frames"]["t"].size(), data["frames"]["links"].size());
+  EXPECT_EQ(data["robot"]["links"].size(), data["frames"]["links"][0].size());
+  EXPECT_GE(data["meshes"].size(), 1u);  // the shipped robot's base shell is a mesh
+  viewer::PlanHtmlOptions o;
+  o.three_dir = "/nonexistent/three";
+  try {
+    viewer::plan_html(p.ls, p.sol, o);
+    FAIL() << "no error without three.js";
+  } catch (const viewer::ViewerError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/three"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("libjs-three"), std::string::npos) << e.what();
+  }
+}
