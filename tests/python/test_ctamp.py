@@ -129,3 +129,88 @@ def test_the_python_example_prints_both_modes():
     assert len(rows) == 4 and all(r[2] == "solved" for r in rows), out
     long_effort, long_baseline = float(rows[2][3]), float(rows[3][3])
     assert rows[2][5] == "board" and long_effort < long_baseline
+
+
+def test_progress_receives_the_engines_decisions_while_it_plans():
+    scene = ctamp.load_scene(NAMO)
+    lines = []
+    sol = ctamp.solve(scene, seed=1, progress=lines.append)
+    assert sol.solved
+    assert any(l.startswith("query base lazy") for l in lines), lines[:5]
+    assert len(lines) >= sol.stats["motion_queries"]  # one line per query, at least
+    with pytest.raises(ValueError):  # the callback's own error reaches the caller
+        ctamp.solve(scene, seed=1, progress=lambda line: int("not a number"))
+
+
+def test_execute_replans_after_a_drop_and_reports_its_events():
+    scene = ctamp.load_scene(NAMO)
+    faults = "faults:\n  - {type: drop, at: 0.4}\n"  # 40 % through the plan, the board in the hand
+    report = ctamp.execute(scene, faults_yaml=faults, seed=1)
+    assert report.succeeded, report.message
+    assert report.replans == 1
+    kinds = [e.kind for e in report.events]
+    assert "unexpected" in kinds and "replan" in kinds, report.events
+    assert report.executed[-1].completed
+    assert any(not a.completed for a in report.executed)  # the action the drop cut short
+    assert report.executed_effort > report.planned_effort  # the drop cost something
+    clean = ctamp.execute(scene, seed=1)
+    assert clean.succeeded and clean.replans == 0 and abs(clean.executed_effort - clean.planned_effort) < 1e-6
+    with pytest.raises(ctamp.SceneError):
+        ctamp.execute(scene, faults_yaml="faults:\n  - {type: explode, at: 1}\n")
+
+
+def test_scenes_are_edited_in_code_and_checked_again():
+    scene = ctamp.load_scene(os.path.join(EXAMPLES, "namo", "short_detour.yaml"))
+    before = ctamp.solve(scene, seed=1)
+    # A heavy crate closing the side opening: the short detour is gone.
+    scene.add_object("crate", shape="box", size=[0.3, 1.0, 0.6], pose=[0, 1.45, 0.3, 0], movable=False)
+    assert "crate" in scene.objects
+    after = ctamp.solve(scene, seed=1)
+    assert after.solved and after.total_effort > before.total_effort + 0.5, (before, after)
+    scene.remove_object("crate")
+    assert "crate" not in scene.objects
+    with pytest.raises(ctamp.SceneError) as e:  # on the robot's start
+        scene.add_object("crate2", shape="box", size=[0.5, 0.5, 0.5], pose=[-3, 0, 0.25, 0])
+    assert e.value.key == "robot.base"
+    assert "crate2" not in scene.objects  # a refused edit leaves the scene as it was
+    with pytest.raises(ValueError):
+        scene.add_object("board", shape="box", size=[1, 1, 1], pose=[2, 2, 0.5, 0])
+    with pytest.raises(ctamp.SceneError) as e:
+        scene.add_location("in_the_wall", [0, -4, 0])
+    assert "wall_south" in str(e.value)
+    scene.add_location("north", [-3, 2, 0])
+    assert "north" in scene.locations
+    scene.goal = "(robot-at north)"
+    assert ctamp.solve(scene, seed=1).solved
+
+
+def test_a_scene_from_yaml_text_and_the_viewer_page(tmp_path):
+    with open(NAMO) as f:
+        text = f.read()
+    scene = ctamp.scene_from_yaml(text, base_dir=os.path.dirname(NAMO), name="namo.yaml")
+    sol = ctamp.solve(scene, seed=1)
+    assert sol.solved
+    page = tmp_path / "plan.html"
+    ctamp.write_plan_html(scene, sol, str(page))
+    html = page.read_text()
+    assert "ctamp-data" in html and "OrbitControls" in html and len(html) > 500_000
+    with pytest.raises(ctamp.SceneError) as e:
+        ctamp.scene_from_yaml(text.replace("urdf:", "urdff:"), base_dir=os.path.dirname(NAMO), name="namo.yaml")
+    assert e.value.file == "namo.yaml" and e.value.line > 0
+
+
+def test_the_detour_sweep_example_finds_where_moving_the_board_wins(tmp_path):
+    script = os.path.join(EXAMPLES, "python", "detour_sweep.py")
+    png = tmp_path / "sweep.png"
+    out = subprocess.run([sys.executable, script, "--points", "3", "--png", str(png)], capture_output=True,
+                         text=True, check=True).stdout.splitlines()
+    rows = [line.split() for line in out[1:4]]
+    ratios, efforts, baselines = ([float(r[k]) for r in rows] for k in (1, 2, 3))
+    assert ratios == sorted(ratios)
+    assert all(e <= b + 1e-6 for e, b in zip(efforts, baselines))
+    assert rows[0][4] == "-" and rows[-1][4] == "board", out  # a near opening is used, a far one is not
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        return
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -1,0 +1,55 @@
+// ctamp.task: the FF-style PDDL task planner on domain and problem files.
+#include "bindings.hpp"
+
+#include "ctamp/pddl/parser.hpp"
+#include "ctamp/task/search.hpp"
+
+namespace ctamp::python {
+
+void bind_task(py::module_& m) {
+  py::module_ t = m.def_submodule("task", "The FF-style PDDL task planner");
+  t.def(
+      "plan",
+      [](const std::string& domain_file, const std::string& problem_file, const std::string& search, double time_limit) {
+        const pddl::Domain domain = pddl::parse_domain_file(domain_file);
+        const pddl::Problem problem = pddl::parse_problem_file(domain, problem_file);
+        task::SearchOptions so;
+        if (search == "astar") {
+          so.algorithm = task::SearchAlgorithm::kAStar;
+          so.heuristic = task::HeuristicKind::kLmCut;
+        } else if (search != "ff") {
+          throw py::value_error("search must be 'ff' or 'astar', got '" + search + "'");
+        }
+        so.termination.set_time_limit(time_limit);
+        struct Outcome {
+          std::string status, plan;
+          double cost = 0.0;
+          std::uint64_t expansions = 0;
+        };
+        const Outcome o = run_interruptibly<Outcome>(
+            [&]() {
+              const auto gt = task::GroundTask::ground(domain, problem);
+              const task::SearchResult r = task::search(*gt, so);
+              Outcome out;
+              out.status = r.status == task::SearchStatus::kSolved         ? "solved"
+                           : r.status == task::SearchStatus::kLimitReached ? "limit reached"
+                                                                           : "unsolvable";
+              if (r.status == task::SearchStatus::kSolved) out.plan = task::format_plan(*gt, r.plan);
+              out.cost = r.cost;
+              out.expansions = r.stats.expansions;
+              return out;
+            },
+            so.termination);
+        py::dict d;
+        d["status"] = o.status;
+        d["plan"] = o.plan;
+        d["cost"] = o.cost;
+        d["expansions"] = o.expansions;
+        return d;
+      },
+      py::arg("domain_file"), py::arg("problem_file"), py::arg("search") = "ff", py::arg("time_limit") = 60.0,
+      "Plans a PDDL problem: a dict with status, plan (IPC text), cost, expansions.");
+}
+
+
+}  // namespace ctamp::python
