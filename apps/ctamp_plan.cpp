@@ -18,95 +18,12 @@
 #include "ctamp/io/world_builder.hpp"
 #include "ctamp/tamp/solver.hpp"
 #include "ctamp/viewer/plan_html.hpp"
+#include "ctamp/viewer/plan_svg.hpp"
 
 #include "solution_json.hpp"
 #include "stop_on_signal.hpp"
 
 namespace {
-// A top-down picture: static objects grey, movable ones orange (dashed where
-// they started when moved), the base path of each action in its own colour.
-void write_svg(const std::string& path, const ctamp::io::LoadedScene& ls, const ctamp::tamp::Solution& sol) {
-  const auto& sc = ls.scene;
-  const double scale = 60.0, w = (sc.x_max - sc.x_min) * scale, h = (sc.y_max - sc.y_min) * scale;
-  auto X = [&](double x) { return (x - sc.x_min) * scale; };
-  auto Y = [&](double y) { return (sc.y_max - y) * scale; };
-  std::ofstream out(path);
-  out << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' viewBox='0 0 " << w << " " << h
-      << "'>\n<rect width='100%' height='100%' fill='white' stroke='black'/>\n";
-  auto draw = [&](const ctamp::io::SceneObject& o, const ctamp::geometry::Isometry& pose, const char* fill,
-                  const char* extra) {
-    const Eigen::Vector3d he = o.shape.half_extents();
-    const double yaw = std::atan2(pose.linear()(1, 0), pose.linear()(0, 0)) * 180.0 / M_PI;
-    out << "<rect x='" << -he.x() * scale << "' y='" << -he.y() * scale << "' width='" << 2 * he.x() * scale
-        << "' height='" << 2 * he.y() * scale << "' fill='" << fill << "' " << extra << " transform='translate("
-        << X(pose.translation().x()) << "," << Y(pose.translation().y()) << ") rotate(" << -yaw << ")'/>\n";
-  };
-  for (const auto& o : sc.objects) draw(o, o.pose, o.movable ? "#f5a623" : "#888888", o.movable && std::count(sol.moved_objects.begin(), sol.moved_objects.end(), o.name) ? "fill-opacity='0.3' stroke='#f5a623' stroke-dasharray='4'" : "");
-  for (const auto& a : sol.actions) {
-    if (a.name == "place") {
-      if (const auto* o = sc.find_object(a.object)) draw(*o, a.object_pose, "#f5a623", "stroke='black'");
-    }
-  }
-  const char* colours[] = {"#1f77b4", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
-  int k = 0;
-  for (const auto& a : sol.actions) {
-    if (a.name != "move-base" || a.path.empty()) continue;
-    out << "<polyline fill='none' stroke-width='3' stroke='" << colours[k++ % 7] << "' points='";
-    for (const auto& q : a.path) out << X(q[0]) << "," << Y(q[1]) << " ";
-    out << "'/>\n";
-  }
-  for (const auto& l : sc.locations) {
-    if (l.base) {
-      out << "<circle cx='" << X(l.base->x) << "' cy='" << Y(l.base->y) << "' r='6' fill='black'/><text x='"
-          << X(l.base->x) + 8 << "' y='" << Y(l.base->y) - 8 << "' font-size='14'>" << l.name << "</text>\n";
-    }
-  }
-  out << "</svg>\n";
-}
-
-
-// What happened: the true objects at the end (new ones outlined in red), the
-// base trace of every executed action in its own colour (dashed when cut
-// short), and a numbered marker at each event.
-void write_execution_svg(const std::string& path, const ctamp::io::LoadedScene& ls,
-                         const ctamp::execution::ExecutionReport& rep, const ctamp::execution::WorldState& truth) {
-  const auto& sc = ls.scene;
-  const double scale = 60.0, w = (sc.x_max - sc.x_min) * scale, h = (sc.y_max - sc.y_min) * scale;
-  auto X = [&](double x) { return (x - sc.x_min) * scale; };
-  auto Y = [&](double y) { return (sc.y_max - y) * scale; };
-  std::ofstream out(path);
-  out << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h << "' viewBox='0 0 " << w << " " << h
-      << "'>\n<rect width='100%' height='100%' fill='white' stroke='black'/>\n";
-  for (const auto& o : truth.objects) {
-    const Eigen::Vector3d he = o.shape.half_extents();
-    const double yaw = std::atan2(o.pose.linear()(1, 0), o.pose.linear()(0, 0)) * 180.0 / M_PI;
-    const bool fresh = sc.find_object(o.name) == nullptr;
-    out << "<rect x='" << -he.x() * scale << "' y='" << -he.y() * scale << "' width='" << 2 * he.x() * scale << "' height='"
-        << 2 * he.y() * scale << "' fill='" << (o.movable ? "#f5a623" : "#888888") << "'"
-        << (fresh ? " stroke='red' stroke-width='3'" : "") << " transform='translate(" << X(o.pose.translation().x()) << ","
-        << Y(o.pose.translation().y()) << ") rotate(" << -yaw << ")'><title>" << o.name << "</title></rect>\n";
-  }
-  const char* colours[] = {"#1f77b4", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
-  int k = 0;
-  for (const auto& a : rep.executed) {
-    if (a.name != "move-base" || a.base_trace.size() < 2) continue;
-    out << "<polyline fill='none' stroke-width='3' stroke='" << colours[k++ % 7] << "'"
-        << (a.completed ? "" : " stroke-dasharray='6'") << " points='";
-    for (const auto& q : a.base_trace) out << X(q[0]) << "," << Y(q[1]) << " ";
-    out << "'/>\n";
-  }
-  int n = 0;
-  for (const auto& e : rep.events) {
-    if (e.kind == "seen") continue;
-    const char* c = e.kind == "unexpected" ? "red" : e.kind == "replan" ? "purple" : "green";
-    const int row = n % 3;
-    ++n;
-    out << "<circle cx='" << X(e.x) << "' cy='" << Y(e.y) << "' r='7' fill='" << c << "'><title>" << e.kind << ": " << e.what
-        << "</title></circle><text x='" << X(e.x) + 9 << "' y='" << Y(e.y) + 14 * row << "' font-size='12' fill='" << c << "'>"
-        << n << " " << e.kind << "</text>\n";
-  }
-  out << "</svg>\n";
-}
 
 nlohmann::json execution_json(const ctamp::execution::ExecutionReport& rep, const ctamp::execution::Accounting& acc,
                               const ctamp::execution::SimulatedWorld& sim) {
@@ -283,7 +200,8 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out_dir);
     const nlohmann::json j = ctamp::apps::solution_json(ls, sol, mode, effort);
     std::ofstream(out_dir + "/solution.json") << j.dump(2) << "\n";
-    write_svg(out_dir + "/plan.svg", ls, sol);
+    const std::string title = std::filesystem::path(scene_path).stem().string() + " (" + mode + " mode)";
+    std::ofstream(out_dir + "/plan.svg") << viewer::plan_svg(ls, sol, title);
     try {
       viewer::PlanHtmlOptions vo;
       vo.mode = mode, vo.effort_model = effort;
@@ -293,7 +211,7 @@ int main(int argc, char** argv) {
     }
     if (execute) {
       std::ofstream(out_dir + "/execution.json") << execution_json(report, accounting, *sim).dump(2) << "\n";
-      write_execution_svg(out_dir + "/execution.svg", ls, report, sim->truth());
+      std::ofstream(out_dir + "/execution.svg") << viewer::execution_svg(ls, report, sim->truth(), title);
     }
   }
   if (!ktree_path.empty()) {

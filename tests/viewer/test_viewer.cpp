@@ -9,6 +9,7 @@
 #include "../common/time_scale.hpp"
 #include "ctamp/robot/robot_model.hpp"
 #include "ctamp/viewer/plan_html.hpp"
+#include "ctamp/viewer/plan_svg.hpp"
 
 using namespace ctamp;
 
@@ -108,4 +109,35 @@ TEST(PlanHtml, IsOnePageWithTheDataAndThreeJsOrSaysWhatIsMissing) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/three"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("libjs-three"), std::string::npos) << e.what();
   }
+}
+
+// plan.svg: wide enough, a legend and a scale bar, cylinders as circles, the
+// target ringed, and no label over another.
+TEST(PlanSvg, HasLegendScaleCirclesAndLabelsThatDoNotOverlap) {
+  const Planned& p = transport();
+  const std::string svg = viewer::plan_svg(p.ls, p.sol, "transport");
+  const auto width = std::stod(svg.substr(svg.find("width='") + 7));
+  EXPECT_GE(width, 800);
+  EXPECT_NE(svg.find(">Legend<"), std::string::npos);
+  EXPECT_NE(svg.find(" m</text>"), std::string::npos);  // the scale bar
+  EXPECT_NE(svg.find("can (target)"), std::string::npos);
+  EXPECT_NE(svg.find("transport: solved, total effort"), std::string::npos);
+  int cylinders = 0, circles = 0;
+  for (const auto& o : p.ls.scene.objects) cylinders += o.shape.type == geometry::Shape::Type::kCylinder;
+  for (std::size_t at = 0; (at = svg.find("<circle", at)) != std::string::npos; ++at) ++circles;
+  EXPECT_GE(circles, cylinders);
+  struct B { double x0, y0, x1, y1; };
+  std::vector<B> boxes;
+  auto number = [&](std::size_t from, const std::string& key) { return std::stod(svg.substr(svg.find(key, from) + key.size())); };
+  for (std::size_t at = 0; (at = svg.find("<text class='label'", at)) != std::string::npos; ++at) {
+    const double x = number(at, "x='"), y = number(at, "y='"), w = number(at, "data-w='"), h = number(at, "data-h='");
+    boxes.push_back({x - 2, y + 3 - h, x - 2 + w, y + 3});
+  }
+  ASSERT_GE(boxes.size(), 8u);
+  int overlaps = 0;
+  for (std::size_t i = 0; i < boxes.size(); ++i)
+    for (std::size_t j = i + 1; j < boxes.size(); ++j)
+      overlaps += boxes[i].x0 < boxes[j].x1 - 1e-6 && boxes[j].x0 < boxes[i].x1 - 1e-6 && boxes[i].y0 < boxes[j].y1 - 1e-6 &&
+                  boxes[j].y0 < boxes[i].y1 - 1e-6;
+  EXPECT_EQ(overlaps, 0);
 }
