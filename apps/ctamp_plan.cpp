@@ -60,6 +60,32 @@ nlohmann::json execution_json(const ctamp::execution::ExecutionReport& rep, cons
   return j;
 }
 
+// --out DIR: solution.json, plan.svg, plan.html, and after --execute
+// execution.json, execution.svg and execution.html. A page without three.js
+// is a warning: the rest is written.
+void write_out_dir(const std::string& dir, const std::string& scene_path, const ctamp::io::LoadedScene& ls,
+                   const ctamp::tamp::Solution& sol, const std::string& mode, const std::string& effort,
+                   const ctamp::execution::ExecutionReport* report, const ctamp::execution::SimulatedWorld* sim,
+                   const ctamp::execution::Accounting& accounting) {
+  using namespace ctamp;
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/solution.json") << apps::solution_json(ls, sol, mode, effort).dump(2) << "\n";
+  const std::string title = std::filesystem::path(scene_path).stem().string() + " (" + mode + " mode)";
+  std::ofstream(dir + "/plan.svg") << viewer::plan_svg(ls, sol, title);
+  viewer::PlanHtmlOptions vo;
+  vo.mode = mode, vo.effort_model = effort;
+  try {
+    std::ofstream(dir + "/plan.html") << viewer::plan_html(ls, sol, vo);
+    if (report && sim) std::ofstream(dir + "/execution.html") << viewer::execution_html(ls, *report, *sim, vo);
+  } catch (const viewer::ViewerError& e) {
+    std::cerr << "warning: " << e.what() << "\n";
+  }
+  if (report && sim) {
+    std::ofstream(dir + "/execution.json") << execution_json(*report, accounting, *sim).dump(2) << "\n";
+    std::ofstream(dir + "/execution.svg") << viewer::execution_svg(ls, *report, sim->truth(), title);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -138,6 +164,7 @@ int main(int argc, char** argv) {
     if (execute) {
       execution::SimulationOptions so;
       so.seed = seed;
+      if (!out_dir.empty()) so.record_period = 0.1;  // for execution.html
       if (sensor_range > 0) so.sensor_range = sensor_range;
       else if (script.sensor_range) so.sensor_range = *script.sensor_range;
       sim = std::make_unique<execution::SimulatedWorld>(ls, script.faults, so);
@@ -197,22 +224,7 @@ int main(int argc, char** argv) {
     for (const auto& p : accounting.problems) std::printf("  %s\n", p.c_str());
   }
   if (!out_dir.empty()) {
-    std::filesystem::create_directories(out_dir);
-    const nlohmann::json j = ctamp::apps::solution_json(ls, sol, mode, effort);
-    std::ofstream(out_dir + "/solution.json") << j.dump(2) << "\n";
-    const std::string title = std::filesystem::path(scene_path).stem().string() + " (" + mode + " mode)";
-    std::ofstream(out_dir + "/plan.svg") << viewer::plan_svg(ls, sol, title);
-    try {
-      viewer::PlanHtmlOptions vo;
-      vo.mode = mode, vo.effort_model = effort;
-      std::ofstream(out_dir + "/plan.html") << viewer::plan_html(ls, sol, vo);
-    } catch (const viewer::ViewerError& e) {
-      std::cerr << "warning: " << e.what() << "\n";
-    }
-    if (execute) {
-      std::ofstream(out_dir + "/execution.json") << execution_json(report, accounting, *sim).dump(2) << "\n";
-      std::ofstream(out_dir + "/execution.svg") << viewer::execution_svg(ls, report, sim->truth(), title);
-    }
+    write_out_dir(out_dir, scene_path, ls, sol, mode, effort, execute ? &report : nullptr, sim.get(), accounting);
   }
   if (!ktree_path.empty()) {
     std::ofstream dot(ktree_path);

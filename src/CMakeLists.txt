@@ -55,7 +55,7 @@ if(NOT CTAMP_SYMBOLIC_ONLY)
   find_package(nlohmann_json REQUIRED)
   include(${CMAKE_CURRENT_SOURCE_DIR}/viewer/web.cmake)
   ctamp_viewer_web(${CMAKE_CURRENT_BINARY_DIR}/viewer_web.cpp)
-  ctamp_add_module(viewer SOURCES viewer/plan_html.cpp viewer/plan_frames.cpp viewer/plan_svg.cpp ${CMAKE_CURRENT_BINARY_DIR}/viewer_web.cpp
+  ctamp_add_module(viewer SOURCES viewer/plan_html.cpp viewer/page_parts.cpp viewer/plan_frames.cpp viewer/execution_html.cpp viewer/plan_svg.cpp ${CMAKE_CURRENT_BINARY_DIR}/viewer_web.cpp
     PUBLIC_DEPS ctamp::execution PRIVATE_DEPS $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
   target_include_directories(ctamp_viewer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/viewer)
   # The page's parts are longer than the 4095 characters ISO C++ promises for a literal.

@@ -30,6 +30,25 @@ SimulatedWorld::SimulatedWorld(const io::LoadedScene& truth, std::vector<io::Fau
   }
   world_.set_robot(std::move(bodies), truth.model->num_links());
   for (auto& f : faults) faults_.push_back({std::move(f), false});
+  objects_ever_ = state_.objects;
+  record(true);
+}
+
+// A sample when the period has passed since the last, or `always`, or when a
+// fault has happened since (an object fell, appeared or moved).
+void SimulatedWorld::record(bool always) {
+  if (!(options_.record_period > 0)) return;
+  const bool fault = log_.size() != recorded_faults_;
+  if (!always && !fault && !recording_.empty() && time_ < recording_.back().time + options_.record_period) return;
+  recorded_faults_ = log_.size();
+  TruthSample t{time_, state_.q, {}, state_.held};
+  for (const auto& o : state_.objects) {
+    t.objects.emplace_back(o.name, o.pose);
+    const bool known = std::any_of(objects_ever_.begin(), objects_ever_.end(), [&](const io::SceneObject& e) { return e.name == o.name; });
+    if (!known) objects_ever_.push_back(o);
+  }
+  if (!recording_.empty() && recording_.back().time >= time_) recording_.pop_back();  // the later state at one instant
+  recording_.push_back(std::move(t));
 }
 
 std::vector<geometry::Isometry> SimulatedWorld::link_poses(const Eigen::VectorXd& q) const {
@@ -70,6 +89,7 @@ StepStatus SimulatedWorld::move_to(const Eigen::VectorXd& q, double dt) {
     }
     if (blocked) {
       fire_due(false);
+      record(false);
       return StepStatus::kCollision;
     }
   }
@@ -79,6 +99,7 @@ StepStatus SimulatedWorld::move_to(const Eigen::VectorXd& q, double dt) {
     if (auto* o = state_.find(state_.held)) o->pose = lp[base_.groups.tool_link] * in_tool_;
   }
   fire_due(false);
+  record(false);
   return StepStatus::kOk;
 }
 
@@ -111,6 +132,12 @@ StepStatus SimulatedWorld::slide_to(const Eigen::VectorXd& q, const std::string&
 }
 
 StepStatus SimulatedWorld::grasp(const std::string& object, double duration) {
+  const StepStatus st = grasp_now(object, duration);
+  record(true);
+  return st;
+}
+
+StepStatus SimulatedWorld::grasp_now(const std::string& object, double duration) {
   time_ += duration;
   fire_due(false);
   if (!state_.held.empty()) return StepStatus::kGraspFailed;
@@ -135,14 +162,15 @@ StepStatus SimulatedWorld::grasp(const std::string& object, double duration) {
 
 StepStatus SimulatedWorld::release(double duration) {
   time_ += duration;
-  if (state_.held.empty()) {
-    fire_due(false);
-    return StepStatus::kNotHolding;
+  StepStatus st = StepStatus::kNotHolding;
+  if (!state_.held.empty()) {
+    world_.detach(state_.held, link_poses(state_.q));
+    state_.held.clear();
+    st = StepStatus::kOk;
   }
-  world_.detach(state_.held, link_poses(state_.q));
-  state_.held.clear();
   fire_due(false);
-  return StepStatus::kOk;
+  record(true);
+  return st;
 }
 
 Observation SimulatedWorld::observe() const {

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The plan viewer in a real browser: ctamp-plan writes plan.html for a NAMO
 scene and a table scene (the shipped robot, a mesh base), headless Chromium
-opens each with #selftest (the page renders the robot alone at t = 0 and
+opens each (and the execution page of a run with faults) with #selftest (the page renders the robot alone at t = 0 and
 halfway and counts pixels) and takes screenshots at t = 0 and mid-plan, kept
 beside the page as test artefacts. Asserts: the canvas is not blank, the
 robot is drawn and its pixels move, the console has no error, the page lists
@@ -15,7 +15,8 @@ import re
 import subprocess
 import sys
 
-SCENES = ["namo/long_detour.yaml", "transport/transport.yaml"]
+SCENES = [("namo/long_detour.yaml", [], "plan.html"), ("transport/transport.yaml", [], "plan.html"),
+          ("namo/long_detour.yaml", ["--execute", "--faults", "replanning/dropped_and_blocked.yaml"], "execution.html")]
 FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
          "--window-size=1400,900", "--virtual-time-budget=10000", "--enable-logging=stderr", "--v=0"]
 
@@ -26,16 +27,16 @@ def chromium(browser, url, *extra):
     return run, console_errors
 
 
-def check(plan, browser, scene, out):
+def check(plan, browser, scene, extra, html, out):
     problems = []
-    run = subprocess.run([plan, str(scene), "--out", str(out)], capture_output=True, text=True, timeout=300)
-    if run.returncode != 0 or not (out / "plan.html").exists():
-        return [f"ctamp-plan exit {run.returncode}, plan.html {'written' if (out / 'plan.html').exists() else 'missing'}: "
+    run = subprocess.run([plan, str(scene), "--out", str(out), *extra], capture_output=True, text=True, timeout=300)
+    if run.returncode != 0 or not (out / html).exists():
+        return [f"ctamp-plan exit {run.returncode}, {html} {'written' if (out / html).exists() else 'missing'}: "
                 f"{run.stderr.strip()[:300]}"]
     if "warning" in run.stderr:
         problems.append("ctamp-plan warned: " + run.stderr.strip()[:300])
     solution = json.loads((out / "solution.json").read_text())
-    page = (out / "plan.html").resolve().as_uri()
+    page = (out / html).resolve().as_uri()
     dom, errors = chromium(browser, page + "#selftest", "--dump-dom")
     problems += [f"console: {e}" for e in errors]
     m = re.search(r'<pre id="selftest">([^<]*)</pre>', dom.stdout)
@@ -51,8 +52,13 @@ def check(plan, browser, scene, out):
         problems.append(f"robot hardly drawn: {r['robot0']} and {r['robot1']} pixels")
     if r["moved"] < 100:
         problems.append(f"the robot's pixels do not move between t = 0 and mid-plan ({r['moved']} differ)")
-    if r["actions"] != len(solution["actions"]):
+    if html == "plan.html" and r["actions"] != len(solution["actions"]):
         problems.append(f"the page lists {r['actions']} actions, solution.json {len(solution['actions'])}")
+    if html == "execution.html":
+        execution = json.loads((out / "execution.json").read_text())
+        if r["actions"] != len(execution["executed"]) or r["events"] != len(execution["events"]):
+            problems.append(f"the page lists {r['actions']} actions and {r['events']} events, execution.json "
+                            f"{len(execution['executed'])} and {len(execution['events'])}")
     shots = []
     for t in ("0", "mid"):
         shot = out / f"screenshot_t_{t}.png"
@@ -67,10 +73,11 @@ def check(plan, browser, scene, out):
 def main():
     plan, browser, examples, out = sys.argv[1], sys.argv[2], pathlib.Path(sys.argv[3]), pathlib.Path(sys.argv[4])
     failed = []
-    for scene in SCENES:
-        d = out / pathlib.Path(scene).stem
+    for scene, extra, html in SCENES:
+        d = out / (pathlib.Path(scene).stem + ("_executed" if extra else ""))
         d.mkdir(parents=True, exist_ok=True)
-        failed += [f"{scene}: {p}" for p in check(plan, browser, examples / scene, d)]
+        extra = [str(examples / e) if e.endswith(".yaml") else e for e in extra]
+        failed += [f"{scene} {html}: {p}" for p in check(plan, browser, examples / scene, extra, html, d)]
     for f in failed:
         print("FAIL", f)
     print(f"artefacts in {out}")

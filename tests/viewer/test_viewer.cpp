@@ -7,6 +7,9 @@
 #include <string>
 
 #include "../common/time_scale.hpp"
+#include "ctamp/execution/executor.hpp"
+#include "ctamp/execution/simulated_world.hpp"
+#include "ctamp/io/events.hpp"
 #include "ctamp/robot/robot_model.hpp"
 #include "ctamp/viewer/plan_html.hpp"
 #include "ctamp/viewer/plan_svg.hpp"
@@ -140,4 +143,40 @@ TEST(PlanSvg, HasLegendScaleCirclesAndLabelsThatDoNotOverlap) {
       overlaps += boxes[i].x0 < boxes[j].x1 - 1e-6 && boxes[j].x0 < boxes[i].x1 - 1e-6 && boxes[i].y0 < boxes[j].y1 - 1e-6 &&
                   boxes[j].y0 < boxes[i].y1 - 1e-6;
   EXPECT_EQ(overlaps, 0);
+}
+
+// An execution replayed: the simulated world's recording starts where the
+// scene does and ends at the truth; an obstacle that appears during the run is
+// absent (null) before it appears; the page lists the executed actions and the events.
+TEST(ExecutionHtml, PlaysTheRecordingWithObjectsThatAppear) {
+  const io::LoadedScene ls = io::build_scene(io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/namo/long_detour.yaml"));
+  const io::FaultScript script = io::load_faults(std::string(CTAMP_EXAMPLES_DIR) + "/replanning/dropped_and_blocked.yaml");
+  execution::SimulationOptions so;
+  so.record_period = 0.1;
+  execution::SimulatedWorld world(ls, script.faults, so);
+  execution::ExecutionOptions eo;
+  eo.solver = test_support::scaled(eo.solver);
+  const execution::ExecutionReport rep = execution::execute(ls, world, eo);
+  ASSERT_TRUE(rep.succeeded) << rep.message;
+  const auto& rec = world.recording();
+  ASSERT_GT(rec.size(), 20u);
+  for (std::size_t i = 1; i < rec.size(); ++i) ASSERT_GT(rec[i].time, rec[i - 1].time);
+  EXPECT_TRUE(rec.front().q.isApprox(ls.q_start));
+  EXPECT_TRUE(rec.back().q.isApprox(world.truth().q));
+  EXPECT_NEAR(rec.back().time, world.time(), 1e-9);
+  EXPECT_GT(world.objects_ever().size(), ls.scene.objects.size());  // the new obstacle
+  const std::string page = viewer::execution_html(ls, rep, world);
+  const std::string open = "<script type=\"application/json\" id=\"ctamp-data\">";
+  const auto a = page.find(open) + open.size(), b = page.find("</script>", a);
+  const auto data = nlohmann::json::parse(page.substr(a, b - a));
+  EXPECT_EQ(data["actions"].size(), rep.executed.size());
+  EXPECT_EQ(data["events"].size(), rep.events.size());
+  bool appears = false;
+  for (const auto& [name, poses] : data["frames"]["objects"].items()) {
+    if (ls.scene.find_object(name)) continue;
+    appears = poses.front().is_null() && !poses.back().is_null();
+  }
+  EXPECT_TRUE(appears) << data["frames"]["objects"].dump().substr(0, 300);
+  execution::SimulatedWorld unrecorded(ls, {}, {});
+  EXPECT_THROW(viewer::execution_html(ls, rep, unrecorded), viewer::ViewerError);
 }

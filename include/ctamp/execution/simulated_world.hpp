@@ -24,6 +24,17 @@ struct SimulationOptions {
   double sensor_range = std::numeric_limits<double>::infinity();  ///< m, from the base to an object's centre
   std::uint64_t seed = 1;   ///< drives every random choice of the simulation
   double grasp_margin = 0.04;  ///< m: how far the tool may be from the object for a grasp to hold
+  /// s between the samples of SimulatedWorld::recording() (a grasp, a release
+  /// and a fault are always sampled); 0: nothing is recorded.
+  double record_period = 0.0;
+};
+
+/// The true state at one time of a simulated execution, for a viewer.
+struct TruthSample {
+  double time = 0.0;  ///< s of execution
+  Eigen::VectorXd q;
+  std::vector<std::pair<std::string, geometry::Isometry>> objects;  ///< every object there is then
+  std::string held;
 };
 
 /// A fault as it happened.
@@ -49,6 +60,10 @@ class SimulatedWorld : public World {
   Observation observe() const override;
 
   double time() const { return time_; }
+  /// The true states over time (SimulationOptions::record_period), from the start.
+  const std::vector<TruthSample>& recording() const { return recording_; }
+  /// The shapes of every object that ever was, new ones included (by name).
+  const std::vector<io::SceneObject>& objects_ever() const { return objects_ever_; }
   /// The true state: robot, every object, the hand.
   const WorldState& truth() const { return state_; }
   /// What happened to every scripted fault (those not yet due are absent).
@@ -66,6 +81,8 @@ class SimulatedWorld : public World {
   bool place_obstacle(io::SceneObject object, const io::FaultSpec& f, std::string& where);
   std::vector<geometry::Isometry> link_poses(const Eigen::VectorXd& q) const;
   void settle(const std::string& name);
+  void record(bool always);
+  StepStatus grasp_now(const std::string& object, double duration);
 
   io::LoadedScene base_;
   geometry::CollisionWorld world_;  // robot bodies without fingers and palm
@@ -81,6 +98,9 @@ class SimulatedWorld : public World {
   int cursor_ = -1;                                       // the action being run
   geometry::Isometry in_tool_ = geometry::Isometry::Identity();  // held object in the tool frame
   std::map<std::string, int> grasp_failures_;  // scripted failures left, by object ("" = any)
+  std::vector<TruthSample> recording_;
+  std::vector<io::SceneObject> objects_ever_;
+  std::size_t recorded_faults_ = 0;  // log_ entries when last sampled
 };
 
 /// Every object accounted for: the belief has every object the truth has that

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "ctamp/execution/executor.hpp"
+#include "ctamp/execution/simulated_world.hpp"
 #include "ctamp/io/world_builder.hpp"
 #include "ctamp/tamp/solver.hpp"
 
@@ -58,5 +60,13 @@ PlanFrames sample_plan(const io::LoadedScene& scene, const tamp::Solution& solut
 
 /// The whole page. Throws ViewerError when three.js is not found.
 std::string plan_html(const io::LoadedScene& scene, const tamp::Solution& solution, const PlanHtmlOptions& options = {});
+
+/// The viewer playing an execution in a simulated world: the true states it
+/// recorded (SimulationOptions::record_period > 0; objects that appear are
+/// shown from then on), the executed actions (those cut short marked), the
+/// events on the time line. Throws ViewerError without three.js or without a
+/// recording.
+std::string execution_html(const io::LoadedScene& scene, const execution::ExecutionReport& report,
+                           const execution::SimulatedWorld& world, const PlanHtmlOptions& options = {});
 
 }  // namespace ctamp::viewer

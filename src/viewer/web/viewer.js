@@ -156,6 +156,11 @@
     links.forEach((g, k) => lerpPose(g, frames.links[a][k], frames.links[b][k], s));
     for (const [name, poses] of Object.entries(frames.objects)) {
       const m = objects[name];
+      // null: the object is not there at that time (it appears later, in an execution).
+      const here = poses[a] !== null && poses[b] !== null;
+      m.visible = here;
+      if (m.userData.label) m.userData.label.visible = here;
+      if (!here) continue;
       lerpPose(m, poses[a], poses[b], s);
       if (m.userData.label) m.userData.label.position.set(m.position.x, m.position.y, m.position.z + m.userData.labelDz);
     }
@@ -188,6 +193,17 @@
     failures.appendChild(li);
   }
   if (!data.failures.length) document.getElementById('failures-title').textContent = 'Failures: none';
+  const events = document.getElementById('events');
+  for (const e of data.events) {
+    const li = document.createElement('li');
+    li.innerHTML = `<b>${e.time.toFixed(1)} s</b> <span class="${e.kind}">${e.kind}</span>: `;
+    li.appendChild(document.createTextNode(e.what));
+    li.addEventListener('click', () => seek(e.time));
+    events.appendChild(li);
+  }
+  document.getElementById('events-title').hidden = !data.events.length;
+  document.getElementById('ktree-title').hidden = !data.ktree.length;
+  document.getElementById('ktree-info').hidden = !data.ktree.length;
   drawKTree();
 
   function drawKTree() {
@@ -317,7 +333,7 @@
     const out = document.createElement('pre');
     out.id = 'selftest';
     out.textContent = JSON.stringify({ pixels: full.length / 4, drawn, robot0, robot1, moved, duration,
-                                       actions: data.actions.length, errors });
+                                       actions: data.actions.length, events: data.events.length, errors });
     document.body.appendChild(out);
     seek(0);
   }
