@@ -15,8 +15,15 @@ using detail::RelaxedOp;
 using detail::RelaxedTask;
 
 class LmCutHeuristic final : public Heuristic {
+  static detail::RelaxationOptions options(bool use_costs) {
+    detail::RelaxationOptions o;
+    o.use_costs = use_costs;
+    o.merge_conditional = true;
+    return o;
+  }
+
  public:
-  LmCutHeuristic(const GroundTask& t, bool use_costs) : rt_(t, use_costs, /*merge_conditional=*/true) {
+  LmCutHeuristic(const GroundTask& t, bool use_costs) : rt_(t, options(use_costs)) {
     const int nf = rt_.num_facts;
     hmax_.resize(static_cast<std::size_t>(nf));
     cost_.resize(rt_.ops.size());

@@ -72,13 +72,28 @@ class CostQueue {
   std::vector<std::pair<double, int>> heap_;
 };
 
-struct RelaxedTask {
-  // merge_conditional: one relaxed operator per operator whose effects are all
-  // its adds, conditions dropped. LM-cut needs this: charging one operator per
+// How a RelaxedTask is built.
+struct RelaxationOptions {
+  bool use_costs = false;
+  // One relaxed operator per operator whose effects are all its adds,
+  // conditions dropped. LM-cut needs this: charging one operator per
   // conditional effect would count its cost twice and overestimate.
-  // cost_offset (with use_costs): added to every non-artificial operator's cost.
-  RelaxedTask(const GroundTask& t, bool use_costs, bool merge_conditional = false, double cost_offset = 0.0);
-  int num_facts = 0;
+  bool merge_conditional = false;
+  // With use_costs: added to every non-artificial operator's cost.
+  double cost_offset = 0.0;
+  // A fact "f is false" for each negative fact of the task's goal, added by
+  // every operator or conditional effect deleting f (FF's compilation of
+  // negated goals): without it a goal such as (not (carried p)) counts
+  // nothing and the search meets h = 0 outside the goal.
+  bool negative_goals = false;
+};
+
+struct RelaxedTask {
+  RelaxedTask(const GroundTask& t, const RelaxationOptions& options);
+  int num_facts = 0;       // task facts, then the negation facts
+  int num_task_facts = 0;
+  std::vector<FactId> negated;     // negation fact num_task_facts + i stands for "negated[i] is false"
+  std::vector<int> negation_of;    // task fact -> its negation fact, or -1
   std::vector<RelaxedOp> ops;
   std::vector<int> pre;   // fact ids, sliced by RelaxedOp::pre_*
   std::vector<int> eff;   // fact ids, sliced by RelaxedOp::eff_*
@@ -86,6 +101,10 @@ struct RelaxedTask {
   std::vector<int> ach_begin, ach;        // fact -> relaxed ops adding it (CSR)
   std::vector<int> no_pre;                // relaxed ops without preconditions
   bool integral_costs = true;             // every cost is a non-negative integer below 1e6
+ private:
+  void add_op(OpId o, const std::vector<FactId>& p1, const std::vector<FactId>* p2, const std::vector<FactId>& add,
+              const std::vector<FactId>* del, double cost);
+  void build_csr(std::vector<int>& begin, std::vector<int>& list, bool use_pre);
 };
 
 }  // namespace ctamp::task::detail

@@ -151,7 +151,7 @@ std::size_t peak_rss() {
 // path dependent: each node keeps the set of landmarks reached on its path.
 class Landmarks {
  public:
-  Landmarks(const GroundTask& t, const std::uint64_t* init, const Goal& goal) : rt_(t, false) {
+  Landmarks(const GroundTask& t, const std::uint64_t* init, const Goal& goal) : rt_(t, {}) {
     const int nf = rt_.num_facts;
     lm_of_.assign(static_cast<std::size_t>(nf), -1);
     auto in_init = [&](int f) { return (init[f >> 6] >> (f & 63)) & 1u; };
