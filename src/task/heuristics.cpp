@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <queue>
+#include <cstdlib>
 
 #include "relaxed.hpp"
 
 namespace ctamp::task {
 namespace detail {
 
-void RelaxedTask::add_op(OpId o, const std::vector<FactId>& p1, const std::vector<FactId>* p2,
+void RelaxedTask::add_op(OpId o, int cond, const std::vector<FactId>& p1, const std::vector<FactId>* p2,
                          const std::vector<FactId>& add, const std::vector<FactId>* del, double cost) {
   const int eff_begin = static_cast<int>(eff.size());
   eff.insert(eff.end(), add.begin(), add.end());
@@ -20,6 +21,7 @@ void RelaxedTask::add_op(OpId o, const std::vector<FactId>& p1, const std::vecto
   if (static_cast<int>(eff.size()) == eff_begin) return;
   RelaxedOp r;
   r.op = o;
+  r.cond = cond;
   r.cost = cost;
   r.eff_begin = eff_begin;
   r.eff_end = static_cast<int>(eff.size());
@@ -67,11 +69,13 @@ RelaxedTask::RelaxedTask(const GroundTask& t, const RelaxationOptions& options)
       for (const ConditionalEffect& ce : op.cond) all.insert(all.end(), ce.add.begin(), ce.add.end());
       std::sort(all.begin(), all.end());
       all.erase(std::unique(all.begin(), all.end()), all.end());
-      add_op(o, op.pre_pos, nullptr, all, nullptr, c);
+      add_op(o, -1, op.pre_pos, nullptr, all, nullptr, c);
       continue;
     }
-    add_op(o, op.pre_pos, nullptr, op.add, &op.del, c);
-    for (const ConditionalEffect& ce : op.cond) add_op(o, op.pre_pos, &ce.pre_pos, ce.add, &ce.del, c);
+    add_op(o, -1, op.pre_pos, nullptr, op.add, &op.del, c);
+    for (std::size_t k = 0; k < op.cond.size(); ++k) {
+      add_op(o, static_cast<int>(k), op.pre_pos, &op.cond[k].pre_pos, op.cond[k].add, &op.cond[k].del, c);
+    }
   }
   build_csr(pre_of_begin, pre_of, true);
   build_csr(ach_begin, ach, false);
@@ -220,7 +224,7 @@ class RelaxationHeuristic final : public Heuristic {
       }
       for (int i = op.pre_begin; i < op.pre_end; ++i) stack_.push_back(rt_.pre[i]);
     }
-    if (!falsifier_begin_.empty()) h += goal_deletion_penalty(s);
+    if (!falsifier_begin_.empty()) { const double pen = goal_deletion_penalty(s); if (!getenv("NOPEN")) h += pen; }
     if (want_helpful_) {
       add_helpful(s);
       add_falsifiers(s);
@@ -280,6 +284,16 @@ class RelaxationHeuristic final : public Heuristic {
           threatened_.push_back(&ce);
         }
       }
+    }
+    // A goal the relaxed plan reaches through a conditional effect is in the
+    // same place once reached (the truck must move on): the falsifier is paid
+    // now, so that reaching the goal does not raise h by it.
+    for (int f : goals_) {
+      if (f >= rt_.num_task_facts || is_goal_[f] == 2 || cost_[f] == 0.0) continue;
+      const RelaxedOp& r = rt_.ops[supporter_[f]];
+      if (r.cond < 0) continue;
+      const double protect = cheapest_falsifier(task_.op(r.op).cond[static_cast<std::size_t>(r.cond)]);
+      if (protect != kInfinity) extra += protect;
     }
     for (int f : goals_) is_goal_[f] = 0;
     return extra;

@@ -16,6 +16,7 @@ struct RelaxedOp {
   int eff_begin = 0, eff_end = 0;
   double cost = 1.0;
   OpId op = -1;
+  int cond = -1;  // index of the operator's conditional effect, -1 for its unconditional effect
 };
 
 // A monotone priority queue for Dijkstra-style relaxed explorations: Dial's
@@ -102,8 +103,8 @@ struct RelaxedTask {
   std::vector<int> no_pre;                // relaxed ops without preconditions
   bool integral_costs = true;             // every cost is a non-negative integer below 1e6
  private:
-  void add_op(OpId o, const std::vector<FactId>& p1, const std::vector<FactId>* p2, const std::vector<FactId>& add,
-              const std::vector<FactId>* del, double cost);
+  void add_op(OpId o, int cond, const std::vector<FactId>& p1, const std::vector<FactId>* p2,
+              const std::vector<FactId>& add, const std::vector<FactId>* del, double cost);
   void build_csr(std::vector<int>& begin, std::vector<int>& list, bool use_pre);
 };
 
