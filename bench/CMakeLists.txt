@@ -8,7 +8,9 @@ target_compile_definitions(pddl_bench PRIVATE CTAMP_DEFAULT_IPC_DIR="${CTAMP_BEN
 add_executable(task_bench task_bench.cpp)
 target_link_libraries(task_bench PRIVATE ctamp::pddl CLI11::CLI11 ctamp_build_flags)
 target_compile_definitions(task_bench PRIVATE CTAMP_DEFAULT_IPC_DIR="${CTAMP_BENCH_IPC_DIR}"
-                           CTAMP_TASK_EXE="$<TARGET_FILE:ctamp-task>")
+                           CTAMP_TASK_EXE="$<TARGET_FILE:ctamp-task>"
+                           CTAMP_CONTAINERS_GENERATOR="${CMAKE_CURRENT_SOURCE_DIR}/gen_containers.py"
+                           CTAMP_CONTAINERS_DIR="${CMAKE_CURRENT_BINARY_DIR}/containers")
 add_dependencies(task_bench ctamp-task)
 
 if(TARGET ctamp::geometry)

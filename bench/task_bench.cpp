@@ -2,6 +2,8 @@
 // limit, as the reference figures were measured (whole process, one at a time),
 // validates every plan with the lifted validator, and prints a table with the
 // time ratios against FF 2.3 and Fast Downward lama-first.
+// --family containers runs the generated family of bench/gen_containers.py
+// instead (trucks whose drive moves their content through forall/when; issue 24).
 #include <CLI/CLI.hpp>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -74,7 +76,21 @@ int main(int argc, char** argv) {
   app.add_option("--time-limit", time_limit, "seconds per instance")->capture_default_str();
   app.add_option("--filter", filter, "only instances whose dir/problem contains this");
   app.add_option("--search", search, "ctamp-task --search value")->capture_default_str();
+  std::string family = "ipc", family_dir = CTAMP_CONTAINERS_DIR;
+  app.add_option("--family", family, "ipc (the folder of --ipc) or containers (generated into --family-dir)")
+      ->check(CLI::IsMember({"ipc", "containers"}))
+      ->capture_default_str();
+  app.add_option("--family-dir", family_dir, "where --family containers writes its instances")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (family == "containers") {
+    // The generator is deterministic: the same instances on every run.
+    const Run g = run_process({"/usr/bin/env", "python3", CTAMP_CONTAINERS_GENERATOR, family_dir});
+    if (g.exit_code != 0) {
+      std::fprintf(stderr, "task_bench: %s failed (exit %d)\n", CTAMP_CONTAINERS_GENERATOR, g.exit_code);
+      return 2;
+    }
+    ipc = family_dir;
+  }
 
   const auto instances = bench::read_instances(ipc);
   const auto ref = bench::read_reference(ipc);
@@ -83,13 +99,15 @@ int main(int argc, char** argv) {
   std::printf("%-18s %-20s %3s %8s %6s %8s %10s %8s %8s %8s %8s %8s\n", "domain", "problem", "ok", "time_s", "len",
               "cost", "expand", "MiB", "ff_s", "x_ff", "x_lama", "c/lama");
   int solved = 0, ff_solved = 0, lama_solved = 0, both = 0, faster = 0, invalid = 0, cost_domains = 0, cost_le = 0;
-  double log_ratio_ff = 0, log_ratio_lama = 0;
+  double log_ratio_ff = 0, log_ratio_lama = 0, total_seconds = 0;
+  long max_rss = 0;
   int n_lama = 0;
   for (const auto& in : instances) {
     const std::string key = in.dir + "/" + in.problem;
     if (!filter.empty() && key.find(filter) == std::string::npos) continue;
     const std::string dom = ipc + "/" + in.dir + "/" + in.domain, prob = ipc + "/" + in.dir + "/" + in.problem;
-    const std::string plan_file = "/tmp/ctamp_task_bench_plan.txt";
+    // One plan file per bench process, so that two benches can run side by side.
+    const std::string plan_file = "/tmp/ctamp_task_bench_plan_" + std::to_string(getpid()) + ".txt";
     std::remove(plan_file.c_str());
     const Run r = run_process({exe, dom, prob, "--search", search, "--time-limit", std::to_string(time_limit),
                                "--plan-file", plan_file});
@@ -118,6 +136,8 @@ int main(int argc, char** argv) {
     const bench::Reference ff = it != ref.end() ? it->second.first : bench::Reference{};
     const bench::Reference lama = it != ref.end() ? it->second.second : bench::Reference{};
     solved += ok;
+    total_seconds += r.seconds;
+    max_rss = std::max(max_rss, r.peak_rss);
     ff_solved += ff.solved;
     lama_solved += lama.solved;
     char x_ff[16] = "-", x_lama[16] = "-", c_lama[16] = "-";
@@ -147,6 +167,8 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   std::printf("# coverage: ctamp %d, FF %d, lama-first %d; invalid plans: %d\n", solved, ff_solved, lama_solved, invalid);
+  std::printf("# total time %.2f s (unsolved instances count their time to the limit), largest peak RSS %.1f MiB\n",
+              total_seconds, max_rss / 1048576.0);
   if (both) {
     std::printf("# vs FF on %d instances both solve: geometric mean time ratio %.2f, ctamp as fast or faster on %d\n",
                 both, std::exp(log_ratio_ff / both), faster);

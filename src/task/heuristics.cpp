@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <queue>
-#include <cstdlib>
 
 #include "relaxed.hpp"
 
@@ -224,7 +223,7 @@ class RelaxationHeuristic final : public Heuristic {
       }
       for (int i = op.pre_begin; i < op.pre_end; ++i) stack_.push_back(rt_.pre[i]);
     }
-    if (!falsifier_begin_.empty()) { const double pen = goal_deletion_penalty(s); if (!getenv("NOPEN")) h += pen; }
+    if (!falsifier_begin_.empty()) h += goal_deletion_penalty(s);
     if (want_helpful_) {
       add_helpful(s);
       add_falsifiers(s);
