@@ -201,8 +201,9 @@ class Grounder {
   void emit(int schema, const std::vector<int>& binding);
   void emit_variant(int schema, const std::vector<int>& binding, const std::vector<int>& extra_pos,
                     const std::vector<int>& extra_neg);
-  void ground_effect(const Effect& e, std::vector<int>& binding, Operator& op, std::vector<int> cond_pos,
-                     std::vector<int> cond_neg, bool& droppable);
+  // `into`: the conditional effect being grounded, nullptr at the operator's top level.
+  void ground_effect(const Effect& e, std::vector<int>& binding, Operator& op, ConditionalEffect* into);
+  void ground_when(const Effect& e, std::vector<int>& binding, Operator& op, ConditionalEffect* outer);
   bool ground_condition(const Formula& cond, std::vector<int>& binding, std::vector<std::pair<std::vector<int>, std::vector<int>>>& out);
   double eval_cost(const pddl::CostExpr& c, const std::vector<int>& binding);
   bool lit_args(const Lit& l, const std::vector<int>& binding, std::vector<int>& out) const {
@@ -599,12 +600,11 @@ bool Grounder::ground_condition(const Formula& cond, std::vector<int>& binding,
   return !out.empty();
 }
 
-void Grounder::ground_effect(const Effect& e, std::vector<int>& binding, Operator& op, std::vector<int> cond_pos,
-                             std::vector<int> cond_neg, bool& conditional) {
+void Grounder::ground_effect(const Effect& e, std::vector<int>& binding, Operator& op, ConditionalEffect* into) {
   using EK = Effect::Kind;
   switch (e.kind) {
     case EK::kAnd:
-      for (const Effect& c : e.children) ground_effect(c, binding, op, cond_pos, cond_neg, conditional);
+      for (const Effect& c : e.children) ground_effect(c, binding, op, into);
       return;
     case EK::kAdd:
     case EK::kDelete: {
@@ -613,21 +613,17 @@ void Grounder::ground_effect(const Effect& e, std::vector<int>& binding, Operato
       const FactId f = intern(e.atom.predicate, args);
       const bool add = e.kind == EK::kAdd;
       if (add) reach(f);
-      if (!conditional) {
-        (add ? op.add : op.del).push_back(f);
+      if (into) {
+        (add ? into->add : into->del).push_back(f);
       } else {
-        ConditionalEffect ce;
-        ce.pre_pos = cond_pos;
-        ce.pre_neg = cond_neg;
-        (add ? ce.add : ce.del).push_back(f);
-        op.cond.push_back(std::move(ce));
+        (add ? op.add : op.del).push_back(f);
       }
       return;
     }
     case EK::kForall: {
       std::function<void(std::size_t)> rec = [&](std::size_t k) {
         if (k == e.vars.size()) {
-          ground_effect(e.children[0], binding, op, cond_pos, cond_neg, conditional);
+          ground_effect(e.children[0], binding, op, into);
           return;
         }
         for (int o : objects_of((*var_types_)[e.vars[k]].types)) {
@@ -640,22 +636,30 @@ void Grounder::ground_effect(const Effect& e, std::vector<int>& binding, Operato
       rec(0);
       return;
     }
-    case EK::kWhen: {
-      std::vector<std::pair<std::vector<int>, std::vector<int>>> conds;
-      if (!ground_condition(e.condition, binding, conds)) return;
-      has_cond_ = true;
-      for (auto& [pos, neg] : conds) {
-        std::vector<int> p2 = cond_pos, n2 = cond_neg;
-        p2.insert(p2.end(), pos.begin(), pos.end());
-        n2.insert(n2.end(), neg.begin(), neg.end());
-        bool c = true;
-        ground_effect(e.children[0], binding, op, p2, n2, c);
-      }
+    case EK::kWhen:
+      ground_when(e, binding, op, into);
       return;
-    }
     case EK::kIncrease:
       if (p_.minimize_total_cost) op.cost += eval_cost(e.cost, binding);
       return;
+  }
+}
+
+// One conditional effect per binding and disjunct of the condition, holding
+// every literal of the `when`'s effect (one condition test per firing, not one
+// per literal); static conditions are already decided by ground_condition, and
+// a condition false in every binding drops the effect.
+void Grounder::ground_when(const Effect& e, std::vector<int>& binding, Operator& op, ConditionalEffect* outer) {
+  std::vector<std::pair<std::vector<int>, std::vector<int>>> conds;
+  if (!ground_condition(e.condition, binding, conds)) return;
+  has_cond_ = true;
+  for (auto& [pos, neg] : conds) {
+    ConditionalEffect ce;
+    if (outer) ce.pre_pos = outer->pre_pos, ce.pre_neg = outer->pre_neg;
+    ce.pre_pos.insert(ce.pre_pos.end(), pos.begin(), pos.end());
+    ce.pre_neg.insert(ce.pre_neg.end(), neg.begin(), neg.end());
+    ground_effect(e.children[0], binding, op, &ce);
+    if (!ce.add.empty() || !ce.del.empty()) op.cond.push_back(std::move(ce));
   }
 }
 
@@ -731,8 +735,7 @@ void Grounder::finish_operator(int si, const std::vector<int>& binding, Operator
     op.cost = p_.minimize_total_cost ? 0.0 : 1.0;
     std::vector<int> b(a.variables.size(), -1);
     for (int i = 0; i < a.num_params; ++i) b[i] = binding[i];
-    bool conditional = false;
-    ground_effect(a.effect, b, op, {}, {}, conditional);
+    ground_effect(a.effect, b, op, nullptr);
   }
   if (ops_.size() >= opt_.limits.max_operators) {
     throw GroundingError("grounding exceeded the limit of " + std::to_string(opt_.limits.max_operators) + " operators");
