@@ -8,14 +8,12 @@
 namespace ctamp::task {
 namespace detail {
 
-void RelaxedTask::add_op(OpId o, int cond, const std::vector<FactId>& p1, const std::vector<FactId>* p2,
-                         const std::vector<FactId>& add, const std::vector<FactId>* del, double cost) {
+void RelaxedTask::add_op(const Operator& op, OpId o, int cond, const std::vector<FactId>& add, double cost) {
+  const ConditionalEffect* ce = cond >= 0 ? &op.cond[static_cast<std::size_t>(cond)] : nullptr;
   const int eff_begin = static_cast<int>(eff.size());
   eff.insert(eff.end(), add.begin(), add.end());
-  if (del && !negated.empty()) {
-    for (FactId d : *del) {
-      if (negation_of[d] >= 0) eff.push_back(negation_of[d]);
-    }
+  for (FactId d : ce ? ce->del : op.del) {
+    if (negation_of[d] >= 0) eff.push_back(negation_of[d]);
   }
   if (static_cast<int>(eff.size()) == eff_begin) return;
   RelaxedOp r;
@@ -25,12 +23,24 @@ void RelaxedTask::add_op(OpId o, int cond, const std::vector<FactId>& p1, const 
   r.eff_begin = eff_begin;
   r.eff_end = static_cast<int>(eff.size());
   r.pre_begin = static_cast<int>(pre.size());
-  pre.insert(pre.end(), p1.begin(), p1.end());
-  if (p2) pre.insert(pre.end(), p2->begin(), p2->end());
+  pre.insert(pre.end(), op.pre_pos.begin(), op.pre_pos.end());
+  if (ce) pre.insert(pre.end(), ce->pre_pos.begin(), ce->pre_pos.end());
+  for (FactId f : op.pre_neg) {
+    if (negation_of[f] >= 0) pre.push_back(negation_of[f]);
+  }
+  for (FactId f : ce ? ce->pre_neg : std::vector<FactId>{}) {
+    if (negation_of[f] >= 0) pre.push_back(negation_of[f]);
+  }
   std::sort(pre.begin() + r.pre_begin, pre.end());
   pre.erase(std::unique(pre.begin() + r.pre_begin, pre.end()), pre.end());
   r.pre_end = static_cast<int>(pre.size());
   ops.push_back(r);
+}
+
+void RelaxedTask::add_negation(FactId f) {
+  if (negation_of[f] >= 0) return;
+  negation_of[f] = num_facts++;
+  negated.push_back(f);
 }
 
 void RelaxedTask::build_csr(std::vector<int>& begin, std::vector<int>& list, bool use_pre) {
@@ -53,10 +63,13 @@ void RelaxedTask::build_csr(std::vector<int>& begin, std::vector<int>& list, boo
 RelaxedTask::RelaxedTask(const GroundTask& t, const RelaxationOptions& options)
     : num_facts(t.num_facts()), num_task_facts(t.num_facts()) {
   negation_of.assign(static_cast<std::size_t>(num_task_facts), -1);
-  if (options.negative_goals && !options.merge_conditional) {
-    for (FactId f : t.goal().neg) {
-      negation_of[f] = num_facts++;
-      negated.push_back(f);
+  if (options.negations && !options.merge_conditional) {
+    for (FactId f : t.goal().neg) add_negation(f);
+    for (const Operator& op : t.operators()) {
+      for (FactId f : op.pre_neg) add_negation(f);
+      for (const ConditionalEffect& ce : op.cond) {
+        for (FactId f : ce.pre_neg) add_negation(f);
+      }
     }
   }
   for (OpId o = 0; o < t.num_operators(); ++o) {
@@ -68,13 +81,11 @@ RelaxedTask::RelaxedTask(const GroundTask& t, const RelaxationOptions& options)
       for (const ConditionalEffect& ce : op.cond) all.insert(all.end(), ce.add.begin(), ce.add.end());
       std::sort(all.begin(), all.end());
       all.erase(std::unique(all.begin(), all.end()), all.end());
-      add_op(o, -1, op.pre_pos, nullptr, all, nullptr, c);
+      add_op(op, o, -1, all, c);
       continue;
     }
-    add_op(o, -1, op.pre_pos, nullptr, op.add, &op.del, c);
-    for (std::size_t k = 0; k < op.cond.size(); ++k) {
-      add_op(o, static_cast<int>(k), op.pre_pos, &op.cond[k].pre_pos, op.cond[k].add, &op.cond[k].del, c);
-    }
+    add_op(op, o, -1, op.add, c);
+    for (std::size_t k = 0; k < op.cond.size(); ++k) add_op(op, o, static_cast<int>(k), op.cond[k].add, c);
   }
   build_csr(pre_of_begin, pre_of, true);
   build_csr(ach_begin, ach, false);
@@ -135,7 +146,7 @@ class RelaxationHeuristic final : public Heuristic {
     detail::RelaxationOptions o;
     o.use_costs = use_costs;
     o.cost_offset = cost_offset;
-    o.negative_goals = true;
+    o.negations = true;
     return o;
   }
 
@@ -241,7 +252,7 @@ class RelaxationHeuristic final : public Heuristic {
       for (int i = rt_.ach_begin[f]; i < rt_.ach_begin[f + 1]; ++i) {
         const RelaxedOp& op = rt_.ops[rt_.ach[i]];
         bool ok = true;
-        for (int k = op.pre_begin; k < op.pre_end && ok; ++k) ok = s.test(rt_.pre[k]);
+        for (int k = op.pre_begin; k < op.pre_end && ok; ++k) ok = rt_.holds(s, rt_.pre[k]);
         if (ok) mark_helpful(s, op.op);
       }
     }

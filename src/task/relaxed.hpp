@@ -82,11 +82,13 @@ struct RelaxationOptions {
   bool merge_conditional = false;
   // With use_costs: added to every non-artificial operator's cost.
   double cost_offset = 0.0;
-  // A fact "f is false" for each negative fact of the task's goal, added by
-  // every operator or conditional effect deleting f (FF's compilation of
-  // negated goals): without it a goal such as (not (carried p)) counts
-  // nothing and the search meets h = 0 outside the goal.
-  bool negative_goals = false;
+  // A fact "f is false" for each fact that the task's goal, a precondition
+  // or an effect condition negates, added by every operator or conditional
+  // effect deleting f and true where f is false (FF's compilation of negative
+  // conditions). Without it a goal such as (not (carried p)) counts nothing
+  // (h = 0 outside the goal) and a relaxed plan loads a package already in
+  // another truck. Not with merge_conditional.
+  bool negations = false;
 };
 
 struct RelaxedTask {
@@ -101,10 +103,16 @@ struct RelaxedTask {
   std::vector<int> pre_of_begin, pre_of;  // fact -> relaxed ops with it as a precondition (CSR)
   std::vector<int> ach_begin, ach;        // fact -> relaxed ops adding it (CSR)
   std::vector<int> no_pre;                // relaxed ops without preconditions
+  // True if relaxed fact f holds in the packed state (negation facts: their fact is false).
+  bool holds(const State& s, int f) const {
+    return f < num_task_facts ? s.test(f) : !s.test(negated[static_cast<std::size_t>(f - num_task_facts)]);
+  }
   bool integral_costs = true;             // every cost is a non-negative integer below 1e6
  private:
-  void add_op(OpId o, int cond, const std::vector<FactId>& p1, const std::vector<FactId>* p2,
-              const std::vector<FactId>& add, const std::vector<FactId>* del, double cost);
+  // The relaxed operator of `o`'s unconditional effect (cond < 0) or of its
+  // conditional effect `cond`, adding `add` (and negation facts of its deletes).
+  void add_op(const Operator& op, OpId o, int cond, const std::vector<FactId>& add, double cost);
+  void add_negation(FactId f);
   void build_csr(std::vector<int>& begin, std::vector<int>& list, bool use_pre);
 };
 
