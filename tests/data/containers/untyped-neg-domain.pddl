@@ -1,0 +1,20 @@
+(define (domain containers)
+  (:requirements :strips :conditional-effects :negative-preconditions)
+  (:predicates (at ?x ?l) (in ?p ?t) (road ?a ?b) (carried ?p) (package ?p) (truck ?t) (location ?l))
+  (:action load
+    :parameters (?p ?t ?l)
+    :precondition (and (package ?p) (truck ?t) (location ?l)
+                       (at ?t ?l) (at ?p ?l) (not (carried ?p)))
+    :effect (and (in ?p ?t) (carried ?p)))
+  (:action unload
+    :parameters (?p ?t ?l)
+    :precondition (and (package ?p) (truck ?t) (location ?l) (at ?t ?l) (in ?p ?t))
+    :effect (and (not (in ?p ?t)) (not (carried ?p))))
+  (:action drive
+    :parameters (?t ?from ?to)
+    :precondition (and (truck ?t) (location ?from) (location ?to)
+                       (at ?t ?from) (road ?from ?to))
+    :effect (and (at ?t ?to) (not (at ?t ?from))
+                 (forall (?p)
+                   (when (and (package ?p) (in ?p ?t))
+                         (and (at ?p ?to) (not (at ?p ?from))))))))
