@@ -307,10 +307,20 @@ class Landmarks {
 // growing goal sets entry by entry, each from where the previous one ended.
 // Each conditional effect is one effect (its condition joins the operator's
 // precondition; the operator's unconditional deletes apply to it too).
-std::vector<std::vector<FactId>> compute_goal_agenda(const GroundTask& t, const std::uint64_t* init,
-                                                     const std::vector<FactId>& goals) {
+std::vector<int> goal_literals(const Goal& g) {
+  std::vector<int> lits(g.pos.begin(), g.pos.end());
+  for (FactId f : g.neg) lits.push_back(~f);
+  return lits;
+}
+
+// Goals are literals: f for a positive goal, ~f (negative) for (not f), whose
+// achievers are f's deleters and whose destroyers are f's adders (as FF's
+// agenda sees the NOT- facts it compiles negative goals into).
+constexpr int kMaxAgendaGoals = 4000;  // the orderings take n^2 / 64 words
+std::vector<std::vector<int>> compute_goal_agenda(const GroundTask& t, const std::uint64_t* init,
+                                                  const std::vector<int>& goals) {
   const int n = static_cast<int>(goals.size());
-  if (n <= 1 || n > 4000) return {goals};
+  if (n <= 1 || n > kMaxAgendaGoals) return {goals};
   const int nf = t.num_facts();
   struct Eff {
     OpId op;
@@ -383,18 +393,41 @@ std::vector<std::vector<FactId>> compute_goal_agenda(const GroundTask& t, const 
     }
     return false;
   };
+  auto achievers = [&](int lit, int& b, int& e) -> const std::vector<int>& {
+    const FactId f = lit >= 0 ? lit : ~lit;
+    b = lit >= 0 ? ach_b[f] : del_b[f];
+    e = lit >= 0 ? ach_b[f + 1] : del_b[f + 1];
+    return lit >= 0 ? ach : dels;
+  };
+  auto destroyers = [&](int lit, int& b, int& e) -> const std::vector<int>& { return achievers(~lit, b, e); };
+  auto possibly_achievable_lit = [&](int lit) {
+    if (lit >= 0) return possibly_achievable(lit);
+    int b = 0, e = 0;
+    const std::vector<int>& list = achievers(lit, b, e);
+    for (int i = b; i < e; ++i) {
+      const int k = list[i];
+      if (unusable[static_cast<std::size_t>(k)]) continue;
+      bool ok = true;
+      pre_of_eff(effs[k], [&](FactId p) { ok = ok && fact_ok(p); });
+      if (ok) return true;
+    }
+    return false;
+  };
   const int words = (n + 63) / 64;
   // before[j] bit i: goal j is ordered before goal i.
   std::vector<std::uint64_t> before(static_cast<std::size_t>(n) * words, 0);
   auto bit = [&](int j, int i) -> bool { return (before[static_cast<std::size_t>(j) * words + (i >> 6)] >> (i & 63)) & 1u; };
   for (int i = 0; i < n; ++i) {
-    const FactId a = goals[i];
+    const int a = goals[i];
     // The false set of A.
-    const int adders = ach_b[a + 1] - ach_b[a];
+    int ab = 0, ae = 0, db = 0, de = 0;
+    const std::vector<int>& a_ach = achievers(a, ab, ae);
+    const std::vector<int>& a_del = destroyers(a, db, de);
+    const int adders = ae - ab;
     counted.clear();
-    for (int k = ach_b[a]; k < ach_b[a + 1]; ++k) {
+    for (int k = ab; k < ae; ++k) {
       ++stamp;
-      del_of_eff(effs[ach[k]], [&](FactId d) {
+      del_of_eff(effs[a_ach[k]], [&](FactId d) {
         if (last[d] == stamp) return;  // deleted twice by one effect: count it once
         last[d] = stamp;
         if (del_count[d]++ == 0) counted.push_back(d);
@@ -404,7 +437,7 @@ std::vector<std::vector<FactId>> compute_goal_agenda(const GroundTask& t, const 
     auto mark = [&](int k) {
       if (!unusable[static_cast<std::size_t>(k)]) unusable[static_cast<std::size_t>(k)] = 1, touched.push_back(k);
     };
-    for (int k = del_b[a]; k < del_b[a + 1]; ++k) mark(dels[k]);
+    for (int k = db; k < de; ++k) mark(a_del[k]);
     for (FactId d : counted) {
       if (adders > 0 && del_count[d] == adders) {
         for (int k = pre_b[d]; k < pre_b[d + 1]; ++k) mark(pres[k]);
@@ -412,7 +445,7 @@ std::vector<std::vector<FactId>> compute_goal_agenda(const GroundTask& t, const 
       del_count[d] = 0;
     }
     for (int j = 0; j < n; ++j) {
-      if (j != i && !possibly_achievable(goals[j])) {
+      if (j != i && !possibly_achievable_lit(goals[j])) {
         before[static_cast<std::size_t>(j) * words + (i >> 6)] |= std::uint64_t{1} << (i & 63);
       }
     }
@@ -438,7 +471,7 @@ std::vector<std::vector<FactId>> compute_goal_agenda(const GroundTask& t, const 
     if ((hits[a] == 0) != (hits[b] == 0)) return hits[a] != 0;
     return hits[a] != 0 && degree[a] < degree[b];
   });
-  std::vector<std::vector<FactId>> agenda;
+  std::vector<std::vector<int>> agenda;
   for (int k = 0; k < n; ++k) {
     const int i = slot[k];
     const bool same = k > 0 && (hits[slot[k - 1]] == 0) == (hits[i] == 0) &&
@@ -855,15 +888,16 @@ Searcher::Outcome Searcher::ehc(Heuristic& h, const State& start, const Goal& go
 }
 
 Searcher::Outcome Searcher::ehc_agenda(Heuristic& h, std::vector<OpId>& plan) {
-  const std::vector<std::vector<FactId>> agenda =
-      opt_.goal_agenda ? compute_goal_agenda(task_, init_.words().data(), goal_.pos) : std::vector<std::vector<FactId>>{goal_.pos};
+  const std::vector<int> goals = goal_literals(goal_);
+  const std::vector<std::vector<int>> agenda =
+      opt_.goal_agenda ? compute_goal_agenda(task_, init_.words().data(), goals) : std::vector<std::vector<int>>{goals};
   stats_.agenda_entries = static_cast<int>(agenda.size());
   plan.clear();
   State cur = init_;
   Goal partial;
   std::vector<OpId> seg;
   for (std::size_t k = 0; k < agenda.size(); ++k) {
-    partial.pos.insert(partial.pos.end(), agenda[k].begin(), agenda[k].end());
+    for (int lit : agenda[k]) (lit >= 0 ? partial.pos : partial.neg).push_back(lit >= 0 ? lit : ~lit);
     // The last entry is the whole goal (its negative part too).
     const Goal& g = k + 1 == agenda.size() ? goal_ : partial;
     const Outcome out = ehc(h, cur, g, seg, cur);
@@ -1374,8 +1408,20 @@ SearchResult search(const GroundTask& task, const SearchOptions& options) {
 }
 
 std::vector<std::vector<FactId>> goal_agenda(const GroundTask& task, const State& init, const Goal& goal) {
+  std::vector<std::vector<FactId>> out;
+  for (const std::vector<int>& entry : agenda_literals(task, init, goal)) {
+    out.emplace_back();
+    for (int lit : entry) {
+      if (lit >= 0) out.back().push_back(lit);
+    }
+    if (out.back().empty()) out.pop_back();
+  }
+  return out;
+}
+
+std::vector<std::vector<int>> agenda_literals(const GroundTask& task, const State& init, const Goal& goal) {
   check_view(task, init, goal);
-  return compute_goal_agenda(task, init.words().data(), goal.pos);
+  return compute_goal_agenda(task, init.words().data(), goal_literals(goal));
 }
 
 SearchAlgorithm parse_search_algorithm(const std::string& s) {

@@ -97,6 +97,9 @@ SearchResult search(const GroundTask& task, const SearchOptions& options);
 /// (Koehler & Hoffmann 2000); goals with no ordering form the last entry.
 /// Every positive goal fact appears in exactly one entry.
 std::vector<std::vector<FactId>> goal_agenda(const GroundTask& task, const State& init, const Goal& goal);
+/// The same with the negative goals ordered too, each as ~f for (not f)
+/// (achieved by f's deleters, destroyed by f's adders); what EHC works through.
+std::vector<std::vector<int>> agenda_literals(const GroundTask& task, const State& init, const Goal& goal);
 
 /// Parses "ff", "gbfs", "wastar", "anytime", "astar"; throws std::invalid_argument otherwise.
 SearchAlgorithm parse_search_algorithm(const std::string& s);
