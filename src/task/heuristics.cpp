@@ -115,6 +115,7 @@ class RelaxationHeuristic final : public Heuristic {
     cost_.resize(static_cast<std::size_t>(rt_.num_facts));
     supporter_.resize(static_cast<std::size_t>(rt_.num_facts));
     unsat_.resize(rt_.ops.size());
+    for (const RelaxedOp& r : rt_.ops) num_pre_.push_back(r.pre_end - r.pre_begin);
     val_.resize(rt_.ops.size());
     fact_mark_.assign(static_cast<std::size_t>(rt_.num_facts), 0);
     op_mark_.assign(static_cast<std::size_t>(t.num_operators()), 0);
@@ -179,10 +180,11 @@ class RelaxationHeuristic final : public Heuristic {
       cost_[rt_.num_task_facts + static_cast<int>(i)] = 0.0;
       queue_.push(0.0, rt_.num_task_facts + static_cast<int>(i));
     }
-    for (std::size_t r = 0; r < rt_.ops.size(); ++r) {
-      unsat_[r] = rt_.ops[r].pre_end - rt_.ops[r].pre_begin;
-      val_[r] = 0.0;
-    }
+    // Contiguous copies, not a pass over the operator records: on tasks with
+    // many conditional effects (a relaxed operator each) this reset is a
+    // third of an evaluation.
+    std::copy(num_pre_.begin(), num_pre_.end(), unsat_.begin());
+    std::fill(val_.begin(), val_.end(), 0.0);
     for (int r : rt_.no_pre) fire(r);
     const bool is_max = kind_ == HeuristicKind::kMax;
     while (!queue_.empty() && goals_left > 0) {
@@ -362,7 +364,7 @@ class RelaxationHeuristic final : public Heuristic {
   HeuristicKind kind_;
   bool want_helpful_;
   std::vector<double> cost_, val_;
-  std::vector<int> goals_, supporter_, unsat_, stack_, marked_facts_, marked_ops_;
+  std::vector<int> goals_, supporter_, num_pre_, unsat_, stack_, marked_facts_, marked_ops_;
   std::vector<char> fact_mark_, op_mark_, is_goal_;
   detail::CostQueue queue_;
   std::vector<OpId> helpful_;
