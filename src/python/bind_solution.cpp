@@ -36,6 +36,16 @@ void bind_solution(py::module_& m) {
       .def_readonly("why", &tamp::StepFailure::why)
       .def_readonly("kind", &tamp::StepFailure::kind)
       .def("__repr__", [](const tamp::StepFailure& f) { return "StepFailure(" + f.step + ", " + f.kind + ": " + f.why + ")"; });
+  py::class_<tamp::KTreeNode>(m, "KTreeNode")
+      .def_readonly("id", &tamp::KTreeNode::id)
+      .def_readonly("label", &tamp::KTreeNode::label, "the state, in words")
+      .def_readonly("cost", &tamp::KTreeNode::cost, "effort so far")
+      .def_readonly("parents", &tamp::KTreeNode::parents, "ids; several where plans meet")
+      .def_readonly("edge", &tamp::KTreeNode::edge, "the action leading here from the first parent")
+      .def_readonly("on_solution", &tamp::KTreeNode::on_solution)
+      .def("__repr__", [](const tamp::KTreeNode& n) {
+        return "KTreeNode(" + std::to_string(n.id) + ", " + n.label + (n.on_solution ? ", on the solution" : "") + ")";
+      });
   py::class_<tamp::Solution>(m, "Solution")
       .def_property_readonly("status", [](const tamp::Solution& s) { return tamp::to_string(s.status); })
       .def_property_readonly("solved", [](const tamp::Solution& s) { return s.status == tamp::Status::kSolved; })
@@ -47,6 +57,7 @@ void bind_solution(py::module_& m) {
       .def_readonly("message", &tamp::Solution::message)
       .def_readonly("final_state", &tamp::Solution::final_state)
       .def_readonly("failures", &tamp::Solution::failures)
+      .def_readonly("ktree", &tamp::Solution::ktree, "the KTree's nodes, as exported (ids are indices)")
       .def_property_readonly("stats", [](const tamp::Solution& s) {
         py::dict d;
         d["task_planner_calls"] = s.stats.task_planner_calls;

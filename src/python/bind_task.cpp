@@ -2,6 +2,7 @@
 #include "bindings.hpp"
 
 #include "ctamp/pddl/parser.hpp"
+#include "ctamp/pddl/validator.hpp"
 #include "ctamp/task/search.hpp"
 
 namespace ctamp::python {
@@ -49,6 +50,25 @@ void bind_task(py::module_& m) {
       },
       py::arg("domain_file"), py::arg("problem_file"), py::arg("search") = "ff", py::arg("time_limit") = 60.0,
       "Plans a PDDL problem: a dict with status, plan (IPC text), cost, expansions.");
+  t.def(
+      "validate",
+      [](const std::string& domain_file, const std::string& problem_file, const std::string& plan) {
+        const pddl::Domain domain = pddl::parse_domain_file(domain_file);
+        const pddl::Problem problem = pddl::parse_problem_file(domain, problem_file);
+        // A plan given as text (what task.plan returns) or as the path of a plan file.
+        const bool text = plan.find('(') != std::string::npos;
+        const pddl::Plan steps = text ? pddl::read_plan_string(plan, "plan") : pddl::read_plan_file(plan);
+        const pddl::ValidationResult r = pddl::validate_plan(domain, problem, steps);
+        py::dict d;
+        d["valid"] = r.valid;
+        d["failed_step"] = r.failed_step;
+        d["reason"] = r.reason;
+        d["cost"] = r.cost;
+        return d;
+      },
+      py::arg("domain_file"), py::arg("problem_file"), py::arg("plan"),
+      "Checks a plan (IPC text, or a plan file's path) on the lifted semantics: a dict with valid, failed_step "
+      "(0-based; the plan's length when the goal does not hold; -1 when valid), reason, cost.");
 }
 
 

@@ -214,3 +214,23 @@ def test_the_detour_sweep_example_finds_where_moving_the_board_wins(tmp_path):
     except ImportError:
         return
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_ktree_and_the_validator():
+    scene = ctamp.load_scene(NAMO)
+    sol = ctamp.solve(scene, seed=1)
+    tree = sol.ktree
+    assert tree and tree[0].parents == []
+    assert all(n.id == i for i, n in enumerate(tree))
+    on = [n for n in tree if n.on_solution]
+    assert len(on) >= 2 and all(p < n.id for n in tree for p in n.parents)
+    assert sol.stats["ktree_nodes"] == len(tree)
+    domain = os.path.join(os.environ["CTAMP_BENCH_DIR"], "ipc", "blocks", "domain.pddl")
+    problem = os.path.join(os.path.dirname(domain), "probBLOCKS-10-0.pddl")
+    r = ctamp.task.plan(domain, problem)
+    assert r["status"] == "solved"
+    ok = ctamp.task.validate(domain, problem, r["plan"])
+    assert ok["valid"] and ok["failed_step"] == -1, ok
+    first = r["plan"].splitlines()[0]
+    bad = ctamp.task.validate(domain, problem, r["plan"].replace(first, "", 1))  # a step left out
+    assert not bad["valid"] and bad["reason"], bad
