@@ -14,6 +14,14 @@ if(NOT EXISTS "${CTAMP_BENCH_DIR}/ipc/instances.tsv")
 endif()
 set(CTAMP_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
+# Debian's interpreter, whose packages (python3-numpy, python3-pytest, python3-jsonschema)
+# scripts/deps.sh installs, before any other on the PATH (pyenv, a venv) unless one is
+# asked for: it runs the Python tests, the schema check and the browser test.
+if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter)
+
 # ctamp_add_gtest(NAME SOURCES ... LIBS ...)
 function(ctamp_add_gtest name)
   cmake_parse_arguments(T "" "LABEL" "SOURCES;LIBS" ${ARGN})
@@ -122,7 +130,7 @@ if(TARGET ctamp::tamp)
   # The viewer in a real browser (Debian's chromium and libjs-three).
   find_program(CTAMP_CHROMIUM NAMES chromium chromium-browser)
   if(CTAMP_CHROMIUM AND EXISTS /usr/share/javascript/three/three.min.js)
-    add_test(NAME viewer_browser COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer/browser_test.py
+    add_test(NAME viewer_browser COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/browser_test.py
              $<TARGET_FILE:ctamp-plan> ${CTAMP_CHROMIUM} ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser)
     set_tests_properties(viewer_browser PROPERTIES LABELS integration TIMEOUT 600
                          ENVIRONMENT "CTAMP_CACHE_DIR=${CMAKE_BINARY_DIR}/test_cache")
@@ -138,12 +146,6 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/leakcheck.cmake)
 
 # The Python module (src/python) with pytest, when both are there.
 if(CTAMP_PYTHON_MODULE_DIR)
-  # Debian's interpreter, whose packages (python3-numpy, python3-pytest) scripts/deps.sh
-# installs, before any other on the PATH (pyenv, a venv) unless one is asked for.
-if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-  set(Python3_EXECUTABLE /usr/bin/python3)
-endif()
-find_package(Python3 COMPONENTS Interpreter)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy" RESULT_VARIABLE _no_pytest OUTPUT_QUIET ERROR_QUIET)
   if(_no_pytest EQUAL 0)
     add_test(NAME python_bindings
@@ -157,10 +159,6 @@ endif()
 
 # Every example's solution.json against docs/solution.schema.json (python3-jsonschema).
 if(TARGET ctamp-plan)
-  if(NOT Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
-    set(Python3_EXECUTABLE /usr/bin/python3)
-  endif()
-  find_package(Python3 COMPONENTS Interpreter)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import jsonschema" RESULT_VARIABLE _no_jsonschema OUTPUT_QUIET ERROR_QUIET)
   if(_no_jsonschema EQUAL 0)
     add_test(NAME solution_schema

@@ -78,6 +78,9 @@ class Executor {
   std::size_t horizon(std::size_t idx, bool mid_action) const;
   std::string check(std::size_t idx, const Eigen::VectorXd& q_now, std::size_t next_waypoint, bool mid_action);
   bool replan(const std::string& reason, std::size_t idx);
+  std::string run_motion(const tamp::SolvedAction& a, std::size_t idx, ExecutedAction& ex);
+  std::string run_hand(const tamp::SolvedAction& a, std::size_t idx, ExecutedAction& ex);
+  void finish(ExecutedAction& ex, double duration, double effort, bool completed);
   bool fail(const std::string& why) {
     rep_.succeeded = false;
     rep_.message = why;
@@ -300,6 +303,72 @@ std::string Executor::goal_problem() const {
   return why;
 }
 
+// A motion executed step by step, monitored at every step; returns why it
+// stopped ("" when it ran to its end).
+std::string Executor::run_motion(const tamp::SolvedAction& a, std::size_t idx, ExecutedAction& ex) {
+  const auto& times = a.trajectory.times();
+  double contact = 0.0;
+  if (is_slide(a)) {
+    // Making and breaking contact: the part of its duration that is not the motion.
+    contact = std::max(0.0, a.duration - a.trajectory.duration());
+    time_ += contact;
+    sliding_ = a.object;
+  }
+  ex.duration = contact;
+  const bool timed = times.size() == a.path.size();
+  Eigen::VectorXd q = belief_.q;
+  std::string stop;
+  for (std::size_t k = 1; k < a.path.size() && stop.empty(); ++k) {
+    const auto steps = densify(q, a.path[k], opt_.step);
+    const double seg = timed ? times[k] - times[k - 1] : a.duration / static_cast<double>(a.path.size() - 1);
+    for (const auto& p : steps) {
+      const double dt = seg / static_cast<double>(steps.size());
+      const StepStatus st = is_slide(a) ? world_.slide_to(p, a.object, dt) : world_.move_to(p, dt);
+      if (st != StepStatus::kOk) {  // the robot did not move: no time, no effort
+        stop = "the robot was stopped: " + to_string(st);
+        break;
+      }
+      time_ += dt;
+      ex.duration += dt;
+      ex.base_trace.push_back(p.head<3>());
+      q = p;
+      if (integrate(world_.observe(), idx)) {
+        stop = hand_problem(idx, true);
+        if (stop.empty()) stop = check(idx, q, k + ((p - a.path[k]).norm() < 1e-12 ? 1 : 0), true);
+        if (!stop.empty()) break;
+      }
+    }
+  }
+  sliding_.clear();
+  const double duration = ex.duration;
+  finish(ex, 0.0, a.duration > 0 ? a.effort * std::min(1.0, duration / a.duration) : a.effort, stop.empty());
+  return stop;
+}
+
+// A grasp or a release; returns why the plan cannot go on ("" when it can).
+std::string Executor::run_hand(const tamp::SolvedAction& a, std::size_t idx, ExecutedAction& ex) {
+  const StepStatus st = a.name == "pick" ? world_.grasp(a.object, a.duration) : world_.release(a.duration);
+  time_ += a.duration;
+  integrate(world_.observe(), idx);
+  finish(ex, a.duration, a.effort, st == StepStatus::kOk);
+  if (a.name == "pick" && (st != StepStatus::kOk || belief_.held != a.object)) {
+    return "the grasp of " + a.object + " failed (" + to_string(st) + ")";
+  }
+  expected_held_ = a.name == "pick" ? a.object : std::string();
+  return "";
+}
+
+// The action into the report: `duration` seconds more than it stepped (the
+// clock is advanced by the caller), its effort, whether it ran to its end.
+void Executor::finish(ExecutedAction& ex, double duration, double effort, bool completed) {
+  ex.duration += duration;
+  ex.effort = effort;
+  ex.completed = completed;
+  rep_.executed.push_back(ex);
+  rep_.executed_time += ex.duration;
+  rep_.executed_effort += ex.effort;
+}
+
 ExecutionReport Executor::run() {
   try {
     plan_ = plan_conditional(scene_, belief_, opt_.solver, opt_.max_depth);
@@ -366,75 +435,19 @@ ExecutionReport Executor::run() {
     ex.name = a.name;
     ex.args = a.args;
     ex.start = time_;
+    std::string stop;
     if (is_motion(a)) {
-      const auto& times = a.trajectory.times();
-      if (is_slide(a)) {
-        // Making and breaking contact: the part of its duration that is not the motion.
-        const double contact = std::max(0.0, a.duration - a.trajectory.duration());
-        time_ += contact;
-        ex.duration += contact;
-        sliding_ = a.object;
-      }
-      const bool timed = times.size() == a.path.size();
-      Eigen::VectorXd q = belief_.q;
-      std::string stop;
-      for (std::size_t k = 1; k < a.path.size() && stop.empty(); ++k) {
-        const auto steps = densify(q, a.path[k], opt_.step);
-        const double seg = timed ? times[k] - times[k - 1] : a.duration / static_cast<double>(a.path.size() - 1);
-        for (const auto& p : steps) {
-          const double dt = seg / static_cast<double>(steps.size());
-          const StepStatus st = is_slide(a) ? world_.slide_to(p, a.object, dt) : world_.move_to(p, dt);
-          if (st != StepStatus::kOk) {  // the robot did not move: no time, no effort
-            stop = "the robot was stopped: " + to_string(st);
-            break;
-          }
-          time_ += dt;
-          ex.duration += dt;
-          ex.base_trace.push_back(p.head<3>());
-          q = p;
-          if (integrate(world_.observe(), idx)) {
-            stop = hand_problem(idx, true);
-            if (stop.empty()) stop = check(idx, q, k + ((p - a.path[k]).norm() < 1e-12 ? 1 : 0), true);
-            if (!stop.empty()) break;
-          }
-        }
-      }
-      sliding_.clear();
-      ex.effort = a.duration > 0 ? a.effort * std::min(1.0, ex.duration / a.duration) : a.effort;
-      ex.completed = stop.empty();
-      rep_.executed.push_back(ex);
-      rep_.executed_time += ex.duration;
-      rep_.executed_effort += ex.effort;
-      if (!stop.empty()) {
-        ok = replan(stop, idx);
-        idx = 0;
-        continue;
-      }
+      stop = run_motion(a, idx, ex);
     } else if (a.name == "pick" || a.name == "place") {
-      const StepStatus st = a.name == "pick" ? world_.grasp(a.object, a.duration) : world_.release(a.duration);
+      stop = run_hand(a, idx, ex);
+    } else {  // a user skill's action (tamp/skill.hpp): work in place for its duration
       time_ += a.duration;
-      ex.duration = a.duration;
-      ex.effort = a.effort;
-      integrate(world_.observe(), idx);
-      ex.completed = st == StepStatus::kOk;
-      rep_.executed.push_back(ex);
-      rep_.executed_time += ex.duration;
-      rep_.executed_effort += ex.effort;
-      if (a.name == "pick" && (st != StepStatus::kOk || belief_.held != a.object)) {
-        ok = replan("the grasp of " + a.object + " failed (" + to_string(st) + ")", idx);
-        idx = 0;
-        continue;
-      }
-      expected_held_ = a.name == "pick" ? a.object : std::string();
-    } else {
-      // A user skill's action (tamp/skill.hpp): work in place for its duration.
-      time_ += a.duration;
-      ex.duration = a.duration;
-      ex.effort = a.effort;
-      ex.completed = true;
-      rep_.executed.push_back(ex);
-      rep_.executed_time += ex.duration;
-      rep_.executed_effort += ex.effort;
+      finish(ex, a.duration, a.effort, true);
+    }
+    if (!stop.empty()) {
+      ok = replan(stop, idx);
+      idx = 0;
+      continue;
     }
     ++idx;
   }
