@@ -12,5 +12,6 @@ build/release/apps/ctamp-plan examples/namo/long_detour.yaml --mode blocked-only
 echo "== executed in the simulated world: the board falls from the gripper, then an obstacle appears (replanning)"
 build/release/apps/ctamp-plan examples/namo/long_detour.yaml --execute \
   --faults examples/replanning/dropped_and_blocked.yaml --out build/demo/execution
+echo "== open in a browser: build/demo/plan.html (the plan in 3-D), build/demo/execution/execution.html"
 echo "== pictures and data: build/demo/plan.svg, build/demo/solution.json, build/demo/ktree.dot,"
 echo "   build/demo/execution/execution.svg and execution.json"
