@@ -7,13 +7,26 @@
 
 namespace ctamp::python {
 
+namespace {
+struct LoadedTask {
+  pddl::Domain domain;
+  pddl::Problem problem;
+};
+LoadedTask load_task(const std::string& domain_file, const std::string& problem_file) {
+  pddl::Domain domain = pddl::parse_domain_file(domain_file);
+  pddl::Problem problem = pddl::parse_problem_file(domain, problem_file);
+  return {std::move(domain), std::move(problem)};
+}
+}  // namespace
+
 void bind_task(py::module_& m) {
   py::module_ t = m.def_submodule("task", "The FF-style PDDL task planner");
   t.def(
       "plan",
       [](const std::string& domain_file, const std::string& problem_file, const std::string& search, double time_limit) {
-        const pddl::Domain domain = pddl::parse_domain_file(domain_file);
-        const pddl::Problem problem = pddl::parse_problem_file(domain, problem_file);
+        const LoadedTask t = load_task(domain_file, problem_file);
+        const pddl::Domain& domain = t.domain;
+        const pddl::Problem& problem = t.problem;
         task::SearchOptions so;
         if (search == "astar") {
           so.algorithm = task::SearchAlgorithm::kAStar;
@@ -53,8 +66,9 @@ void bind_task(py::module_& m) {
   t.def(
       "validate",
       [](const std::string& domain_file, const std::string& problem_file, const std::string& plan) {
-        const pddl::Domain domain = pddl::parse_domain_file(domain_file);
-        const pddl::Problem problem = pddl::parse_problem_file(domain, problem_file);
+        const LoadedTask t = load_task(domain_file, problem_file);
+        const pddl::Domain& domain = t.domain;
+        const pddl::Problem& problem = t.problem;
         // A plan given as text (what task.plan returns) or as the path of a plan file.
         const bool text = plan.find('(') != std::string::npos;
         const pddl::Plan steps = text ? pddl::read_plan_string(plan, "plan") : pddl::read_plan_file(plan);

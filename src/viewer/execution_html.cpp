@@ -14,11 +14,6 @@ using namespace detail;
 
 namespace {
 
-std::array<double, 7> pose7(const geometry::Isometry& p) {
-  const Eigen::Quaterniond q(p.linear());
-  return {p.translation().x(), p.translation().y(), p.translation().z(), q.x(), q.y(), q.z(), q.w()};
-}
-
 const geometry::Isometry* pose_in(const execution::TruthSample& s, const std::string& name) {
   for (const auto& [n, p] : s.objects)
     if (n == name) return &p;

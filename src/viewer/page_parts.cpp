@@ -46,9 +46,8 @@ std::pair<std::string, std::string> three_sources(const PlanHtmlOptions& o) {
 }
 
 std::vector<double> pose_json(const geometry::Isometry& p) {
-  const Eigen::Quaterniond q(p.linear());
-  const Eigen::Vector3d t = p.translation();
-  return {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()};
+  const auto a = pose7(p);
+  return {a.begin(), a.end()};
 }
 
 json Shapes::operator()(const geometry::Shape& s) {

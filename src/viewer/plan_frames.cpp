@@ -9,13 +9,13 @@
 
 namespace ctamp::viewer {
 
-namespace {
-
 std::array<double, 7> pose7(const geometry::Isometry& p) {
   const Eigen::Quaterniond q(p.linear());
   const Eigen::Vector3d t = p.translation();
   return {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()};
 }
+
+namespace {
 
 // Full configuration at time t (s from the action's start) of a motion: linear
 // in time between the path's waypoints (the yaw the short way round), at the

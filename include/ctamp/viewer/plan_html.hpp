@@ -39,6 +39,9 @@ struct PlanHtmlOptions {
   std::string effort_model = "time";  ///< "time" (s) or "energy" (J)
 };
 
+/// A pose as PlanFrames holds it: [x, y, z, qx, qy, qz, qw] (m, unit quaternion).
+std::array<double, 7> pose7(const geometry::Isometry& pose);
+
 /// The robot's link poses and the moved objects' poses along a plan.
 struct PlanFrames {
   std::vector<double> times;  ///< s from the plan's start, rising
