@@ -4,8 +4,8 @@
 // displaced) is injected at 25%, 50% and 75% of the first plan's duration.
 // Per scene and fault time: success rate, replans, replan latency, effort
 // overhead against the fault-free run of the same seed, and whether every
-// object was accounted for in every run. Each run is a child process (OMPL
-// takes one seed per process). Progress on stderr, the table on stdout.
+// object was accounted for in every run. Each run is a child process (a crash
+// is a recorded failure, not the end of the campaign). Progress on stderr, the table on stdout.
 //   fault_bench [--seeds 50] [--scenes namo/long_detour.yaml,cluttered_table/table.yaml]
 //               [--max-attempts 5] [--time-limit 60] [--csv FILE]
 #include <CLI/CLI.hpp>

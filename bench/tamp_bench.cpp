@@ -291,9 +291,8 @@ std::string unesc(const std::string& v) {
   return o;
 }
 
-// One solve in a child process: OMPL takes one seed per process (so every solve
-// gets the instance's seed and is reproducible), and a crash of the engine is
-// recorded instead of ending the bench. The child also checks the solution.
+// One solve in a child process: a crash of the engine is recorded instead of
+// ending the bench, and each solve's peak memory is its own. The child also checks the solution.
 Run solve_isolated(const io::LoadedScene& ls, const Instance& in, tamp::Mode mode, int max_rel, const Options& o,
                    const std::string& label) {
   int fd[2];

@@ -42,9 +42,6 @@ void quiet_ompl() {
   std::call_once(g_quiet, [] { ompl::msg::setLogLevel(ompl::msg::LOG_WARN); });
 }
 
-std::atomic<bool> g_seeded{false};
-std::uint64_t g_seed = 0;
-
 // Our state space: SE2 (optional) then real-vector joints, always a compound
 // so that every planner sees one layout.
 ob::StateSpacePtr make_space(const MotionSpace& m) {
@@ -274,16 +271,18 @@ std::string to_string(MotionStatus s) {
 std::vector<std::string> planner_names() { return {"kpiece", "lbkpiece", "rrtconnect", "prm", "control-kpiece"}; }
 
 void seed_motion_planning(std::uint64_t seed) {
-  if (g_seeded.exchange(true)) {
-    if (seed != g_seed) {
-      throw std::logic_error("motion planning was already seeded with " + std::to_string(g_seed) +
-                             " in this process; OMPL accepts one seed per process");
-    }
-    return;
-  }
-  g_seed = seed;
   quiet_ompl();
-  ompl::RNG::setSeed(seed);
+  // OMPL's seed is 32 bits and 0 means "from the clock": fold the high half
+  // in (seeds below 2^32 are kept as they are) and take 1 for 0, as OMPL does.
+  auto s = static_cast<std::uint32_t>(seed ^ (seed >> 32));
+  if (s == 0) s = 1;
+  // Once some generator exists OMPL logs an error on setSeed, yet reseeds the
+  // generator of seeds all the same: every planner and sampler made after
+  // this call draws the same seeds again. That restart is what we want.
+  const ompl::msg::LogLevel level = ompl::msg::getLogLevel();
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ompl::RNG::setSeed(s);
+  ompl::msg::setLogLevel(level);
 }
 
 MotionResult plan_motion(const MotionSpace& m, const ValidityFn& valid, const MotionQuery& q) {

@@ -194,10 +194,29 @@ TEST(MotionPlanner, SameSeedGivesTheSamePath) {
   EXPECT_NE(a, c);
 }
 
-TEST(MotionPlanner, ReseedingWithAnotherSeedIsRefused) {
-  seed_motion_planning(7);
-  EXPECT_NO_THROW(seed_motion_planning(7));
-  EXPECT_THROW(seed_motion_planning(8), std::logic_error);
+// Within one process: seeding again restarts OMPL's seed stream, so the
+// query after it is the query after the first seeding, and another seed
+// another path. Queries planned in between do not shift it.
+TEST(MotionPlanner, SeedingAgainGivesTheSamePathInOneProcess) {
+  auto run = [](std::uint64_t seed, int before) {
+    seed_motion_planning(seed);
+    MotionQuery q;
+    q.start = q3(-3, -3, 0);
+    q.goal = q3(3, -3, 0);
+    q.termination = Termination::after_seconds(10.0);
+    for (int i = 0; i < before; ++i) plan_motion(room(), room_valid, q);
+    const MotionResult r = plan_motion(room(), room_valid, q);
+    EXPECT_TRUE(r.exact());
+    std::string out;
+    for (const auto& p : r.path) out += std::to_string(p[0]) + "," + std::to_string(p[1]) + ";";
+    return out;
+  };
+  const std::string a = run(12345, 0), b = run(12345, 0), c = run(999, 0), d = run(12345, 1);
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  EXPECT_NE(a, d);  // the second query of a stream is not the first
+  EXPECT_EQ(run(12345, 1), d);
 }
 
 // Every state of the polyline once, whatever the stride order; one invalid

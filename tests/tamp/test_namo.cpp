@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <fstream>
 #include <iterator>
+#include <atomic>
+#include <sstream>
+#include <thread>
 
 #include "../common/time_scale.hpp"
 #include "ctamp/tamp/solver.hpp"
@@ -232,4 +235,48 @@ TEST(Namo, AGoalOutsideAClosedRoomIsProvenUnsolvable) {
   EXPECT_NE(sol.message.find("no path exists"), std::string::npos) << sol.message;
   ASSERT_FALSE(sol.failures.empty());
   EXPECT_EQ(sol.failures.front().kind, "proven");
+}
+
+namespace {
+// What a plan is, to compare two: its actions, their arguments and efforts,
+// the configurations its motions pass through, and the total.
+std::string plan_signature(const tamp::Solution& s) {
+  std::ostringstream o;
+  o.precision(12);
+  o << tamp::to_string(s.status) << " " << s.total_effort << "\n";
+  for (const auto& a : s.actions) {
+    o << a.name;
+    for (const auto& x : a.args) o << " " << x;
+    o << " effort " << a.effort << " path";
+    for (const auto& q : a.path) o << " " << q.transpose();
+    o << "\n";
+  }
+  return o.str();
+}
+}  // namespace
+
+// One seed, one plan: the same solve twice in one process, the second beside
+// two threads that keep both cores busy, gives the same plan (OMPL's seeds
+// restart with every solve; the motion queries stop at a count of checks,
+// not at a time).
+TEST(Namo, TheSameSeedGivesTheSamePlanTwiceInOneProcessAndUnderLoad) {
+  const io::LoadedScene ls = io::build_scene(io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/namo/long_detour.yaml"));
+  tamp::SolverOptions opt;
+  opt.seed = 5;
+  const tamp::Solution first = tamp::solve(ls, test_support::scaled(opt));
+  ASSERT_EQ(first.status, tamp::Status::kSolved) << first.message;
+  std::atomic<bool> done{false};
+  std::vector<std::thread> load;
+  for (int i = 0; i < 2; ++i) {
+    load.emplace_back([&done] {
+      volatile double x = 1.0;
+      while (!done.load()) x = x * 1.0000001 + 1e-9;
+    });
+  }
+  const tamp::Solution second = tamp::solve(ls, test_support::scaled(opt));
+  done = true;
+  for (auto& t : load) t.join();
+  EXPECT_EQ(plan_signature(first), plan_signature(second));
+  opt.seed = 6;  // and the seed matters: another one plans other paths
+  EXPECT_NE(plan_signature(first), plan_signature(tamp::solve(ls, test_support::scaled(opt))));
 }

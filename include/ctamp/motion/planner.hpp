@@ -87,9 +87,12 @@ bool polyline_valid(const std::vector<Eigen::VectorXd>& path, double resolution,
 /// match, or an unknown planner name (naming the known ones).
 MotionResult plan_motion(const MotionSpace& space, const ValidityFn& valid, const MotionQuery& query);
 
-/// Seeds OMPL and every sampler ctamp makes. OMPL accepts one seed per process,
-/// before the first planner exists; later calls with another seed throw
-/// std::logic_error instead of being silently ignored.
+/// Seeds OMPL and every sampler ctamp makes, and restarts OMPL's stream of
+/// seeds: the queries planned after it, in the same order, give the same
+/// paths, however many were planned before in the process. tamp::solve calls
+/// it at its start. The stream is process-wide: solves that run at the same
+/// time in several threads draw from it in the order the threads get there,
+/// so only solves run one after the other are reproducible.
 void seed_motion_planning(std::uint64_t seed);
 
 /// Figures of one planner in benchmark_motion.
