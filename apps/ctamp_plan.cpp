@@ -45,7 +45,7 @@ nlohmann::json execution_json(const ctamp::execution::ExecutionReport& rep, cons
   j["replan_log"] = json::array();
   for (const auto& r : rep.replan_log)
     j["replan_log"].push_back({{"time", r.time}, {"reason", r.reason}, {"seconds", r.seconds}, {"status", r.status},
-                               {"planned_effort", r.planned_effort}});
+                               {"planned_effort", r.planned_effort}, {"reused_edges", r.reused_edges}});
   j["executed"] = json::array();
   for (const auto& a : rep.executed)
     j["executed"].push_back({{"name", a.name}, {"args", a.args}, {"start", a.start}, {"duration", a.duration},

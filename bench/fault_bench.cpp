@@ -61,7 +61,7 @@ std::string random_fault(std::mt19937_64& rng, double at, std::string& kind) {
   return f.str();
 }
 
-bool g_reuse = true;  // ExecutionOptions::reuse_placements (--no-reuse)
+bool g_reuse = true;  // ExecutionOptions::reuse_placements and reuse_tree (--no-reuse)
 
 Result run_child(const std::string& scene, const std::string& faults, std::uint64_t seed, int attempts, double limit) {
   int fd[2];
@@ -89,6 +89,7 @@ Result run_child(const std::string& scene, const std::string& faults, std::uint6
       eo.solver.time_limit = limit;
       eo.max_attempts = attempts;
       eo.reuse_placements = g_reuse;
+      eo.reuse_tree = g_reuse;
       const auto rep = execution::execute(ls, sim, eo);
       r.ran = true;
       r.succeeded = rep.succeeded;
@@ -144,7 +145,7 @@ int main(int argc, char** argv) {
   app.add_option("--time-limit", limit, "per (re)plan (s)")->capture_default_str();
   app.add_option("--csv", csv, "one row per run");
   bool no_reuse = false;
-  app.add_flag("--no-reuse", no_reuse, "replans do not try the replaced plan's placements first");
+  app.add_flag("--no-reuse", no_reuse, "replans are fresh solves: no placements of the replaced plan tried first, no KTree edges reused");
   CLI11_PARSE(app, argc, argv);
   g_reuse = !no_reuse;
   std::vector<std::string> scenes;

@@ -44,7 +44,7 @@ if(NOT CTAMP_SYMBOLIC_ONLY)
 endif()
 
 if(NOT CTAMP_SYMBOLIC_ONLY)
-  ctamp_add_module(tamp SOURCES tamp/solver.cpp tamp/engine.cpp tamp/goal.cpp tamp/plan_goal.cpp tamp/skills/drive.cpp tamp/skills/fetch.cpp tamp/skills/carry.cpp tamp/skills/builtin.cpp tamp/skill_context.cpp tamp/root_search.cpp tamp/traverse.cpp
+  ctamp_add_module(tamp SOURCES tamp/solver.cpp tamp/engine.cpp tamp/goal.cpp tamp/plan_goal.cpp tamp/skills/drive.cpp tamp/skills/fetch.cpp tamp/skills/carry.cpp tamp/skills/builtin.cpp tamp/skill_context.cpp tamp/root_search.cpp tamp/traverse.cpp tamp/plan_check.cpp tamp/session.cpp
                  tamp/alternatives/relocate.cpp tamp/alternatives/slide.cpp tamp/alternatives/clear_surface.cpp tamp/alternatives/put_down.cpp
                  PUBLIC_DEPS ctamp::motion ctamp::io ctamp::task)
   ctamp_add_module(execution SOURCES execution/conditional.cpp execution/simulated_world.cpp execution/executor.cpp

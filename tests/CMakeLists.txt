@@ -114,7 +114,7 @@ if(TARGET ctamp::tamp)
   # the others run out of their wall-clock budgets there (docs/robustness.md).
   ctamp_add_gtest(test_goal SOURCES tamp/test_goal.cpp tamp/test_traverse.cpp tamp/test_problem_builder.cpp LIBS ctamp::tamp)
   target_compile_definitions(test_goal PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
-  ctamp_add_gtest(test_tamp SOURCES tamp/test_namo.cpp tamp/test_goals_plan.cpp tamp/test_skills.cpp tamp/test_slide.cpp LIBS ctamp::tamp LABEL integration)
+  ctamp_add_gtest(test_tamp SOURCES tamp/test_namo.cpp tamp/test_goals_plan.cpp tamp/test_skills.cpp tamp/test_slide.cpp tamp/test_session.cpp LIBS ctamp::tamp LABEL integration)
   target_compile_definitions(test_tamp PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
   ctamp_add_gtest(test_execution SOURCES execution/test_execution.cpp execution/test_other_robot.cpp
                   LIBS ctamp::execution LABEL integration)

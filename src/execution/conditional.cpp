@@ -40,25 +40,6 @@ std::string to_string(StepStatus s) {
   return "?";
 }
 
-bool within_grasp(const geometry::Isometry& tool, const geometry::Shape& shape, const geometry::Isometry& pose,
-                  double margin) {
-  const Eigen::Vector3d p = pose.inverse() * tool.translation();
-  const Eigen::Vector3d h = shape.half_extents();
-  if (shape.type == geometry::Shape::Type::kCylinder) {
-    return p.head<2>().norm() <= h.x() + margin && std::fabs(p.z()) <= h.z() + margin;
-  }
-  return (p.cwiseAbs() - h).maxCoeff() <= margin;
-}
-
-std::vector<int> touch_links(const robot::RobotModel& model) {
-  std::vector<int> out;
-  for (int l = 0; l < model.num_links(); ++l) {
-    const std::string& n = model.links()[l].name;
-    if (n.find("finger") != std::string::npos || n.find("palm") != std::string::npos) out.push_back(l);
-  }
-  return out;
-}
-
 const io::SceneObject* WorldState::find(const std::string& name) const {
   for (const auto& o : objects)
     if (o.name == name) return &o;
@@ -168,6 +149,7 @@ struct Planner {
   const io::LoadedScene& scene;
   tamp::SolverOptions options;
   int max_depth;
+  tamp::Session* session;  // the nominal plan's, or null
   ConditionalPlan out;
 
   // Index of the arm motion that leaves the tucked pose towards the pick at
@@ -189,7 +171,7 @@ struct Planner {
     b.start = start;
     tamp::SolverOptions o = options;
     o.held_object = start.held;
-    b.plan = tamp::solve(rebase(scene, start), o);
+    b.plan = parent < 0 && session ? session->solve(rebase(scene, start), o) : tamp::solve(rebase(scene, start), o);
     out.branches.push_back(b);
     const int id = b.id;
     if (b.plan.status != tamp::Status::kSolved || depth >= max_depth) return id;
@@ -303,9 +285,9 @@ struct Planner {
 }  // namespace
 
 ConditionalPlan plan_conditional(const io::LoadedScene& scene, const WorldState& start,
-                                 const tamp::SolverOptions& options, int max_depth) {
+                                 const tamp::SolverOptions& options, int max_depth, tamp::Session* session) {
   const auto t0 = std::chrono::steady_clock::now();
-  Planner p{scene, options, max_depth, {}};
+  Planner p{scene, options, max_depth, session, {}};
   p.expand(start, -1, "", {}, 0);
   p.cost(0);
   p.out.planning_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

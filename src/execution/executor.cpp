@@ -9,6 +9,7 @@
 #include "ctamp/motion/robot_motion.hpp"
 #include "ctamp/pddl/parser.hpp"
 #include "ctamp/robot/kinematics.hpp"
+#include "ctamp/tamp/plan_check.hpp"
 #include "ctamp/tamp/goal.hpp"
 
 namespace ctamp::execution {
@@ -21,8 +22,6 @@ using Clock = std::chrono::steady_clock;
 bool is_slide(const tamp::SolvedAction& a) { return a.slide; }
 bool is_motion(const tamp::SolvedAction& a) { return a.name == "move-base" || a.name == "move-arm" || is_slide(a); }
 
-double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
-
 std::string xy(const geometry::Isometry& p) {
   std::ostringstream s;
   s.precision(2);
@@ -30,22 +29,6 @@ std::string xy(const geometry::Isometry& p) {
   return s.str();
 }
 
-// Configurations from a (exclusive) to b (inclusive), no two further apart than
-// `step` in the base position, the base yaw or any joint.
-std::vector<Eigen::VectorXd> densify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double step) {
-  Eigen::VectorXd d = b - a;
-  d[2] = wrap(d[2]);
-  double biggest = d.head<2>().norm();
-  for (int i = 2; i < d.size(); ++i) biggest = std::max(biggest, std::fabs(d[i]));
-  const int n = std::max(1, static_cast<int>(std::ceil(biggest / step)));
-  std::vector<Eigen::VectorXd> out;
-  for (int k = 1; k <= n; ++k) {
-    Eigen::VectorXd q = a + d * (static_cast<double>(k) / n);
-    q[2] = wrap(q[2]);
-    out.push_back(q);
-  }
-  return out;
-}
 
 class Executor {
  public:
@@ -95,6 +78,7 @@ class Executor {
   ExecutionReport rep_;
   WorldState belief_;
   ConditionalPlan plan_;
+  tamp::Session session_;  // the nominal plans' KTree: a replan reuses its valid edges
   int branch_ = 0;
   std::string expected_held_;
   std::string sliding_;  // the object a push or pull is moving with the base: seen moving as expected
@@ -178,58 +162,14 @@ std::string Executor::check(std::size_t idx, const Eigen::VectorXd& q_now, std::
     robot::forward_kinematics(*ls.model, q, data);
     return data.link_poses;
   };
-  std::string held = belief_.held;
+  const std::string& held = belief_.held;
   if (!held.empty() && rm.world().has_object(held)) rm.world().attach(held, ls.groups.tool_link, fk(q_now), touch_);
-  Eigen::VectorXd q = q_now;
-  const auto& a = acts();
-  for (std::size_t i = idx; i < end; ++i) {
-    const auto& act = a[i];
-    if (is_motion(act)) {
-      // What the motion may touch: the object of the next pick, the one just
-      // placed, and whatever the hand touches where the motion starts (a
-      // retreat after a drop or a missed grasp), as the planner allowed.
-      std::vector<std::string> ignore;
-      if (i + 1 < a.size() && a[i + 1].name == "pick") ignore.push_back(a[i + 1].object);
-      if (i > 0 && a[i - 1].name == "place") ignore.push_back(a[i - 1].object);
-      if (is_slide(act)) ignore.push_back(act.object);
-      if (!act.path.empty()) {
-        for (const auto& t : rm.world().touching_movables(fk(i == idx ? q : act.path.front()))) ignore.push_back(t);
-      }
-      std::unique_ptr<motion::RobotMotion> without;
-      const motion::RobotMotion* m = &rm;
-      for (const auto& name : ignore) {
-        if (!rm.world().has_object(name) || name == held) continue;
-        if (!without) without = std::make_unique<motion::RobotMotion>(ls.model, ls.groups, rm.world());
-        if (without->world().has_object(name)) without->world().remove_object(name);
-      }
-      if (without) m = without.get();
-      for (std::size_t k = i == idx ? next_waypoint : 1; k < act.path.size(); ++k) {
-        for (const auto& p : densify(q, act.path[k], opt_.step)) {
-          if (!m->valid(p, geometry::CheckMode::kAll, false)) {
-            const auto hit = m->world().touching_movables(fk(p));
-            std::string who = hit.empty() ? "a static obstacle" : hit.front();
-            return "action " + std::to_string(i) + " (" + act.name + ") would collide with " + who;
-          }
-        }
-        q = act.path[k];
-      }
-      if (is_slide(act) && rm.world().has_object(act.object)) rm.world().set_pose(act.object, act.object_pose);
-    } else if (act.name == "pick") {
-      if (!held.empty()) return "the gripper holds " + held + " at the pick of " + act.object;
-      const io::SceneObject* o = belief_.find(act.object);
-      if (!o || !rm.world().has_object(act.object)) return act.object + " is not in the world model";
-      // Where the look-ahead has it: a place earlier in the plan moved it there.
-      if (!within_grasp(fk(q)[static_cast<std::size_t>(ls.groups.tool_link)], o->shape, rm.world().pose(act.object)))
-        return "action " + std::to_string(i) + " (pick): " + act.object + " is not where its pick expects it";
-      rm.world().attach(act.object, ls.groups.tool_link, fk(q), touch_);
-      held = act.object;
-    } else if (act.name == "place") {
-      if (held.empty()) return "nothing to place at action " + std::to_string(i);
-      rm.world().detach(held, fk(q));
-      held.clear();
-    }
-  }
-  return "";
+  tamp::PlanCheck pc;
+  pc.begin = idx;
+  pc.end = end;
+  pc.next_waypoint = next_waypoint;
+  pc.step = opt_.step;
+  return tamp::plan_conflict(ls, rm, held, q_now, acts(), pc);
 }
 
 bool Executor::replan(const std::string& reason, std::size_t idx) {
@@ -266,7 +206,7 @@ bool Executor::replan(const std::string& reason, std::size_t idx) {
     }
   }
   try {
-    p = plan_conditional(scene_, belief_, so, opt_.max_depth);
+    p = plan_conditional(scene_, belief_, so, opt_.max_depth, opt_.reuse_tree ? &session_ : nullptr);
   } catch (const std::exception& e) {
     return fail("replanning after \"" + reason + "\" failed: " + e.what());
   }
@@ -276,8 +216,10 @@ bool Executor::replan(const std::string& reason, std::size_t idx) {
   r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   r.status = p.branches.empty() ? "none" : tamp::to_string(p.branches[0].plan.status);
   r.planned_effort = p.solved() ? p.branches[0].plan.total_effort : 0.0;
+  r.reused_edges = p.branches.empty() ? 0 : p.branches[0].plan.stats.reused_edges;
   rep_.replan_log.push_back(r);
-  event(idx, "replan", "replanned in " + std::to_string(r.seconds).substr(0, 5) + " s: " + r.status);
+  event(idx, "replan", "replanned in " + std::to_string(r.seconds).substr(0, 5) + " s: " + r.status +
+                           (r.reused_edges > 0 ? ", " + std::to_string(r.reused_edges) + " steps reused" : ""));
   if (!p.solved()) {
     return fail("replanning after \"" + reason + "\" found no plan (" + r.status +
                 "): " + (p.branches.empty() ? std::string() : p.branches[0].plan.message));
@@ -319,7 +261,7 @@ std::string Executor::run_motion(const tamp::SolvedAction& a, std::size_t idx, E
   Eigen::VectorXd q = belief_.q;
   std::string stop;
   for (std::size_t k = 1; k < a.path.size() && stop.empty(); ++k) {
-    const auto steps = densify(q, a.path[k], opt_.step);
+    const auto steps = tamp::densify(q, a.path[k], opt_.step);
     const double seg = timed ? times[k] - times[k - 1] : a.duration / static_cast<double>(a.path.size() - 1);
     for (const auto& p : steps) {
       const double dt = seg / static_cast<double>(steps.size());
@@ -371,7 +313,7 @@ void Executor::finish(ExecutedAction& ex, double duration, double effort, bool c
 
 ExecutionReport Executor::run() {
   try {
-    plan_ = plan_conditional(scene_, belief_, opt_.solver, opt_.max_depth);
+    plan_ = plan_conditional(scene_, belief_, opt_.solver, opt_.max_depth, opt_.reuse_tree ? &session_ : nullptr);
   } catch (const std::exception& e) {
     fail(std::string("no plan: ") + e.what());
     rep_.belief = belief_;

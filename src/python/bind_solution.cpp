@@ -65,6 +65,7 @@ void bind_solution(py::module_& m) {
         d["collision_checks"] = s.stats.collision_checks;
         d["ktree_nodes"] = s.stats.ktree_nodes;
         d["branches_pruned"] = s.stats.branches_pruned;
+        d["reused_edges"] = s.stats.reused_edges;
         d["total_seconds"] = s.stats.total_seconds;
         return d;
       })

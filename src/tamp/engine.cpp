@@ -2,6 +2,7 @@
 // relocation plan, tucking the arm, and the run from the start state.
 #include "engine.hpp"
 #include "problem_builder.hpp"
+#include "ctamp/tamp/plan_check.hpp"
 
 namespace ctamp::tamp::detail {
 
@@ -67,10 +68,7 @@ Engine::Engine(const io::LoadedScene& sc, const SolverOptions& opt) : sc_(sc), o
   };
   tucked_ = opt.tucked.size() == sc.q_start.size() ? opt.tucked : named("tucked", sc.q_start);
   carry_ = named("carry", tucked_);
-  for (int l = 0; l < sc.model->num_links(); ++l) {
-    const std::string& n = sc.model->links()[l].name;
-    if (n.find("finger") != std::string::npos || n.find("palm") != std::string::npos) touch_links_.push_back(l);
-  }
+  touch_links_ = touch_links(*sc.model);
 }
 
 std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(const pddl::Problem& p, bool optimal) {

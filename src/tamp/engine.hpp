@@ -142,6 +142,16 @@ inline FinalState final_state_of(const State& s) {
   return f;
 }
 
+// What a Session (tamp/session.hpp) keeps of its solves for the next one:
+// the root search's KTree, the branch refined on each of its edges (by
+// Refinement::tag) and the KTree nodes exported so far (Solution::ktree,
+// which State::export_node indexes).
+struct Memory {
+  KTree<State> tree;
+  std::vector<Branch> done;
+  std::vector<KTreeNode> exported;
+};
+
 // One solve. It is the SkillContext of the skills it calls: their drives and
 // arm motions are its queries, counted against its budgets.
 class Engine : public SkillContext {
@@ -152,6 +162,11 @@ class Engine : public SkillContext {
   // An effort a plan is known to reach (another solve's): the root search
   // prunes what cannot beat it and finds nothing when nothing does.
   void set_incumbent(double effort) { initial_incumbent_ = effort; }
+  // The tree of earlier solves to search on (a replan); null: a tree of its own.
+  void set_memory(Memory* m) { memory_ = m; }
+  // Whether `b`, refined from `from` in an earlier solve, still runs in this
+  // solve's world (tamp::plan_conflict); `why` says what stops it.
+  bool still_valid(const State& from, const Branch& b, std::string& why) const;
 
   // SkillContext.
   const io::LoadedScene& scene() const override { return sc_; }
@@ -199,8 +214,8 @@ class Engine : public SkillContext {
  private:
   // Traverse from `s` over the root plan TP(s, goal), each action refined by its skill.
   Solution run_plan(const State& s, Clock::time_point t0);
-  // The tree's failed and pruned edges into Solution::failures.
-  void record_failures(const KTree<State>& tree);
+  // The tree's failed and pruned edges from `first_edge` on into Solution::failures.
+  void record_failures(const KTree<State>& tree, int first_edge);
   friend class RootRefiner;
   // The symbolic problem of the goal from `s` (the bridge: objects, places,
   // stances and their cost bounds, what the user skills add); `names` decodes its objects.
@@ -432,6 +447,7 @@ class Engine : public SkillContext {
   Eigen::VectorXd tucked_;
   Eigen::VectorXd carry_;  // the arm while driving with an object in the hand (stow)
   std::vector<int> touch_links_;
+  Memory* memory_ = nullptr;  // set_memory
   int queries_ = 0;
   Solution sol_;
   double incumbent_ = kInf;  // c*: best complete plan of the edge being refined

@@ -4,6 +4,7 @@
 // KTree, bounds it and refines it (skills/builtin.cpp for the shipped
 // domain's actions, SolverOptions::skills for a user's).
 #include "engine.hpp"
+#include "ctamp/tamp/plan_check.hpp"
 
 namespace ctamp::tamp::detail {
 
@@ -27,9 +28,10 @@ std::string state_key(const State& s) {
 
 class RootRefiner : public Refiner<State> {
  public:
-  explicit RootRefiner(Engine& e) : e_(e) {}
+  RootRefiner(Engine& e, std::vector<Branch>& done) : done(done), e_(e), first_of_this_solve_(done.size()) {}
 
-  std::vector<Branch> done;  // Refinement::tag -> the skill's branch (its actions)
+  std::vector<Branch>& done;  // Refinement::tag -> the skill's branch (its actions)
+  int reused_from_earlier = 0;  // edges of earlier solves taken again
 
   std::optional<std::vector<TreeAction>> plan(const State& s) override {
     if (reached(s)) return std::vector<TreeAction>{};
@@ -59,6 +61,19 @@ class RootRefiner : public Refiner<State> {
       }
     }
     return out;
+  }
+
+  // An edge of an earlier solve (Castaman et al., Fig. 2: a replan meets a
+  // state explored before): taken again when its branch still runs in the
+  // world as this solve sees it, else refined anew.
+  bool reusable(const State& from, const TreeAction& a, const Refinement<State>& r) override {
+    if (r.tag < 0 || static_cast<std::size_t>(r.tag) >= done.size()) return false;
+    if (static_cast<std::size_t>(r.tag) >= first_of_this_solve_) return true;  // refined in this world
+    std::string why;
+    const bool ok = e_.still_valid(from, done[static_cast<std::size_t>(r.tag)], why);
+    e_.trace("root plan: %s from an earlier solve %s%s", a.text().c_str(), ok ? "reused" : "not reused: ", why.c_str());
+    reused_from_earlier += ok ? 1 : 0;
+    return ok;
   }
 
   bool reached(const State& s) override { return unmet(e_.goal_, e_.sc_.scene, check_state(s)).empty(); }
@@ -110,10 +125,11 @@ class RootRefiner : public Refiner<State> {
 
  private:
   Engine& e_;
+  std::size_t first_of_this_solve_;  // done[i] for i below it were refined by earlier solves
 };
 
-void Engine::record_failures(const KTree<State>& tree) {
-  for (int e = 0; e < tree.num_edges(); ++e) {
+void Engine::record_failures(const KTree<State>& tree, int first_edge) {
+  for (int e = first_edge; e < tree.num_edges(); ++e) {
     const auto& edge = tree.edge(e);
     if (edge.status == EdgeStatus::kRefined) continue;
     const char* kind = edge.status == EdgeStatus::kPruned          ? "pruned"
@@ -124,18 +140,37 @@ void Engine::record_failures(const KTree<State>& tree) {
   }
 }
 
+bool Engine::still_valid(const State& from, const Branch& b, std::string& why) const {
+  const std::unique_ptr<motion::RobotMotion> rm = motion_for(from);
+  PlanCheck check;
+  check.end = b.actions.size();
+  why = plan_conflict(sc_, *rm, from.held, from.q, b.actions, check);
+  return why.empty();
+}
+
 Solution Engine::run_plan(const State& start, Clock::time_point t0) {
-  KTree<State> tree;
+  Memory own;
+  Memory& mem = memory_ ? *memory_ : own;
+  KTree<State>& tree = mem.tree;
+  // The nodes exported by earlier solves stay (the tree's states point at
+  // them); which of them the plan passes is this solve's to say.
+  sol_.ktree = std::move(mem.exported);
+  for (KTreeNode& n : sol_.ktree) n.on_solution = false;
   State s0 = start;
-  s0.export_node = add_node("start", 0.0, -1, "");
+  const int known = tree.find(state_key(s0));
+  s0.export_node = known >= 0 ? tree.node(known).state.export_node
+                              : add_node(tree.num_nodes() == 0 ? "start" : "observed", 0.0, -1, "");
   const int root = tree.add_root(s0, state_key(s0));
-  RootRefiner refiner(*this);
+  RootRefiner refiner(*this, mem.done);
   TraverseOptions to;
   to.max_attempts = opt_.max_refinements;
   to.max_children = opt_.root_alternatives;
   to.stop = deadline_;
+  const int first_edge = tree.num_edges();  // the edges of earlier solves were reported by them
   const TraverseResult r = traverse(tree, root, refiner, to, root_incumbent_);
-  record_failures(tree);
+  sol_.stats.reused_edges = refiner.reused_from_earlier;
+  record_failures(tree, first_edge);
+  mem.exported = sol_.ktree;
   if (!r.solved) {
     std::string why;
     const bool budget = r.reason == FailureReason::kBudget || out_of_budget(why);
@@ -152,8 +187,8 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
     return finish(proven ? Status::kUnsolvable : Status::kLimitReached, msg + (why.empty() ? "" : " (" + why + ")"), t0);
   }
   for (int e : r.edges) {
-    Branch& b = refiner.done[static_cast<std::size_t>(tree.edge(e).tag)];
-    for (auto& a : b.actions) sol_.actions.push_back(std::move(a));
+    const Branch& b = refiner.done[static_cast<std::size_t>(tree.edge(e).tag)];
+    for (const auto& a : b.actions) sol_.actions.push_back(a);  // copied: a later solve may reuse the edge
     add_moved(sol_.moved_objects, b.moved);
     // The exported nodes of this branch: back from where it ended to where it began.
     const int began = tree.node(tree.edge(e).from).state.export_node;

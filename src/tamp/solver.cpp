@@ -7,6 +7,7 @@
 // The lazy bound prunes; the incumbent c* is the best complete plan found.
 #include "ctamp/tamp/solver.hpp"
 
+#include "ctamp/tamp/session.hpp"
 #include "engine.hpp"
 
 namespace ctamp::tamp {
@@ -34,48 +35,6 @@ std::vector<std::string> unmet_goal(const io::LoadedScene& scene, const Solution
   return unmet(goal, scene.scene, st);
 }
 
-namespace {
-
-Solution run_engine(const io::LoadedScene& scene, const SolverOptions& options, double incumbent) {
-  motion::seed_motion_planning(options.seed);
-  detail::Engine e(scene, options);
-  e.set_incumbent(incumbent);
-  return e.run();
-}
-
-void add_stats(SolverStats& to, const SolverStats& from) {
-  to.task_planner_calls += from.task_planner_calls;
-  to.motion_queries += from.motion_queries;
-  to.lazy_queries += from.lazy_queries;
-  to.collision_checks += from.collision_checks;
-  to.branches_pruned += from.branches_pruned;
-  to.task_seconds += from.task_seconds;
-  to.motion_seconds += from.motion_seconds;
-}
-
-}  // namespace
-
-Solution solve(const io::LoadedScene& scene, const SolverOptions& options) {
-  if (options.mode != Mode::kEffort || !options.baseline_first) return run_engine(scene, options, detail::kInf);
-  const auto t0 = std::chrono::steady_clock::now();
-  SolverOptions first = options;
-  first.mode = Mode::kBlockedOnly;
-  Solution base = run_engine(scene, first, detail::kInf);
-  const bool have = base.status == Status::kSolved;
-  if (options.trace) options.trace(have ? "baseline first: c* = " + std::to_string(base.total_effort) : "baseline first: no plan");
-  // Stopped, or the baseline spent the time: its answer is the solve's (a
-  // time limit of 0 would mean none at all).
-  const double left = options.time_limit - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const bool limited = options.time_limit > 0.0 && options.time_limit < 1e9;  // as Termination reads it
-  if ((limited && !(left > 0.0)) || options.stop.stop_requested()) return base;
-  SolverOptions rest = options;
-  if (limited) rest.time_limit = left;
-  Solution best = run_engine(scene, rest, have ? base.total_effort : detail::kInf);
-  // Nothing cheaper than the baseline's plan: that plan is the answer.
-  if (best.status != Status::kSolved && have) std::swap(best, base);
-  add_stats(best.stats, base.stats);
-  best.stats.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return best;
-}
+Solution solve(const io::LoadedScene& scene, const SolverOptions& options) { return Session().solve(scene, options); }
 
 }  // namespace ctamp::tamp

@@ -357,3 +357,24 @@ TEST(ConditionalPlan, StateAfterFollowsPicksAndPlaces) {
   EXPECT_TRUE(after.find("board")->pose.isApprox(sol.actions[place].object_pose));
   EXPECT_TRUE(after.q.isApprox(sol.actions.back().path.back()));
 }
+
+// A drop while the second object is carried: the replan searches the KTree of
+// the first plan and takes the steps that still hold (the drive back, say)
+// instead of planning them anew; without the tree every step is new. Both
+// reach the goal.
+TEST(Execution, AReplanReusesTheStepsOfTheTreeThatStillHold) {
+  for (bool reuse : {true, false}) {
+    ExecutionOptions opt;
+    opt.reuse_tree = reuse;
+    const Outcome r = run("rearrange/rearrange.yaml", "faults:\n  - {type: drop, at: 0.4}\n", opt);
+    ASSERT_TRUE(r.report.succeeded) << describe(r);
+    ASSERT_EQ(r.report.replan_log.size(), 1u) << describe(r);
+    if (reuse) {
+      EXPECT_GT(r.report.replan_log[0].reused_edges, 0) << describe(r);
+      EXPECT_TRUE(has_event(r.report, "replan", "steps reused")) << describe(r);
+    } else {
+      EXPECT_EQ(r.report.replan_log[0].reused_edges, 0) << describe(r);
+    }
+    EXPECT_TRUE(r.accounting.ok) << describe(r);
+  }
+}

@@ -44,7 +44,7 @@ class Scripted : public Refiner<std::string> {
     if (out.empty()) why = "nothing for " + k, reason = FailureReason::kSampling;
     return out;
   }
-  bool reusable(const std::string& from, const TreeAction& a, const std::string&) override {
+  bool reusable(const std::string& from, const TreeAction& a, const Refinement<std::string>&) override {
     return !invalid[from + "|" + a.text()];
   }
 };

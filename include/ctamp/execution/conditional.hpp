@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ctamp/io/world_builder.hpp"
+#include "ctamp/tamp/session.hpp"
 #include "ctamp/tamp/solver.hpp"
 
 namespace ctamp::execution {
@@ -68,7 +69,11 @@ struct ConditionalPlan {
 /// the scene at every point where it applies, down to `max_depth` levels (a
 /// contingency is not expanded again below a branch that already met it).
 /// Contingencies whose object is already known in `start` are not events any more.
+/// `session` (if given) plans the nominal plan: a replan after an unexpected
+/// event then reuses the edges of the session's earlier solves that still
+/// hold (tamp/session.hpp); the contingency branches are fresh solves.
 ConditionalPlan plan_conditional(const io::LoadedScene& scene, const WorldState& start,
-                                 const tamp::SolverOptions& options, int max_depth = 2);
+                                 const tamp::SolverOptions& options, int max_depth = 2,
+                                 tamp::Session* session = nullptr);
 
 }  // namespace ctamp::execution

@@ -27,6 +27,10 @@ struct ExecutionOptions {
   /// checked against the new state): the part of the old KTree that usually
   /// stays valid after a drop or a new obstacle, and the dearest to sample.
   bool reuse_placements = true;
+  /// A replan searches the KTree of the nominal plans before (a tamp::Session)
+  /// and takes the edges that still run in the world as seen; false: every
+  /// replan is a fresh solve.
+  bool reuse_tree = true;
 };
 
 /// Something the monitor noticed.
@@ -44,6 +48,9 @@ struct ReplanRecord {
   double seconds = 0.0;   ///< planning latency (wall clock)
   std::string status;     ///< of the new plan
   double planned_effort = 0.0;
+  /// Steps of the new plan taken from the KTree of the plans before (still
+  /// valid in the world as seen), not planned anew.
+  int reused_edges = 0;
 };
 
 /// An action as it was executed (possibly cut short).

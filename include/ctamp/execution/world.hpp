@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ctamp/io/scene.hpp"
+#include "ctamp/tamp/plan_check.hpp"
 #include "ctamp/tamp/solver.hpp"
 
 namespace ctamp::execution {
@@ -57,12 +58,8 @@ class World {
   virtual Observation observe() const = 0;
 };
 
-/// True when a tool frame at `tool` can close the fingers on an object of
-/// `shape` at `pose`: the tool point lies within the object's box grown by `margin` (m).
-bool within_grasp(const geometry::Isometry& tool, const geometry::Shape& shape, const geometry::Isometry& pose,
-                  double margin = 0.04);
-
-/// Links that may touch what the gripper closes on (fingers, palm), by name.
-std::vector<int> touch_links(const robot::RobotModel& model);
+// Shared with the engine's reuse of KTree edges (tamp/plan_check.hpp).
+using tamp::touch_links;
+using tamp::within_grasp;
 
 }  // namespace ctamp::execution

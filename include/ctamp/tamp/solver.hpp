@@ -117,6 +117,9 @@ struct SolverStats {
   std::uint64_t collision_checks = 0;
   int ktree_nodes = 0;
   int branches_pruned = 0;
+  /// Root-plan steps taken from an earlier solve's KTree edges, still valid,
+  /// instead of being refined anew (a Session's replan; 0 in a first solve).
+  int reused_edges = 0;
   double task_seconds = 0, motion_seconds = 0, total_seconds = 0;
 };
 

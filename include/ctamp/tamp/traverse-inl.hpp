@@ -128,8 +128,9 @@ class Search {
       const auto& edge = tree_.edge(e);
       if (edge.status != EdgeStatus::kRefined || edge.action.text() != a.text()) continue;
       const auto& child = tree_.node(edge.to);
-      if (!refiner_.reusable(tree_.node(v).state, a, child.state)) continue;
-      out.push_back({{child.state, child.key, edge.cost, edge.replan, edge.tag}, e});
+      Refinement<State> done{child.state, child.key, edge.cost, edge.replan, edge.tag};
+      if (!refiner_.reusable(tree_.node(v).state, a, done)) continue;
+      out.push_back({std::move(done), e});
     }
     result_.reused += static_cast<int>(out.size());
     return out;

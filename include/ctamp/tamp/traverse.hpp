@@ -56,11 +56,13 @@ class Refiner {
     (void)s;
     return true;
   }
-  /// Whether a refined edge of the tree (from `from` by `action` to `to`) may
-  /// be taken again without refining it anew, when a later search (a replan
-  /// from an observed state) meets `from`. Default: yes.
-  virtual bool reusable(const State& from, const TreeAction& action, const State& to) {
-    (void)from, (void)action, (void)to;
+  /// Whether a refined edge of the tree (out of `from` by `action`, with the
+  /// refinement `done` it was refined to: its end state, cost and tag) may be
+  /// taken again without refining it anew, when a later search (a replan from
+  /// an observed state) meets `from`: the place to check it against a world
+  /// that has changed since. Default: yes.
+  virtual bool reusable(const State& from, const TreeAction& action, const Refinement<State>& done) {
+    (void)from, (void)action, (void)done;
     return true;
   }
 };
