@@ -79,7 +79,7 @@ nlohmann::json solution_json(const io::LoadedScene& scene, const tamp::Solution&
   j["stats"] = {{"task_planner_calls", s.task_planner_calls}, {"motion_queries", s.motion_queries},
                 {"lazy_queries", s.lazy_queries},         {"collision_checks", s.collision_checks},
                 {"ktree_nodes", s.ktree_nodes},           {"branches_pruned", s.branches_pruned},
-                {"reused_edges", s.reused_edges},
+                {"reused_edges", s.reused_edges},         {"cached_queries", s.cached_queries},
                 {"task_seconds", s.task_seconds},         {"motion_seconds", s.motion_seconds},
                 {"total_seconds", s.total_seconds}};
   return j;

@@ -72,6 +72,9 @@ struct CollisionWorld::Impl {
     Tag tag;
     int attached_link = -1;
     Isometry attach_offset = Isometry::Identity();
+    // Fingerprint of `shape`, made when first asked and kept (copies too):
+    // a mesh has thousands of numbers. 0: not made yet.
+    std::uint64_t shape_print = 0;
     std::vector<int> touch_links;  // links a carried object may touch (fingers)
     // Its bounding capsule (as a body's), posed while it is carried: a long
     // board in the hand overlaps the base's box in most postures.
@@ -346,6 +349,7 @@ CollisionWorld::CollisionWorld(const CollisionWorld& other) : impl_(std::make_un
   for (const auto& o : other.impl_->objects) {
     if (!o) continue;
     add_object(o->name, o->shape, o->pose, o->movable);
+    impl_->get(o->name).shape_print = o->shape_print;
     if (o->attached_link >= 0) {
       Impl::Object& mine = impl_->get(o->name);
       impl_->remove_from_manager(mine);
@@ -406,6 +410,22 @@ void CollisionWorld::set_pose(const std::string& name, const Isometry& pose) {
 Isometry CollisionWorld::pose(const std::string& name) const { return impl_->get(name).pose; }
 const Shape& CollisionWorld::shape(const std::string& name) const { return impl_->get(name).shape; }
 bool CollisionWorld::is_movable(const std::string& name) const { return impl_->get(name).movable; }
+
+void CollisionWorld::fingerprint(Fingerprint& f) const {
+  for (const auto& o : impl_->objects) {
+    if (!o) continue;
+    if (o->shape_print == 0) {
+      Fingerprint print;
+      print.shape(o->shape);
+      o->shape_print = print.value();
+    }
+    f.text(o->name);
+    f.number(o->shape_print);
+    f.number(o->movable ? 1 : 0);
+    f.number(o->attached_link);
+    f.pose(o->attached_link >= 0 ? o->attach_offset : o->pose);  // an attached object's pose is its link's
+  }
+}
 
 std::vector<std::string> CollisionWorld::object_names() const {
   std::vector<std::string> st, mv;

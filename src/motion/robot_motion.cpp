@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
@@ -110,6 +111,17 @@ RobotMotion::RobotMotion(std::shared_ptr<const robot::RobotModel> model, robot::
     throw std::invalid_argument("RobotMotion: " + std::to_string(limits_.arm_velocity_override.size()) +
                                 " arm velocity overrides for " + std::to_string(arm_q_.size()) + " arm joints");
   }
+}
+
+void RobotMotion::fingerprint(geometry::Fingerprint& f) const {
+  // The model by address: the scenes a solve rebases share one model.
+  f.number(static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(model_.get())));
+  for (double v : {limits_.base_linear_velocity, limits_.base_linear_acceleration, limits_.base_angular_velocity,
+                   limits_.base_angular_acceleration, limits_.arm_acceleration_factor, x_min_, x_max_, y_min_, y_max_,
+                   grid_resolution_})
+    f.number(v);
+  for (double v : limits_.arm_velocity_override) f.number(v);
+  world_.fingerprint(f);
 }
 
 void RobotMotion::set_base_bounds(double x_min, double x_max, double y_min, double y_max) {

@@ -66,6 +66,7 @@ void bind_solution(py::module_& m) {
         d["ktree_nodes"] = s.stats.ktree_nodes;
         d["branches_pruned"] = s.stats.branches_pruned;
         d["reused_edges"] = s.stats.reused_edges;
+        d["cached_queries"] = s.stats.cached_queries;
         d["total_seconds"] = s.stats.total_seconds;
         return d;
       })

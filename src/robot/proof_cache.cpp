@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "ctamp/geometry/fingerprint.hpp"
 #include "ctamp/robot/robot_model.hpp"
 
 namespace ctamp::robot::detail {
@@ -17,50 +18,18 @@ namespace {
 
 constexpr const char* kHeader = "ctamp never-colliding link pairs v1";
 
-class Fnv1a {
- public:
-  void bytes(const void* p, std::size_t n) {
-    const auto* c = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) h_ = (h_ ^ c[i]) * 0x100000001b3ULL;
-  }
-  void number(double v) { bytes(&v, sizeof v); }
-  void number(int v) { bytes(&v, sizeof v); }
-  void text(const std::string& s) {
-    number(static_cast<int>(s.size()));
-    bytes(s.data(), s.size());
-  }
-  void pose(const Isometry& t) {
-    for (int i = 0; i < 16; ++i) number(t.matrix().data()[i]);
-  }
-  std::string hex() const {
-    char out[17];
-    std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h_));
-    return out;
-  }
-
- private:
-  std::uint64_t h_ = 0xcbf29ce484222325ULL;
-};
-
-void shape(Fnv1a& h, const geometry::Shape& s) {
-  h.number(static_cast<int>(s.type));
-  for (int i = 0; i < 3; ++i) h.number(s.box_size[i]);
-  h.number(s.radius), h.number(s.length);
-  if (!s.mesh) return;
-  for (const auto& v : s.mesh->vertices) h.number(v.x()), h.number(v.y()), h.number(v.z());
-  for (const auto& t : s.mesh->triangles) h.number(t[0]), h.number(t[1]), h.number(t[2]);
-}
+using geometry::Fingerprint;
 
 }  // namespace
 
 std::string model_fingerprint(const RobotModel& m, const std::string& parameters) {
-  Fnv1a h;
+  Fingerprint h;
   h.text(kHeader);
   h.text(parameters);
   for (const Link& l : m.links()) {
     h.text(l.name);
     h.number(l.parent_joint);
-    for (const auto& [s, at] : l.collisions) shape(h, s), h.pose(at);
+    for (const auto& [s, at] : l.collisions) h.shape(s), h.pose(at);
   }
   for (const Joint& j : m.joints()) {
     h.text(j.name);

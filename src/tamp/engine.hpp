@@ -11,6 +11,7 @@
 #include <optional>
 #include <random>
 #include <sstream>
+#include <unordered_map>
 
 #include "ctamp/motion/effort.hpp"
 #include "ctamp/motion/robot_motion.hpp"
@@ -142,6 +143,14 @@ inline FinalState final_state_of(const State& s) {
   return f;
 }
 
+// The motion queries a session has answered, by a fingerprint of the query
+// and of the motion layer's world: the effort search after the baseline asks
+// most of the baseline's queries again (all 79 on the cluttered table), and a
+// replan those of the plan it replaces that its event did not change.
+struct QueryCache {
+  std::unordered_map<std::uint64_t, motion::RobotMotionResult> results;
+};
+
 // What a Session (tamp/session.hpp) keeps of its solves for the next one:
 // the root search's KTree, the branch refined on each of its edges (by
 // Refinement::tag) and the KTree nodes exported so far (Solution::ktree,
@@ -164,6 +173,8 @@ class Engine : public SkillContext {
   void set_incumbent(double effort) { initial_incumbent_ = effort; }
   // The tree of earlier solves to search on (a replan); null: a tree of its own.
   void set_memory(Memory* m) { memory_ = m; }
+  // Answers to motion queries shared with other solves; null: none.
+  void set_query_cache(QueryCache* c) { queries_cache_ = c; }
   // Whether `b`, refined from `from` in an earlier solve, still runs in this
   // solve's world (tamp::plan_conflict); `why` says what stops it.
   bool still_valid(const State& from, const Branch& b, std::string& why) const;
@@ -285,14 +296,24 @@ class Engine : public SkillContext {
       q.max_length = std::max(0.0, max_effort) / per_second * limits_.base_linear_velocity;
     }
     const auto t0 = Clock::now();
-    auto r = m.plan(g, from, goal, mode, q, *effort_, {carried});
+    const std::uint64_t key = queries_cache_ ? query_key(m, g, from, goal, mode, carried, share, max_effort) : 0;
+    const motion::RobotMotionResult* known = nullptr;
+    if (queries_cache_) {
+      const auto it = queries_cache_->results.find(key);
+      if (it != queries_cache_->results.end()) known = &it->second;
+    }
+    const bool cached = known != nullptr;
+    auto r = cached ? *known : m.plan(g, from, goal, mode, q, *effort_, {carried});
+    // Not kept when a stop request may have cut it short.
+    if (queries_cache_ && !cached && !opt_.stop.stop_requested()) queries_cache_->results.emplace(key, r);
+    sol_.stats.cached_queries += cached ? 1 : 0;
     sol_.stats.motion_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-    trace("query %s %s: %s%s, effort %.2f, %.2f s%s", g == motion::Group::kBase ? "base" : g == motion::Group::kArm ? "arm" : "body",
+    trace("query %s %s: %s%s, effort %.2f, %.2f s%s%s", g == motion::Group::kBase ? "base" : g == motion::Group::kArm ? "arm" : "body",
           mode == CheckMode::kAll ? "full" : "lazy", motion::to_string(r.status).c_str(),
           r.collision.empty() ? "" : (" (" + r.collision + ")").c_str(), r.effort,
           std::chrono::duration<double>(Clock::now() - t0).count(),
-          g == motion::Group::kBase ? (" (" + xy(from) + " to " + xy(goal) + ")").c_str() : "");
-    sol_.stats.collision_checks += r.validity_checks;
+          g == motion::Group::kBase ? (" (" + xy(from) + " to " + xy(goal) + ")").c_str() : "", cached ? " (answered before)" : "");
+    if (!cached) sol_.stats.collision_checks += r.validity_checks;
     // Refused before any planning (a start or goal in collision, found by two
     // checks): not an attempt. In clutter most grasps are first tried this
     // way, and 20 cups round a can spent an eighth of the attempts on them.
@@ -448,6 +469,12 @@ class Engine : public SkillContext {
   Eigen::VectorXd carry_;  // the arm while driving with an object in the hand (stow)
   std::vector<int> touch_links_;
   Memory* memory_ = nullptr;  // set_memory
+  QueryCache* queries_cache_ = nullptr;  // set_query_cache
+  // The query's fingerprint: the motion layer, the query and this solve's
+  // options that shape an answer (planner, budgets, effort model).
+  std::uint64_t query_key(const motion::RobotMotion& m, motion::Group g, const Eigen::VectorXd& from,
+                          const Eigen::VectorXd& goal, CheckMode mode, double carried, double share,
+                          double max_effort) const;
   int queries_ = 0;
   Solution sol_;
   double incumbent_ = kInf;  // c*: best complete plan of the edge being refined

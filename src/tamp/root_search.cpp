@@ -140,6 +140,19 @@ void Engine::record_failures(const KTree<State>& tree, int first_edge) {
   }
 }
 
+std::uint64_t Engine::query_key(const motion::RobotMotion& m, motion::Group g, const Eigen::VectorXd& from,
+                                 const Eigen::VectorXd& goal, CheckMode mode, double carried, double share,
+                                 double max_effort) const {
+  geometry::Fingerprint f;
+  m.fingerprint(f);
+  f.number(static_cast<int>(g)), f.number(static_cast<int>(mode));
+  f.vector(from), f.vector(goal);
+  f.number(carried), f.number(share), f.number(max_effort);
+  f.text(opt_.planner), f.text(opt_.effort);
+  f.number(opt_.query_time), f.number(opt_.query_checks);
+  return f.value();
+}
+
 bool Engine::still_valid(const State& from, const Branch& b, std::string& why) const {
   const std::unique_ptr<motion::RobotMotion> rm = motion_for(from);
   PlanCheck check;

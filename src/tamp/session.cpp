@@ -13,6 +13,7 @@ struct Session::Trees {
   // By mode and effort model: a baseline's edges are not refinements the
   // effort search may take instead of its own.
   std::map<std::pair<Mode, std::string>, detail::Memory> by_mode;
+  detail::QueryCache queries;  // every solve's, every mode's: the key holds what differs
 };
 
 Session::Session() : trees_(std::make_unique<Trees>()) {}
@@ -28,11 +29,13 @@ int Session::nodes() const {
 
 namespace {
 
-Solution run_engine(const io::LoadedScene& scene, const SolverOptions& options, double incumbent, detail::Memory& memory) {
+Solution run_engine(const io::LoadedScene& scene, const SolverOptions& options, double incumbent, detail::Memory& memory,
+                    detail::QueryCache& queries) {
   motion::seed_motion_planning(options.seed);
   detail::Engine e(scene, options);
   e.set_incumbent(incumbent);
   e.set_memory(&memory);
+  e.set_query_cache(&queries);
   return e.run();
 }
 
@@ -43,6 +46,7 @@ void add_stats(SolverStats& to, const SolverStats& from) {
   to.collision_checks += from.collision_checks;
   to.branches_pruned += from.branches_pruned;
   to.reused_edges += from.reused_edges;
+  to.cached_queries += from.cached_queries;
   to.task_seconds += from.task_seconds;
   to.motion_seconds += from.motion_seconds;
 }
@@ -52,11 +56,11 @@ void add_stats(SolverStats& to, const SolverStats& from) {
 Solution Session::solve(const io::LoadedScene& scene, const SolverOptions& options) {
   auto memory = [&](Mode m) -> detail::Memory& { return trees_->by_mode[{m, options.effort}]; };
   if (options.mode != Mode::kEffort || !options.baseline_first)
-    return run_engine(scene, options, detail::kInf, memory(options.mode));
+    return run_engine(scene, options, detail::kInf, memory(options.mode), trees_->queries);
   const auto t0 = std::chrono::steady_clock::now();
   SolverOptions first = options;
   first.mode = Mode::kBlockedOnly;
-  Solution base = run_engine(scene, first, detail::kInf, memory(Mode::kBlockedOnly));
+  Solution base = run_engine(scene, first, detail::kInf, memory(Mode::kBlockedOnly), trees_->queries);
   const bool have = base.status == Status::kSolved;
   if (options.trace) options.trace(have ? "baseline first: c* = " + std::to_string(base.total_effort) : "baseline first: no plan");
   // Stopped, or the baseline spent the time: its answer is the solve's (a
@@ -66,7 +70,7 @@ Solution Session::solve(const io::LoadedScene& scene, const SolverOptions& optio
   if ((limited && !(left > 0.0)) || options.stop.stop_requested()) return base;
   SolverOptions rest = options;
   if (limited) rest.time_limit = left;
-  Solution best = run_engine(scene, rest, have ? base.total_effort : detail::kInf, memory(Mode::kEffort));
+  Solution best = run_engine(scene, rest, have ? base.total_effort : detail::kInf, memory(Mode::kEffort), trees_->queries);
   // Nothing cheaper than the baseline's plan: that plan is the answer.
   if (best.status != Status::kSolved && have) std::swap(best, base);
   add_stats(best.stats, base.stats);

@@ -94,6 +94,33 @@ TEST(CollisionWorld, MeshAgainstPrimitive) {
   EXPECT_EQ(w.objects_touching("mesh"), std::vector<std::string>{"ball"});
 }
 
+// The key of the motion-query cache: a copy of a world prints the same; an
+// object moved, resized, attached or added prints otherwise.
+TEST(CollisionWorld, FingerprintTellsWorldsApart) {
+  auto print = [](const CollisionWorld& w) {
+    Fingerprint f;
+    w.fingerprint(f);
+    return f.value();
+  };
+  CollisionWorld w = world_with_cube_robot();
+  w.add_object("crate", Shape::box(0.4, 0.4, 0.4), at(1, 0, 0), true);
+  const std::uint64_t first = print(w);
+  EXPECT_EQ(print(CollisionWorld(w)), first);
+  CollisionWorld moved = w;
+  moved.set_pose("crate", at(1.001, 0, 0));
+  EXPECT_NE(print(moved), first);
+  CollisionWorld bigger = world_with_cube_robot();
+  bigger.add_object("crate", Shape::box(0.4, 0.4, 0.5), at(1, 0, 0), true);
+  EXPECT_NE(print(bigger), first);
+  CollisionWorld held = w;
+  held.attach("crate", 0, {at(0.8, 0, 0)});
+  EXPECT_NE(print(held), first);
+  EXPECT_EQ(print(CollisionWorld(held)), print(held));
+  CollisionWorld more = w;
+  more.add_object("wall", Shape::box(0.1, 2, 1), at(2, 0, 0), false);
+  EXPECT_NE(print(more), first);
+}
+
 TEST(CollisionWorld, StaticOnlyIgnoresMovables) {
   CollisionWorld w = world_with_cube_robot();
   w.add_object("wall", Shape::box(0.1, 2, 1), at(2, 0, 0), false);

@@ -70,3 +70,22 @@ TEST(Session, AReplanAfterANewObstacleRefinesOnlyWhatItBlocks) {
   EXPECT_LT(replan.stats.motion_queries, first.stats.motion_queries);
   EXPECT_TRUE(tamp::unmet_goal(seen, replan).empty());
 }
+
+// The effort search after the baseline asks many of the baseline's motion
+// queries again, in the same world: they are answered from the session's
+// cache, and the plan is still valid and no dearer than the baseline's.
+TEST(Session, TheEffortSearchTakesTheBaselinesAnswersFromTheCache) {
+  const io::LoadedScene ls = io::build_scene(rearrange());
+  tamp::SolverOptions opt = test_support::scaled({});
+  tamp::Session session;
+  const tamp::Solution s = session.solve(ls, opt);
+  ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
+  EXPECT_GT(s.stats.cached_queries, 0);
+  EXPECT_LT(s.stats.cached_queries, s.stats.motion_queries);
+  EXPECT_EQ(conflict(ls, s), "");
+  opt.mode = tamp::Mode::kBlockedOnly;
+  const tamp::Solution baseline = tamp::solve(ls, opt);
+  ASSERT_EQ(baseline.status, tamp::Status::kSolved) << baseline.message;
+  EXPECT_EQ(baseline.stats.cached_queries, 0);  // a fresh session, one run: nothing asked twice
+  EXPECT_LE(s.total_effort, baseline.total_effort + 1e-9);
+}

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "ctamp/geometry/fingerprint.hpp"
 #include "ctamp/geometry/shapes.hpp"
 
 namespace ctamp::geometry {
@@ -96,6 +97,9 @@ class CollisionWorld {
   void detach(const std::string& object, const std::vector<Isometry>& link_poses);
   /// The attached objects' names.
   std::vector<std::string> attached() const;
+  /// Adds every object (name, shape, pose, movable, where it is attached) to
+  /// `f`: equal worlds (the robot aside) give equal fingerprints.
+  void fingerprint(Fingerprint& f) const;
 
   // ---- queries (link_poses: world pose of every robot link, from forward kinematics) ----
   /// True if the robot (and what it carries) collides with the objects of `mode`.

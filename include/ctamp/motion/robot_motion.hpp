@@ -60,6 +60,9 @@ class RobotMotion {
 
   /// Workspace bounds of the base (m).
   void set_base_bounds(double x_min, double x_max, double y_min, double y_max);
+  /// Adds what a query's answer depends on besides the query itself (the
+  /// model, the limits, the bounds, the grid, every object of the world) to `f`.
+  void fingerprint(geometry::Fingerprint& f) const;
   MotionSpace space(Group g) const;
   /// The group's coordinates of a full configuration, and back.
   Eigen::VectorXd extract(Group g, const Eigen::VectorXd& q) const;

@@ -120,6 +120,10 @@ struct SolverStats {
   /// Root-plan steps taken from an earlier solve's KTree edges, still valid,
   /// instead of being refined anew (a Session's replan; 0 in a first solve).
   int reused_edges = 0;
+  /// Motion queries answered from the session's cache (asked before, by the
+  /// baseline run or an earlier solve, in the same world): counted in
+  /// motion_queries, not planned again.
+  int cached_queries = 0;
   double task_seconds = 0, motion_seconds = 0, total_seconds = 0;
 };
 
