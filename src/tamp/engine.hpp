@@ -1,7 +1,7 @@
 #pragma once
-// The engine's internals, shared by the files of src/tamp/: the state a
-// branch reaches, a branch, and the Engine that holds one solve's model and
-// data. Not installed: the public face is ctamp/tamp/solver.hpp.
+// The engine's internals, shared by the files of src/tamp/: the Engine that
+// holds one solve's model and data (the state a branch reaches and a branch:
+// state.hpp). Not installed: the public face is ctamp/tamp/solver.hpp.
 #include <algorithm>
 #include <functional>
 #include <chrono>
@@ -21,6 +21,7 @@
 #include "ctamp/tamp/solver.hpp"
 #include "ctamp/tamp/traverse.hpp"
 #include "ctamp/task/search.hpp"
+#include "state.hpp"
 
 namespace ctamp::tamp::detail {
 
@@ -29,14 +30,6 @@ using geometry::CheckMode;
 using geometry::Isometry;
 using Clock = std::chrono::steady_clock;
 
-inline constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Adds the objects of `more` not yet in `moved`, in order: an object slid
-// twice, or moved on two branches of the plan, is one moved object.
-inline void add_moved(std::vector<std::string>& moved, const std::vector<std::string>& more) {
-  for (const auto& o : more)
-    if (std::find(moved.begin(), moved.end(), o) == moved.end()) moved.push_back(o);
-}
 // The farthest a base pose stands from an object it picks or places (m).
 inline constexpr double kPickRadius = 1.1;
 // Exploratory queries (choosing a pick base, trying an approach, the way on
@@ -55,19 +48,6 @@ struct ScopedFlag {
   bool& flag;
 };
 
-struct State : WorldState {
-  State() = default;
-  State(WorldState w, int node) : WorldState(std::move(w)), export_node(node) {}
-  int export_node = -1;  // the exported KTree node (Solution::ktree) that reached it
-};
-
-// The goal's view of a state.
-inline GoalCheckState check_state(const WorldState& s) { return {s.q[0], s.q[1], s.poses, s.held, s.facts}; }
-
-// What identifies a state as a KTree node: base pose, arm, object poses and
-// the held object, to a tenth of a millimetre / milliradian.
-std::string state_key(const State& s);
-
 // Where a refinement stops early: once its cost so far plus `tail` (what
 // is still to come after a drive with the arm tucked, before the place)
 // reaches `cap`; arm motions planned for at most `arm_seconds` (s; <= 0:
@@ -76,14 +56,6 @@ struct RefineLimits {
   double cap = kInf;
   double tail = 0.0;
   double arm_seconds = -1.0;
-};
-
-struct Branch {
-  double cost = kInf;
-  std::vector<SolvedAction> actions;
-  State end;
-  std::vector<std::string> moved;
-  int node = -1;
 };
 
 // The turn about the vertical (rad) that maps an upright shape onto itself; 0
@@ -126,21 +98,6 @@ inline std::string xy(const Eigen::VectorXd& q) {
 // A cost for the task planner, to a millionth (of a second): which of two
 // symbolic plans is cheaper does not hinge on floating-point noise.
 inline double to_micro(double v) { return std::round(v * 1e6) / 1e6; }
-
-
-// The state's geometric facts as the solution reports them.
-inline FinalState final_state_of(const State& s) {
-  FinalState f;
-  f.x = s.q[0], f.y = s.q[1], f.yaw = s.q[2];
-  f.q = s.q;
-  f.held = s.held;
-  f.facts.assign(s.facts.begin(), s.facts.end());
-  for (const auto& [name, pose] : s.poses) {
-    const Eigen::Vector3d p = pose.translation();
-    f.objects[name] = {p.x(), p.y(), p.z(), std::atan2(pose.linear()(1, 0), pose.linear()(0, 0))};
-  }
-  return f;
-}
 
 // One solve. It is the SkillContext of the skills it calls: their drives and
 // arm motions are its queries, counted against its budgets.
