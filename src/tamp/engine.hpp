@@ -369,6 +369,33 @@ class Engine : public SkillContext {
                    const Eigen::VectorXd& place_q, const std::string& object, motion::RobotMotion& rm,
                    Eigen::VectorXd& q, Branch& b, std::vector<SharedMotion>* shared = nullptr,
                    const RefineLimits& limits = {});
+  // relocate's steps (alternatives/relocate.cpp), on the locals they share.
+  struct Placement;
+  struct Relocation;
+  // The pick stances of the object where it is (sampled once per pose and arm, checked again after).
+  std::vector<robot::BaseSample> pick_stances(const Relocation& r);
+  // The stance driven to at the least effort, arm included; false (failure or prune recorded) if none is worth it.
+  bool choose_pick(Relocation& r, std::vector<robot::BaseSample> picks);
+  // findEffectStates: placements sampled (an earlier plan's first) into r.candidates.
+  void sample_placements(Relocation& r);
+  // One placement's checks, cheapest first; true once it is a candidate (`place` may turn as held).
+  bool try_placement(Relocation& r, Isometry& place, int attempt, const PlacementHint* hint);
+  // A placement dropped: counted by reason, a hint's traced.
+  void drop_placement(Relocation& r, const Isometry& place, bool hinted, const char* why) const;
+  // The drop stances of `place`: the hint's, the pick's carried along, else sampled.
+  std::vector<robot::BaseSample> drop_stances(const Relocation& r, Isometry& place, const motion::RobotMotion& m2,
+                                              int attempt, const PlacementHint* hint);
+  // Appends `stance` to `places` if it holds the object at `place` in the pick's grasp, free.
+  bool reuse_stance(const Relocation& r, const Eigen::VectorXd& stance, const motion::RobotMotion& m2, Isometry& place,
+                    std::vector<robot::BaseSample>& places) const;
+  // The lazy effort of the way on from `drop` (0 if none found); none if `place` stands in it.
+  std::optional<double> clear_of_way_on(const Relocation& r, const Isometry& place, const robot::BaseSample& drop,
+                                        const motion::RobotMotion& m2);
+  // The candidates refined, most promising first, into `best` (the drive to the pick shared).
+  void refine_placements(Relocation& r, int parent, std::vector<Branch>& best);
+  // TP and its refinement for one placement, into `b`.
+  bool refine_placement(const Relocation& r, const Placement& cand, int parent, std::vector<SharedMotion>& shared,
+                        Branch& b);
 
   const io::LoadedScene& sc_;
   SolverOptions opt_;
