@@ -396,6 +396,17 @@ class Engine : public SkillContext {
   // TP and its refinement for one placement, into `b`.
   bool refine_placement(const Relocation& r, const Placement& cand, int parent, std::vector<SharedMotion>& shared,
                         Branch& b);
+  // clear_on_surface's steps (alternatives/clear_surface.cpp), on the locals they share.
+  struct Clearing;
+  // The pick from where the robot stands (IK answers, a short look at each approach); false with the failure recorded.
+  bool surface_pick(Clearing& c, const motion::RobotMotion& rm, std::vector<std::string>* approach_blocked_by);
+  // The volume to keep clear and the part of the surface within the arm's reach; false if none is.
+  bool place_region(Clearing& c);
+  // findEffectStates for one place drawn: the arm's configuration there, if it is free, reachable and off the path.
+  std::optional<Eigen::VectorXd> free_place(const Clearing& c, const Isometry& place);
+  // TP and its refinement for one place, into `b`.
+  bool refine_clearing(const Clearing& c, const Eigen::VectorXd& place_q, int parent, std::vector<SharedMotion>& shared,
+                       Branch& b);
 
   const io::LoadedScene& sc_;
   SolverOptions opt_;
