@@ -173,6 +173,23 @@ pddl::Problem Engine::relocation_problem(const std::string& object,
 }
 
 
+// One symbolic relocation plan being refined (Engine::refine_plan): what it
+// refines and where it has got to.
+struct Engine::PlanRefinement {
+  const std::vector<std::pair<std::string, std::vector<std::string>>>& plan;
+  const std::map<std::string, Eigen::VectorXd>& bases;
+  const Eigen::VectorXd& pick_q;
+  const Eigen::VectorXd& place_q;
+  const std::string& object;
+  motion::RobotMotion& rm;
+  Eigen::VectorXd& q;
+  Branch& b;
+  std::vector<SharedMotion>* shared;
+  const RefineLimits& limits;
+  double carried = 0.0;
+  bool placed = false, held = false, carried_to = false;  // carried_to: driven with the object
+};
+
 // Refines a symbolic relocation plan: move-base by full queries, move-arm to the
 // IK answer of the next pick or place (or back to tucked), pick attaches, place
 // detaches. Where the arm is not yet at the configuration a pick or place
@@ -182,129 +199,147 @@ bool Engine::refine_plan(const std::vector<std::pair<std::string, std::vector<st
                          const Eigen::VectorXd& place_q, const std::string& object, motion::RobotMotion& rm,
                          Eigen::VectorXd& q, Branch& b, std::vector<SharedMotion>* shared,
                          const RefineLimits& limits) {
-  const io::SceneObject* so = sc_.scene.find_object(object);
-  double carried = 0.0;
+  PlanRefinement p{plan, bases, pick_q, place_q, object, rm, q, b, shared, limits};
   b.cost = 0.0;
-  bool placed = false, held = false, carried_to = false;  // carried_to: driven with the object
-  // A full query, or the same one planned by an earlier refinement sharing `shared`.
-  auto planned = [&](motion::Group g, const Eigen::VectorXd& goal, bool ignore_object) {
-    // The short look is for the place's arm motions only: the pick's are the
-    // same for every placement, and cutting them short would lose them all.
-    const double seconds = g == motion::Group::kArm && (carried_to || placed) ? limits.arm_seconds : -1.0;
-    // A drive before the place: `tail` is still to come after it.
-    const double max_effort = g == motion::Group::kBase && !placed ? limits.cap - b.cost - limits.tail : kInf;
-    const bool share = shared && !placed;
-    if (share) {
-      for (const SharedMotion& m : *shared) {
-        if (m.group == g && m.ignore_object == ignore_object && m.held == held && m.from.size() == q.size() &&
-            m.goal.size() == goal.size() &&
-            (m.from - q).norm() < 1e-12 && (m.goal - goal).norm() < 1e-12) {
-          return m.result;
-        }
-      }
-    }
-    motion::RobotMotionResult r;
-    if (ignore_object) {
-      motion::RobotMotion without(sc_.model, sc_.groups, rm.world(), limits_);
-      without.world().remove_object(object);
-      r = query(without, g, q, goal, CheckMode::kAll, carried, seconds, max_effort);
-    } else {
-      r = query(rm, g, q, goal, CheckMode::kAll, carried, seconds, max_effort);
-    }
-    if (share && r.exact()) shared->push_back({g, q, goal, ignore_object, held, r});
-    return r;
-  };
-  auto arm_to = [&](const Eigen::VectorXd& goal_q, bool ignore_object, const std::string& from,
-                    const std::string& to) -> bool {
-    if ((rm.extract(motion::Group::kArm, q) - rm.extract(motion::Group::kArm, goal_q)).norm() < 1e-9) return true;
-    const motion::RobotMotionResult r = planned(motion::Group::kArm, rm.extract(motion::Group::kArm, goal_q), ignore_object);
-    if (!r.exact()) {
-      failures_.push_back(object + ": no arm motion to " + to + " (" + motion::to_string(r.status) + ")");
-      return false;
-    }
-    SolvedAction act{"move-arm", {from, to}, r.trajectory.duration(), r.effort, r.path, r.trajectory, {}, Isometry::Identity()};
-    b.cost += act.effort;
-    b.actions.push_back(std::move(act));
-    q = r.path.back();
-    return true;
-  };
   for (std::size_t k = 0; k < plan.size(); ++k) {
     const auto& [name, args] = plan[k];
     if (name == "move-base") {
-      const auto it = bases.find(args[1]);
-      if (it == bases.end()) return false;
-      const Eigen::VectorXd target = it->second.head<3>();
-      if ((q.head<3>() - target).norm() < 1e-9) continue;
-      const motion::RobotMotionResult r = planned(motion::Group::kBase, target, false);
-      if (!r.exact()) {
-        if (r.status == motion::MotionStatus::kTooLong) {
-          trace("relocation of %s stopped: the drive to %s is too long to beat c*", object.c_str(), args[1].c_str());
-          ++sol_.stats.branches_pruned;
-          return false;
-        }
-        failures_.push_back(object + ": no collision-free base motion to " + args[1]);
-        return false;
-      }
-      SolvedAction act{"move-base", args, r.trajectory.duration(), r.effort, r.path, r.trajectory, {}, Isometry::Identity()};
-      b.cost += act.effort;
-      b.actions.push_back(std::move(act));
-      q = r.path.back();
-      carried_to = carried_to || held;
-      // With the arm tucked, before the place: all of `tail` (out to the place,
-      // the release, back to tucked, which the problem's goal asks) is to come.
-      const bool tucked_now =
-          (rm.extract(motion::Group::kArm, q) - rm.extract(motion::Group::kArm, tucked_)).norm() < 1e-9;
-      if (!placed && tucked_now && b.cost + limits.tail >= limits.cap) {
-        trace("relocation of %s stopped after the drive to %s (%.2f + %.2f to come >= %.2f)", object.c_str(),
-              args[1].c_str(), b.cost, limits.tail, limits.cap);
-        ++sol_.stats.branches_pruned;
-        return false;
-      }
+      if (!refine_drive(p, args)) return false;
     } else if (name == "move-arm") {
-      // Extended means the IK answer of the next pick or place; tucked the start arm.
-      Eigen::VectorXd goal_q = tucked_;
-      bool next_pick = false;
-      if (args[1] == "extended") {
-        for (std::size_t j = k + 1; j < plan.size(); ++j) {
-          if (plan[j].first == "pick") goal_q = pick_q, next_pick = true;
-          if (plan[j].first == "place") goal_q = place_q;
-          if (plan[j].first == "pick" || plan[j].first == "place") break;
-        }
-      }
-      goal_q.head<3>() = q.head<3>();
-      // The fingers close on the object: the approach before a pick and the
-      // retreat after a place may touch it, so those motions ignore it.
-      const bool retreat = args[1] == "tucked" && k > 0 && plan[k - 1].first == "place";
-      if (!arm_to(goal_q, next_pick || retreat, args[0], args[1])) return false;
+      if (!refine_arm_action(p, k)) return false;
     } else if (name == "pick" || name == "place") {
-      const bool pick = name == "pick";
-      Eigen::VectorXd need = pick ? pick_q : place_q;
-      need.head<3>() = q.head<3>();
-      if (!arm_to(need, pick, "extended", "extended")) return false;
-      robot::KinematicsData data = sc_.model->make_data();
-      robot::forward_kinematics(*sc_.model, q, data);
-      SolvedAction act;
-      act.name = name;
-      act.args = args;
-      act.object = object;
-      if (pick) {
-        rm.world().attach(object, sc_.groups.tool_link, data.link_poses, touch_links_);
-        held = true;
-        carried = so ? so->mass : 0.0;
-        act.duration = sc_.scene.durations.grasp;
-        act.effort = effort_->action(motion::DiscreteAction::kGrasp);
-      } else {
-        rm.world().detach(object, data.link_poses);
-        carried = 0.0;
-        placed = true;
-        act.object_pose = rm.world().pose(object);
-        act.duration = sc_.scene.durations.release;
-        act.effort = effort_->action(motion::DiscreteAction::kRelease);
-      }
-      b.cost += act.effort;
-      b.actions.push_back(std::move(act));
+      if (!refine_hand(p, name, args)) return false;
     }
   }
+  return true;
+}
+
+motion::RobotMotionResult Engine::planned_motion(PlanRefinement& p, motion::Group g, const Eigen::VectorXd& goal,
+                                                 bool ignore_object) {
+  // The short look is for the place's arm motions only: the pick's are the
+  // same for every placement, and cutting them short would lose them all.
+  const double seconds = g == motion::Group::kArm && (p.carried_to || p.placed) ? p.limits.arm_seconds : -1.0;
+  // A drive before the place: `tail` is still to come after it.
+  const double max_effort = g == motion::Group::kBase && !p.placed ? p.limits.cap - p.b.cost - p.limits.tail : kInf;
+  const bool share = p.shared && !p.placed;
+  if (share) {
+    for (const SharedMotion& m : *p.shared) {
+      if (m.group == g && m.ignore_object == ignore_object && m.held == p.held && m.from.size() == p.q.size() &&
+          m.goal.size() == goal.size() &&
+          (m.from - p.q).norm() < 1e-12 && (m.goal - goal).norm() < 1e-12) {
+        return m.result;
+      }
+    }
+  }
+  motion::RobotMotionResult r;
+  if (ignore_object) {
+    motion::RobotMotion without(sc_.model, sc_.groups, p.rm.world(), limits_);
+    without.world().remove_object(p.object);
+    r = query(without, g, p.q, goal, CheckMode::kAll, p.carried, seconds, max_effort);
+  } else {
+    r = query(p.rm, g, p.q, goal, CheckMode::kAll, p.carried, seconds, max_effort);
+  }
+  if (share && r.exact()) p.shared->push_back({g, p.q, goal, ignore_object, p.held, r});
+  return r;
+}
+
+bool Engine::refine_arm_to(PlanRefinement& p, const Eigen::VectorXd& goal_q, bool ignore_object, const std::string& from,
+                           const std::string& to) {
+  motion::RobotMotion& rm = p.rm;
+  if ((rm.extract(motion::Group::kArm, p.q) - rm.extract(motion::Group::kArm, goal_q)).norm() < 1e-9) return true;
+  const motion::RobotMotionResult r = planned_motion(p, motion::Group::kArm, rm.extract(motion::Group::kArm, goal_q), ignore_object);
+  if (!r.exact()) {
+    failures_.push_back(p.object + ": no arm motion to " + to + " (" + motion::to_string(r.status) + ")");
+    return false;
+  }
+  SolvedAction act{"move-arm", {from, to}, r.trajectory.duration(), r.effort, r.path, r.trajectory, {}, Isometry::Identity()};
+  p.b.cost += act.effort;
+  p.b.actions.push_back(std::move(act));
+  p.q = r.path.back();
+  return true;
+}
+
+bool Engine::refine_drive(PlanRefinement& p, const std::vector<std::string>& args) {
+  const auto it = p.bases.find(args[1]);
+  if (it == p.bases.end()) return false;
+  const Eigen::VectorXd target = it->second.head<3>();
+  if ((p.q.head<3>() - target).norm() < 1e-9) return true;
+  const motion::RobotMotionResult r = planned_motion(p, motion::Group::kBase, target, false);
+  if (!r.exact()) {
+    if (r.status == motion::MotionStatus::kTooLong) {
+      trace("relocation of %s stopped: the drive to %s is too long to beat c*", p.object.c_str(), args[1].c_str());
+      ++sol_.stats.branches_pruned;
+      return false;
+    }
+    failures_.push_back(p.object + ": no collision-free base motion to " + args[1]);
+    return false;
+  }
+  SolvedAction act{"move-base", args, r.trajectory.duration(), r.effort, r.path, r.trajectory, {}, Isometry::Identity()};
+  p.b.cost += act.effort;
+  p.b.actions.push_back(std::move(act));
+  p.q = r.path.back();
+  p.carried_to = p.carried_to || p.held;
+  // With the arm tucked, before the place: all of `tail` (out to the place,
+  // the release, back to tucked, which the problem's goal asks) is to come.
+  const bool tucked_now =
+      (p.rm.extract(motion::Group::kArm, p.q) - p.rm.extract(motion::Group::kArm, tucked_)).norm() < 1e-9;
+  if (!p.placed && tucked_now && p.b.cost + p.limits.tail >= p.limits.cap) {
+    trace("relocation of %s stopped after the drive to %s (%.2f + %.2f to come >= %.2f)", p.object.c_str(),
+          args[1].c_str(), p.b.cost, p.limits.tail, p.limits.cap);
+    ++sol_.stats.branches_pruned;
+    return false;
+  }
+  return true;
+}
+
+bool Engine::refine_arm_action(PlanRefinement& p, std::size_t k) {
+  const auto& plan = p.plan;
+  const std::vector<std::string>& args = plan[k].second;
+  // Extended means the IK answer of the next pick or place; tucked the start arm.
+  Eigen::VectorXd goal_q = tucked_;
+  bool next_pick = false;
+  if (args[1] == "extended") {
+    for (std::size_t j = k + 1; j < plan.size(); ++j) {
+      if (plan[j].first == "pick") goal_q = p.pick_q, next_pick = true;
+      if (plan[j].first == "place") goal_q = p.place_q;
+      if (plan[j].first == "pick" || plan[j].first == "place") break;
+    }
+  }
+  goal_q.head<3>() = p.q.head<3>();
+  // The fingers close on the object: the approach before a pick and the
+  // retreat after a place may touch it, so those motions ignore it.
+  const bool retreat = args[1] == "tucked" && k > 0 && plan[k - 1].first == "place";
+  return refine_arm_to(p, goal_q, next_pick || retreat, args[0], args[1]);
+}
+
+bool Engine::refine_hand(PlanRefinement& p, const std::string& name, const std::vector<std::string>& args) {
+  const bool pick = name == "pick";
+  Eigen::VectorXd need = pick ? p.pick_q : p.place_q;
+  need.head<3>() = p.q.head<3>();
+  if (!refine_arm_to(p, need, pick, "extended", "extended")) return false;
+  robot::KinematicsData data = sc_.model->make_data();
+  robot::forward_kinematics(*sc_.model, p.q, data);
+  SolvedAction act;
+  act.name = name;
+  act.args = args;
+  act.object = p.object;
+  if (pick) {
+    const io::SceneObject* so = sc_.scene.find_object(p.object);
+    p.rm.world().attach(p.object, sc_.groups.tool_link, data.link_poses, touch_links_);
+    p.held = true;
+    p.carried = so ? so->mass : 0.0;
+    act.duration = sc_.scene.durations.grasp;
+    act.effort = effort_->action(motion::DiscreteAction::kGrasp);
+  } else {
+    p.rm.world().detach(p.object, data.link_poses);
+    p.carried = 0.0;
+    p.placed = true;
+    act.object_pose = p.rm.world().pose(p.object);
+    act.duration = sc_.scene.durations.release;
+    act.effort = effort_->action(motion::DiscreteAction::kRelease);
+  }
+  p.b.cost += act.effort;
+  p.b.actions.push_back(std::move(act));
   return true;
 }
 

@@ -369,6 +369,20 @@ class Engine : public SkillContext {
                    const Eigen::VectorXd& place_q, const std::string& object, motion::RobotMotion& rm,
                    Eigen::VectorXd& q, Branch& b, std::vector<SharedMotion>* shared = nullptr,
                    const RefineLimits& limits = {});
+  // refine_plan's steps, one per kind of action, on the plan being refined.
+  struct PlanRefinement;
+  // A full query from p.q, or the same one a sibling refinement planned (p.shared).
+  motion::RobotMotionResult planned_motion(PlanRefinement& p, motion::Group g, const Eigen::VectorXd& goal,
+                                           bool ignore_object);
+  // A move-arm to goal_q appended, unless the arm is there.
+  bool refine_arm_to(PlanRefinement& p, const Eigen::VectorXd& goal_q, bool ignore_object, const std::string& from,
+                     const std::string& to);
+  // move-base to the plan's base pose; stops the refinement once it cannot beat the cap.
+  bool refine_drive(PlanRefinement& p, const std::vector<std::string>& args);
+  // move-arm of plan[k]: to the next pick's or place's configuration, or tucked.
+  bool refine_arm_action(PlanRefinement& p, std::size_t k);
+  // pick (attach) or place (detach), the arm first brought to its configuration.
+  bool refine_hand(PlanRefinement& p, const std::string& name, const std::vector<std::string>& args);
   // relocate's steps (alternatives/relocate.cpp), on the locals they share.
   struct Placement;
   struct Relocation;
