@@ -172,6 +172,16 @@ class Engine : public SkillContext {
   // `only`: every place on that surface; else on any surface or the floor.
   Branch carry_and_put_down(const State& s, const Isometry& obj_in_tool, const io::Surface* only = nullptr,
                             std::vector<Branch>* alternatives = nullptr);
+  // put_down's steps (alternatives/put_down.cpp).
+  // The replaced plan's release postures swung round the first arm joint: (object pose, configuration) pairs.
+  std::vector<std::pair<Isometry, Eigen::VectorXd>> release_postures(const State& s, const Isometry& obj_in_tool,
+                                                                     double half_z) const;
+  // The surface `place` is over, raised onto it ("floor" if none).
+  std::string onto_surface(const io::SceneObject& so, Isometry& place) const;
+  struct CarryStance;
+  // carry_and_put_down's places (on `only`, else surfaces and floor in turn), each with a stance that holds it.
+  std::vector<CarryStance> carry_stances(const State& s, const Isometry& obj_in_tool, const io::Surface* only,
+                                         int& sampled, int& no_stance);
   // From q (the object held, attached in rm's world): the arm out to place_q,
   // the release, the arm back to tucked. Appends to b; false (with `why`) if
   // an arm motion fails.

@@ -21,30 +21,7 @@ Branch Engine::put_down(const State& s) {
   const double half_z = so->shape.half_extents().z();
   std::uniform_real_distribution<double> ur(0.35, 0.95), uang(-M_PI / 2, M_PI / 2), uyaw(-M_PI, M_PI);
   const double heading = s.q[2];
-  // First the arm postures of the replaced plan's releases of this object
-  // (SolverOptions::placement_hints), here where the robot stands: in the same
-  // grasp they hold it at the floor beside the robot, where sampled places
-  // with any yaw are mostly out of the arm's reach.
-  std::vector<std::pair<Isometry, Eigen::VectorXd>> postures;
-  if (auto h = opt_.placement_hints.find(obj); h != opt_.placement_hints.end()) {
-    const std::vector<int> arm = robot::arm_q_indices(*sc_.model, sc_.groups);
-    const robot::Joint& first = sc_.model->joints()[sc_.groups.arm_joints.front()];
-    for (const PlacementHint& ph : h->second) {
-      if (ph.robot.size() != s.q.size() || arm.empty()) continue;
-      // The same posture swung round the first arm joint (a vertical axis
-      // keeps the object upright, the check below says whether it is): spots
-      // all round the robot at the same reach.
-      for (int k = 0; k < 8; ++k) {
-        Eigen::VectorXd q = s.q;
-        for (int i : arm) q[i] = ph.robot[i];
-        q[arm.front()] = std::remainder(ph.robot[arm.front()] + k * M_PI / 4, 2.0 * M_PI);
-        if (q[arm.front()] < first.lower[0] || q[arm.front()] > first.upper[0]) continue;
-        robot::forward_kinematics(*sc_.model, q, data);
-        const Isometry at = data.link_poses[sc_.groups.tool_link] * obj_in_tool;
-        if (at.linear()(2, 2) > 0.999 && std::abs(at.translation().z() - half_z) < 0.02) postures.emplace_back(at, q);
-      }
-    }
-  }
+  const std::vector<std::pair<Isometry, Eigen::VectorXd>> postures = release_postures(s, obj_in_tool, half_z);
   int tried = 0, no_ik = 0, in_collision = 0, no_motion = 0, found = 0;
   std::string last_motion;
   for (int attempt = 0; attempt < 300 && found < opt_.placements_per_object && tried < 3 * opt_.placements_per_object;
@@ -57,18 +34,7 @@ Branch Engine::put_down(const State& s) {
     // Upright (objects stand on their z axis), any yaw; the grasp stays as it is.
     place.linear() = Eigen::AngleAxisd(uyaw(rng_), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     place.translation() << s.q[0] + r * std::cos(a), s.q[1] + r * std::sin(a), half_z;
-    // On a surface when the spot is over one (a small object may be out of the
-    // arm's reach on the floor but not on a table), else on the floor.
-    std::string on = "floor";
-    for (const auto& sf : sc_.scene.surfaces) {
-      const Eigen::Vector3d c = place.translation();
-      const double m = so->shape.half_extents().head<2>().norm();
-      if (c.x() - m >= sf.x_min && c.x() + m <= sf.x_max && c.y() - m >= sf.y_min && c.y() + m <= sf.y_max &&
-          sf.z + half_z + 1e-3 > place.translation().z()) {
-        place.translation().z() = sf.z + half_z + 1e-3;
-        on = sf.name;
-      }
-    }
+    std::string on = onto_surface(*so, place);
     if (posed) place = postures[static_cast<std::size_t>(attempt)].first;
     if (!in_workspace(place.translation(), 0.0)) {
       continue;
@@ -107,6 +73,53 @@ Branch Engine::put_down(const State& s) {
     }
   }
   return best;
+}
+
+std::vector<std::pair<Isometry, Eigen::VectorXd>> Engine::release_postures(const State& s, const Isometry& obj_in_tool,
+                                                                           double half_z) const {
+  // First the arm postures of the replaced plan's releases of this object
+  // (SolverOptions::placement_hints), here where the robot stands: in the same
+  // grasp they hold it at the floor beside the robot, where sampled places
+  // with any yaw are mostly out of the arm's reach.
+  std::vector<std::pair<Isometry, Eigen::VectorXd>> postures;
+  auto h = opt_.placement_hints.find(s.held);
+  if (h == opt_.placement_hints.end()) return postures;
+  robot::KinematicsData data = sc_.model->make_data();
+  const std::vector<int> arm = robot::arm_q_indices(*sc_.model, sc_.groups);
+  const robot::Joint& first = sc_.model->joints()[sc_.groups.arm_joints.front()];
+  for (const PlacementHint& ph : h->second) {
+    if (ph.robot.size() != s.q.size() || arm.empty()) continue;
+    // The same posture swung round the first arm joint (a vertical axis
+    // keeps the object upright, the check below says whether it is): spots
+    // all round the robot at the same reach.
+    for (int k = 0; k < 8; ++k) {
+      Eigen::VectorXd q = s.q;
+      for (int i : arm) q[i] = ph.robot[i];
+      q[arm.front()] = std::remainder(ph.robot[arm.front()] + k * M_PI / 4, 2.0 * M_PI);
+      if (q[arm.front()] < first.lower[0] || q[arm.front()] > first.upper[0]) continue;
+      robot::forward_kinematics(*sc_.model, q, data);
+      const Isometry at = data.link_poses[sc_.groups.tool_link] * obj_in_tool;
+      if (at.linear()(2, 2) > 0.999 && std::abs(at.translation().z() - half_z) < 0.02) postures.emplace_back(at, q);
+    }
+  }
+  return postures;
+}
+
+std::string Engine::onto_surface(const io::SceneObject& so, Isometry& place) const {
+  // On a surface when the spot is over one (a small object may be out of the
+  // arm's reach on the floor but not on a table), else on the floor.
+  const double half_z = so.shape.half_extents().z();
+  std::string on = "floor";
+  for (const auto& sf : sc_.scene.surfaces) {
+    const Eigen::Vector3d c = place.translation();
+    const double m = so.shape.half_extents().head<2>().norm();
+    if (c.x() - m >= sf.x_min && c.x() + m <= sf.x_max && c.y() - m >= sf.y_min && c.y() + m <= sf.y_max &&
+        sf.z + half_z + 1e-3 > place.translation().z()) {
+      place.translation().z() = sf.z + half_z + 1e-3;
+      on = sf.name;
+    }
+  }
+  return on;
 }
 
 bool Engine::place_held(motion::RobotMotion& rm, const std::string& obj, const Eigen::VectorXd& q,
@@ -154,6 +167,13 @@ bool Engine::place_held(motion::RobotMotion& rm, const std::string& obj, const E
   return true;
 }
 
+// A place to carry the held object to and the stance that holds it there.
+struct Engine::CarryStance {
+  Isometry place;
+  robot::BaseSample base;
+  std::string on;  // the surface's name, or "floor"
+};
+
 // put_down's fallback, where nothing beside the robot is in the arm's reach
 // (it holds the object mid-drive, away from the surfaces): places on the
 // scene's surfaces and on the floor round the robot, each with a stance that
@@ -164,18 +184,56 @@ Branch Engine::carry_and_put_down(const State& s, const Isometry& obj_in_tool, c
   Branch best;
   const std::string obj = s.held;
   const io::SceneObject* so = sc_.scene.find_object(obj);
+  int sampled = 0, no_stance = 0;
+  std::vector<CarryStance> stances = carry_stances(s, obj_in_tool, only, sampled, no_stance);
+  std::sort(stances.begin(), stances.end(), [&](const CarryStance& a, const CarryStance& b) {
+    return base_bound(s.q, a.base.q) < base_bound(s.q, b.base.q);
+  });
+  int refined = 0;
+  std::string last;
+  for (const CarryStance& st : stances) {
+    if (refined >= 3 || (best.cost < kInf && effort_bound(s.q, st.base.q) >= best.cost)) break;
+    std::string why;
+    if (out_of_budget(why)) break;
+    ++refined;
+    auto rm = motion_for(s);
+    auto drive = query(*rm, motion::Group::kBase, s.q, st.base.q.head<3>(), CheckMode::kAll, so->mass);
+    if (!drive.exact()) {
+      last = "no drive there carrying it (" + motion::to_string(drive.status) + ")";
+      continue;
+    }
+    Branch b;
+    b.cost = drive.effort;
+    b.end = s;
+    b.actions.push_back({"move-base", {"current", "bp-place"}, drive.trajectory.duration(), drive.effort, drive.path,
+                         drive.trajectory, {}, Isometry::Identity()});
+    if (!place_held(*rm, obj, drive.path.back(), st.base.q, st.on, b, why)) {
+      last = "no arm motion " + why;
+      continue;
+    }
+    trace("carrying %s to (%.2f, %.2f, %.2f) to put it down: cost %.2f", obj.c_str(), st.place.translation().x(),
+          st.place.translation().y(), st.place.translation().z(), b.cost);
+    if (alternatives) alternatives->push_back(b);
+    if (b.cost < best.cost) best = std::move(b);
+  }
+  if (best.cost == kInf) {
+    failures_.push_back("no place to carry " + obj + " to and put it down (" + std::to_string(sampled) + " free places, " +
+                        std::to_string(no_stance) + " with no stance that holds them in the grasp" +
+                        (last.empty() ? "" : ", last: " + last) + ")");
+  }
+  return best;
+}
+
+std::vector<Engine::CarryStance> Engine::carry_stances(const State& s, const Isometry& obj_in_tool, const io::Surface* only,
+                                                       int& sampled, int& no_stance) {
+  const std::string obj = s.held;
+  const io::SceneObject* so = sc_.scene.find_object(obj);
   const double half_z = so->shape.half_extents().z();
   const double margin = so->shape.half_extents().head<2>().norm();
   const Isometry grasp = obj_in_tool.inverse();  // the tool in the object's frame
   std::uniform_real_distribution<double> u01(0.0, 1.0), ur(0.6, 2.5), uang(-M_PI, M_PI);
   auto carrying = motion_for(s);
-  struct Stance {
-    Isometry place;
-    robot::BaseSample base;
-    std::string on;  // the surface's name, or "floor"
-  };
-  std::vector<Stance> stances;
-  int sampled = 0, no_stance = 0;
+  std::vector<CarryStance> stances;
   for (int attempt = 0; attempt < 120 && stances.size() < 6; ++attempt) {
     std::string why;
     if (out_of_budget(why)) break;
@@ -219,43 +277,7 @@ Branch Engine::carry_and_put_down(const State& s, const Isometry& obj_in_tool, c
     }
     stances.push_back({place, found.front(), on});
   }
-  std::sort(stances.begin(), stances.end(), [&](const Stance& a, const Stance& b) {
-    return base_bound(s.q, a.base.q) < base_bound(s.q, b.base.q);
-  });
-  int refined = 0;
-  std::string last;
-  for (const Stance& st : stances) {
-    if (refined >= 3 || (best.cost < kInf && effort_bound(s.q, st.base.q) >= best.cost)) break;
-    std::string why;
-    if (out_of_budget(why)) break;
-    ++refined;
-    auto rm = motion_for(s);
-    auto drive = query(*rm, motion::Group::kBase, s.q, st.base.q.head<3>(), CheckMode::kAll, so->mass);
-    if (!drive.exact()) {
-      last = "no drive there carrying it (" + motion::to_string(drive.status) + ")";
-      continue;
-    }
-    Branch b;
-    b.cost = drive.effort;
-    b.end = s;
-    b.actions.push_back({"move-base", {"current", "bp-place"}, drive.trajectory.duration(), drive.effort, drive.path,
-                         drive.trajectory, {}, Isometry::Identity()});
-    if (!place_held(*rm, obj, drive.path.back(), st.base.q, st.on, b, why)) {
-      last = "no arm motion " + why;
-      continue;
-    }
-    trace("carrying %s to (%.2f, %.2f, %.2f) to put it down: cost %.2f", obj.c_str(), st.place.translation().x(),
-          st.place.translation().y(), st.place.translation().z(), b.cost);
-    if (alternatives) alternatives->push_back(b);
-    if (b.cost < best.cost) best = std::move(b);
-  }
-  if (best.cost == kInf) {
-    failures_.push_back("no place to carry " + obj + " to and put it down (" + std::to_string(sampled) + " free places, " +
-                        std::to_string(no_stance) + " with no stance that holds them in the grasp" +
-                        (last.empty() ? "" : ", last: " + last) + ")");
-  }
-  return best;
+  return stances;
 }
-
 
 }  // namespace ctamp::tamp::detail
