@@ -300,6 +300,9 @@ class Engine : public SkillContext {
   std::vector<std::pair<std::string, std::vector<std::string>>> task_plan(const pddl::Problem& problem, bool optimal = true);
   Branch refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,
                      const std::string& target_name);
+  // refine_move's branches past the moves aside: each refined on to the target, the cheapest whole into `best`.
+  void refine_after_moves(std::vector<Branch> moves, const Eigen::VectorXd& target, int depth, double cost_so_far,
+                          const std::string& target_name, Branch& best);
   // refine_move's branches that move an object of `lazy.blocking` aside, on
   // other lazy routes past what no skill can move where needed.
   std::vector<Branch> moves_for(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,

@@ -66,7 +66,13 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
     failures_.push_back("carrying " + s.held + " to " + target_name + ": no relocation of what is in the way with the hand full");
     return best;
   }
-  std::vector<Branch> moves = moves_for(s, lazy, target, parent, cost_so_far, depth);
+  refine_after_moves(moves_for(s, lazy, target, parent, cost_so_far, depth), target, depth, cost_so_far, target_name,
+                     best);
+  return best;
+}
+
+void Engine::refine_after_moves(std::vector<Branch> moves, const Eigen::VectorXd& target, int depth, double cost_so_far,
+                                const std::string& target_name, Branch& best) {
   std::sort(moves.begin(), moves.end(), [&](const Branch& a, const Branch& b) {
     return a.cost + base_bound(a.end.q, target) < b.cost + base_bound(b.end.q, target);
   });
@@ -93,7 +99,6 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
       best = std::move(b);
     }
   }
-  return best;
 }
 
 
