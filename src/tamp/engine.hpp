@@ -1,7 +1,7 @@
 #pragma once
-// The engine's internals, shared by the files of src/tamp/: the state a
-// branch reaches, a branch, and the Engine that holds one solve's model and
-// data. Not installed: the public face is ctamp/tamp/solver.hpp.
+// The engine's internals, shared by the files of src/tamp/: the Engine that
+// holds one solve's model and data (the state a branch reaches and a branch:
+// state.hpp). Not installed: the public face is ctamp/tamp/solver.hpp.
 #include <algorithm>
 #include <functional>
 #include <chrono>
@@ -22,6 +22,8 @@
 #include "ctamp/tamp/solver.hpp"
 #include "ctamp/tamp/traverse.hpp"
 #include "ctamp/task/search.hpp"
+#include "session_memory.hpp"
+#include "state.hpp"
 
 namespace ctamp::tamp::detail {
 
@@ -30,14 +32,6 @@ using geometry::CheckMode;
 using geometry::Isometry;
 using Clock = std::chrono::steady_clock;
 
-inline constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Adds the objects of `more` not yet in `moved`, in order: an object slid
-// twice, or moved on two branches of the plan, is one moved object.
-inline void add_moved(std::vector<std::string>& moved, const std::vector<std::string>& more) {
-  for (const auto& o : more)
-    if (std::find(moved.begin(), moved.end(), o) == moved.end()) moved.push_back(o);
-}
 // The farthest a base pose stands from an object it picks or places (m).
 inline constexpr double kPickRadius = 1.1;
 // Exploratory queries (choosing a pick base, trying an approach, the way on
@@ -56,19 +50,6 @@ struct ScopedFlag {
   bool& flag;
 };
 
-struct State : WorldState {
-  State() = default;
-  State(WorldState w, int node) : WorldState(std::move(w)), export_node(node) {}
-  int export_node = -1;  // the exported KTree node (Solution::ktree) that reached it
-};
-
-// The goal's view of a state.
-inline GoalCheckState check_state(const WorldState& s) { return {s.q[0], s.q[1], s.poses, s.held, s.facts}; }
-
-// What identifies a state as a KTree node: base pose, arm, object poses and
-// the held object, to a tenth of a millimetre / milliradian.
-std::string state_key(const State& s);
-
 // Where a refinement stops early: once its cost so far plus `tail` (what
 // is still to come after a drive with the arm tucked, before the place)
 // reaches `cap`; arm motions planned for at most `arm_seconds` (s; <= 0:
@@ -77,14 +58,6 @@ struct RefineLimits {
   double cap = kInf;
   double tail = 0.0;
   double arm_seconds = -1.0;
-};
-
-struct Branch {
-  double cost = kInf;
-  std::vector<SolvedAction> actions;
-  State end;
-  std::vector<std::string> moved;
-  int node = -1;
 };
 
 // The turn about the vertical (rad) that maps an upright shape onto itself; 0
@@ -127,39 +100,6 @@ inline std::string xy(const Eigen::VectorXd& q) {
 // A cost for the task planner, to a millionth (of a second): which of two
 // symbolic plans is cheaper does not hinge on floating-point noise.
 inline double to_micro(double v) { return std::round(v * 1e6) / 1e6; }
-
-
-// The state's geometric facts as the solution reports them.
-inline FinalState final_state_of(const State& s) {
-  FinalState f;
-  f.x = s.q[0], f.y = s.q[1], f.yaw = s.q[2];
-  f.q = s.q;
-  f.held = s.held;
-  f.facts.assign(s.facts.begin(), s.facts.end());
-  for (const auto& [name, pose] : s.poses) {
-    const Eigen::Vector3d p = pose.translation();
-    f.objects[name] = {p.x(), p.y(), p.z(), std::atan2(pose.linear()(1, 0), pose.linear()(0, 0))};
-  }
-  return f;
-}
-
-// The motion queries a session has answered, by a fingerprint of the query
-// and of the motion layer's world: the effort search after the baseline asks
-// most of the baseline's queries again (all 79 on the cluttered table), and a
-// replan those of the plan it replaces that its event did not change.
-struct QueryCache {
-  std::unordered_map<std::uint64_t, motion::RobotMotionResult> results;
-};
-
-// What a Session (tamp/session.hpp) keeps of its solves for the next one:
-// the root search's KTree, the branch refined on each of its edges (by
-// Refinement::tag) and the KTree nodes exported so far (Solution::ktree,
-// which State::export_node indexes).
-struct Memory {
-  KTree<State> tree;
-  std::vector<Branch> done;
-  std::vector<KTreeNode> exported;
-};
 
 // One solve. It is the SkillContext of the skills it calls: their drives and
 // arm motions are its queries, counted against its budgets.
@@ -241,6 +181,16 @@ class Engine : public SkillContext {
   // `only`: every place on that surface; else on any surface or the floor.
   Branch carry_and_put_down(const State& s, const Isometry& obj_in_tool, const io::Surface* only = nullptr,
                             std::vector<Branch>* alternatives = nullptr);
+  // put_down's steps (alternatives/put_down.cpp).
+  // The replaced plan's release postures swung round the first arm joint: (object pose, configuration) pairs.
+  std::vector<std::pair<Isometry, Eigen::VectorXd>> release_postures(const State& s, const Isometry& obj_in_tool,
+                                                                     double half_z) const;
+  // The surface `place` is over, raised onto it ("floor" if none).
+  std::string onto_surface(const io::SceneObject& so, Isometry& place) const;
+  struct CarryStance;
+  // carry_and_put_down's places (on `only`, else surfaces and floor in turn), each with a stance that holds it.
+  std::vector<CarryStance> carry_stances(const State& s, const Isometry& obj_in_tool, const io::Surface* only,
+                                         int& sampled, int& no_stance);
   // From q (the object held, attached in rm's world): the arm out to place_q,
   // the release, the arm back to tucked. Appends to b; false (with `why`) if
   // an arm motion fails.
@@ -275,51 +225,12 @@ class Engine : public SkillContext {
     return m;
   }
 
+  // A motion query of this solve: counted against its budgets (a query
+  // refused at its start or goal is not an attempt), bounded by validity
+  // checks and time, answered from the session's cache when asked before.
   motion::RobotMotionResult query(const motion::RobotMotion& m, motion::Group g, const Eigen::VectorXd& from,
                                   const Eigen::VectorXd& goal, CheckMode mode, double carried = 0.0,
-                                  double seconds = -1.0, double max_effort = kInf) {
-    ++queries_;
-    ++sol_.stats.motion_queries;
-    if (mode == CheckMode::kStaticOnly) ++sol_.stats.lazy_queries;
-    motion::MotionQuery q;
-    q.planner = opt_.planner;
-    const double share = seconds > 0 ? std::min(seconds, opt_.query_time) : opt_.query_time;
-    q.termination = deadline_.sub(share);
-    // The work budget binds first on an idle machine; the clock is the outer limit.
-    const double work = static_cast<double>(opt_.query_checks) * (opt_.query_time > 0 ? share / opt_.query_time : 1.0);
-    q.termination.set_max_expansions(opt_.query_checks ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(work)) : 0);
-    // A base motion of length L lasts at least L over the top speed, and costs
-    // at least the effort of that long in place (EffortModel::dwell): one longer
-    // than `max_effort` allows is not wanted, and the grid may prove every path so.
-    const double per_second = effort_->dwell(1.0);
-    if (g == motion::Group::kBase && max_effort < kInf && per_second > 0) {
-      q.max_length = std::max(0.0, max_effort) / per_second * limits_.base_linear_velocity;
-    }
-    const auto t0 = Clock::now();
-    const std::uint64_t key = queries_cache_ ? query_key(m, g, from, goal, mode, carried, share, max_effort) : 0;
-    const motion::RobotMotionResult* known = nullptr;
-    if (queries_cache_) {
-      const auto it = queries_cache_->results.find(key);
-      if (it != queries_cache_->results.end()) known = &it->second;
-    }
-    const bool cached = known != nullptr;
-    auto r = cached ? *known : m.plan(g, from, goal, mode, q, *effort_, {carried});
-    // Not kept when a stop request may have cut it short.
-    if (queries_cache_ && !cached && !opt_.stop.stop_requested()) queries_cache_->results.emplace(key, r);
-    sol_.stats.cached_queries += cached ? 1 : 0;
-    sol_.stats.motion_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-    trace("query %s %s: %s%s, effort %.2f, %.2f s%s%s", g == motion::Group::kBase ? "base" : g == motion::Group::kArm ? "arm" : "body",
-          mode == CheckMode::kAll ? "full" : "lazy", motion::to_string(r.status).c_str(),
-          r.collision.empty() ? "" : (" (" + r.collision + ")").c_str(), r.effort,
-          std::chrono::duration<double>(Clock::now() - t0).count(),
-          g == motion::Group::kBase ? (" (" + xy(from) + " to " + xy(goal) + ")").c_str() : "", cached ? " (answered before)" : "");
-    if (!cached) sol_.stats.collision_checks += r.validity_checks;
-    // Refused before any planning (a start or goal in collision, found by two
-    // checks): not an attempt. In clutter most grasps are first tried this
-    // way, and 20 cups round a can spent an eighth of the attempts on them.
-    if (r.status == motion::MotionStatus::kInvalidStart || r.status == motion::MotionStatus::kInvalidGoal) --queries_;
-    return r;
-  }
+                                  double seconds = -1.0, double max_effort = kInf);
 
   double base_bound(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
     return motion::base_motion_lower_bound(a.head<3>(), b.head<3>(),
@@ -369,6 +280,9 @@ class Engine : public SkillContext {
   std::vector<std::pair<std::string, std::vector<std::string>>> task_plan(const pddl::Problem& problem, bool optimal = true);
   Branch refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,
                      const std::string& target_name);
+  // refine_move's branches past the moves aside: each refined on to the target, the cheapest whole into `best`.
+  void refine_after_moves(std::vector<Branch> moves, const Eigen::VectorXd& target, int depth, double cost_so_far,
+                          const std::string& target_name, Branch& best);
   // refine_move's branches that move an object of `lazy.blocking` aside, on
   // other lazy routes past what no skill can move where needed.
   std::vector<Branch> moves_for(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
@@ -448,6 +362,58 @@ class Engine : public SkillContext {
                    const Eigen::VectorXd& place_q, const std::string& object, motion::RobotMotion& rm,
                    Eigen::VectorXd& q, Branch& b, std::vector<SharedMotion>* shared = nullptr,
                    const RefineLimits& limits = {});
+  // refine_plan's steps, one per kind of action, on the plan being refined.
+  struct PlanRefinement;
+  // A full query from p.q, or the same one a sibling refinement planned (p.shared).
+  motion::RobotMotionResult planned_motion(PlanRefinement& p, motion::Group g, const Eigen::VectorXd& goal,
+                                           bool ignore_object);
+  // A move-arm to goal_q appended, unless the arm is there.
+  bool refine_arm_to(PlanRefinement& p, const Eigen::VectorXd& goal_q, bool ignore_object, const std::string& from,
+                     const std::string& to);
+  // move-base to the plan's base pose; stops the refinement once it cannot beat the cap.
+  bool refine_drive(PlanRefinement& p, const std::vector<std::string>& args);
+  // move-arm of plan[k]: to the next pick's or place's configuration, or tucked.
+  bool refine_arm_action(PlanRefinement& p, std::size_t k);
+  // pick (attach) or place (detach), the arm first brought to its configuration.
+  bool refine_hand(PlanRefinement& p, const std::string& name, const std::vector<std::string>& args);
+  // relocate's steps (alternatives/relocate.cpp), on the locals they share.
+  struct Placement;
+  struct Relocation;
+  // The pick stances of the object where it is (sampled once per pose and arm, checked again after).
+  std::vector<robot::BaseSample> pick_stances(const Relocation& r);
+  // The stance driven to at the least effort, arm included; false (failure or prune recorded) if none is worth it.
+  bool choose_pick(Relocation& r, std::vector<robot::BaseSample> picks);
+  // findEffectStates: placements sampled (an earlier plan's first) into r.candidates.
+  void sample_placements(Relocation& r);
+  // One placement's checks, cheapest first; true once it is a candidate (`place` may turn as held).
+  bool try_placement(Relocation& r, Isometry& place, int attempt, const PlacementHint* hint);
+  // A placement dropped: counted by reason, a hint's traced.
+  void drop_placement(Relocation& r, const Isometry& place, bool hinted, const char* why) const;
+  // The drop stances of `place`: the hint's, the pick's carried along, else sampled.
+  std::vector<robot::BaseSample> drop_stances(const Relocation& r, Isometry& place, const motion::RobotMotion& m2,
+                                              int attempt, const PlacementHint* hint);
+  // Appends `stance` to `places` if it holds the object at `place` in the pick's grasp, free.
+  bool reuse_stance(const Relocation& r, const Eigen::VectorXd& stance, const motion::RobotMotion& m2, Isometry& place,
+                    std::vector<robot::BaseSample>& places) const;
+  // The lazy effort of the way on from `drop` (0 if none found); none if `place` stands in it.
+  std::optional<double> clear_of_way_on(const Relocation& r, const Isometry& place, const robot::BaseSample& drop,
+                                        const motion::RobotMotion& m2);
+  // The candidates refined, most promising first, into `best` (the drive to the pick shared).
+  void refine_placements(Relocation& r, int parent, std::vector<Branch>& best);
+  // TP and its refinement for one placement, into `b`.
+  bool refine_placement(const Relocation& r, const Placement& cand, int parent, std::vector<SharedMotion>& shared,
+                        Branch& b);
+  // clear_on_surface's steps (alternatives/clear_surface.cpp), on the locals they share.
+  struct Clearing;
+  // The pick from where the robot stands (IK answers, a short look at each approach); false with the failure recorded.
+  bool surface_pick(Clearing& c, const motion::RobotMotion& rm, std::vector<std::string>* approach_blocked_by);
+  // The volume to keep clear and the part of the surface within the arm's reach; false if none is.
+  bool place_region(Clearing& c);
+  // findEffectStates for one place drawn: the arm's configuration there, if it is free, reachable and off the path.
+  std::optional<Eigen::VectorXd> free_place(const Clearing& c, const Isometry& place);
+  // TP and its refinement for one place, into `b`.
+  bool refine_clearing(const Clearing& c, const Eigen::VectorXd& place_q, int parent, std::vector<SharedMotion>& shared,
+                       Branch& b);
 
   const io::LoadedScene& sc_;
   SolverOptions opt_;

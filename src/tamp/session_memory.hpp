@@ -1,0 +1,32 @@
+#pragma once
+// What a Session (tamp/session.hpp) keeps of its solves for the next one: the
+// root search's KTree with the branches on its edges, and the answers to the
+// motion queries asked.
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "ctamp/motion/robot_motion.hpp"
+#include "ctamp/tamp/ktree.hpp"
+#include "state.hpp"
+
+namespace ctamp::tamp::detail {
+
+// The motion queries a session has answered, by a fingerprint of the query
+// and of the motion layer's world: the effort search after the baseline asks
+// most of the baseline's queries again (all 79 on the cluttered table), and a
+// replan those of the plan it replaces that its event did not change.
+struct QueryCache {
+  std::unordered_map<std::uint64_t, motion::RobotMotionResult> results;
+};
+
+// The root search's KTree, the branch refined on each of its edges (by
+// Refinement::tag) and the KTree nodes exported so far (Solution::ktree,
+// which State::export_node indexes).
+struct Memory {
+  KTree<State> tree;
+  std::vector<Branch> done;
+  std::vector<KTreeNode> exported;
+};
+
+}  // namespace ctamp::tamp::detail
