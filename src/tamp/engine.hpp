@@ -158,9 +158,6 @@ class Engine : public SkillContext {
   // The exported KTree node the skill being refined has reached (its calls to
   // drive and move_arm chain from it).
   int context_node = -1;
-  /// Set by refine_move when the static-only query proves (floor grid) that
-  /// no path exists with nothing carried: the drive's failure is a proof.
-  bool proven_no_path = false;
 
  private:
   // Traverse from `s` over the root plan TP(s, goal), each action refined by its skill.

@@ -14,7 +14,7 @@ SkillResult Engine::drive(const WorldState& s, const Eigen::Vector3d& base, cons
   if (b.cost == kInf) {
     for (std::size_t i = failures_before; i < failures_.size(); ++i) r.why += (r.why.empty() ? "" : "; ") + failures_[i];
     std::string why;
-    if (out_of_budget(why)) r.reason = FailureReason::kBudget;
+    r.reason = out_of_budget(why) ? FailureReason::kBudget : b.failure;
     return r;
   }
   context_node = b.node;

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ctamp/tamp/goal.hpp"
+#include "ctamp/tamp/ktree.hpp"
 #include "ctamp/tamp/skill.hpp"
 #include "ctamp/tamp/solver.hpp"
 
@@ -41,6 +42,9 @@ struct Branch {
   State end;
   std::vector<std::string> moved;
   int node = -1;
+  // With cost inf: of what kind the failure is (kProven: no refinement
+  // exists, e.g. the floor grid proves no way among the fixed objects).
+  FailureReason failure = FailureReason::kSampling;
 };
 
 // The state's geometric facts as the solution reports them.

@@ -163,9 +163,10 @@ class DriveSkill : public BuiltinSkill {
     return {0.0, StandArea{p, p, 0.0}};
   }
   SkillResult refine(SkillContext&, const WorldState& s, const TreeAction& a, double budget) override {
-    e_.proven_no_path = false;
-    SkillResult r = outcomes_of(e_.drive_to(State(s, e_.context_node), a.args[0], e_.context_node, budget), {});
-    if (r.outcomes.empty() && e_.proven_no_path) r.reason = FailureReason::kProven;
+    Branch drive = e_.drive_to(State(s, e_.context_node), a.args[0], e_.context_node, budget);
+    const FailureReason failure = drive.failure;
+    SkillResult r = outcomes_of(std::move(drive), {});
+    if (r.outcomes.empty()) r.reason = failure;
     return r;
   }
 };

@@ -19,7 +19,7 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
   if (!lazy.exact()) {
     // Among the fixed objects alone, with nothing carried, no way exists: no
     // object moved can open one, so the step has none.
-    if (depth == 0 && lazy.status == motion::MotionStatus::kNoPath && s.held.empty()) proven_no_path = true;
+    if (depth == 0 && lazy.status == motion::MotionStatus::kNoPath && s.held.empty()) best.failure = FailureReason::kProven;
     failures_.push_back("no path to " + target_name + " even ignoring movable objects (" + motion::to_string(lazy.status) + ")");
     return best;
   }
