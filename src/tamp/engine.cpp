@@ -369,34 +369,37 @@ Branch Engine::tuck(const State& s) {
 }
 
 
-Solution Engine::run() {
-  const auto t0 = Clock::now();
-  Branch prefix;
-  prefix.cost = 0.0;
-  prefix.end = start_;
+std::vector<Branch> Engine::ready_prefixes() {
+  Branch ready;
+  ready.cost = 0.0;
+  ready.end = start_;
   const std::vector<std::string> placed = goal_.placed_objects();
   const bool keep_held = !start_.held.empty() && (goal_.held_object() == start_.held ||
                                                   std::find(placed.begin(), placed.end(), start_.held) != placed.end());
-  if (keep_held) {
-    // The goal wants it in the hand or somewhere else: carried, not put down here.
-    prefix = stow(start_, -1);
-  } else if (!start_.held.empty()) {
-    prefix = put_down(start_);
-  } else {
-    const Eigen::VectorXd arm = start_.q - tucked_;
-    bool out = false;
-    for (int j : sc_.groups.arm_joints) out = out || std::fabs(arm[sc_.model->joints()[j].q_index]) > 1e-6;
-    if (out) prefix = tuck(start_);
+  if (keep_held) return {stow(start_, -1)};  // the goal wants it in the hand or elsewhere: carried
+  if (!start_.held.empty()) {
+    // Where it is put down decides what follows (down in the doorway, it is
+    // in the way again): the cheapest places, each searched on.
+    std::vector<Branch> all;
+    const Branch best = put_down(start_, &all);
+    if (all.empty()) all.push_back(best);
+    std::stable_sort(all.begin(), all.end(), [](const Branch& x, const Branch& y) { return x.cost < y.cost; });
+    all.resize(std::min(all.size(), static_cast<std::size_t>(std::max(1, opt_.placements_per_object))));
+    return all;
   }
-  if (prefix.cost == kInf) {
-    std::string why;
-    return finish(out_of_budget(why) ? Status::kLimitReached : Status::kUnsolvable,
-                  "the robot cannot get ready from its start configuration", t0);
-  }
-  sol_.ktree.clear();  // stow may have added a node before the root
-  start_ = prefix.end;
-  root_incumbent_ = initial_incumbent_ - prefix.cost;
-  Solution s = run_plan(start_, t0);
+  const Eigen::VectorXd arm = start_.q - tucked_;
+  bool out = false;
+  for (int j : sc_.groups.arm_joints) out = out || std::fabs(arm[sc_.model->joints()[j].q_index]) > 1e-6;
+  return {out ? tuck(start_) : ready};
+}
+
+Solution Engine::run_after(const Branch& prefix, double incumbent, Clock::time_point t0) {
+  sol_.actions.clear();
+  sol_.moved_objects.clear();
+  sol_.total_effort = kInf;
+  sol_.final_state = {};
+  root_incumbent_ = incumbent - prefix.cost;
+  Solution s = run_plan(prefix.end, t0);
   if (!prefix.actions.empty()) {
     s.actions.insert(s.actions.begin(), prefix.actions.begin(), prefix.actions.end());
     std::vector<std::string> moved = prefix.moved;
@@ -405,6 +408,33 @@ Solution Engine::run() {
     if (s.status == Status::kSolved) s.total_effort += prefix.cost;
   }
   return s;
+}
+
+Solution Engine::run() {
+  const auto t0 = Clock::now();
+  const State start = start_;
+  std::vector<Branch> prefixes = ready_prefixes();
+  sol_.ktree.clear();  // stow may have added a node before the root
+  std::optional<Solution> best;
+  for (const Branch& prefix : prefixes) {
+    if (prefix.cost == kInf) continue;
+    start_ = prefix.end;
+    const double incumbent = best && best->status == Status::kSolved ? std::min(initial_incumbent_, best->total_effort)
+                                                                      : initial_incumbent_;
+    Solution s = run_after(prefix, incumbent, t0);
+    if (!best || (s.status == Status::kSolved && (best->status != Status::kSolved || s.total_effort < best->total_effort)))
+      best = std::move(s);
+    if (opt_.stop.stop_requested() || deadline_.should_stop()) break;
+  }
+  if (!best) {
+    start_ = start;
+    std::string why;
+    return finish(out_of_budget(why) ? Status::kLimitReached : Status::kUnsolvable,
+                  "the robot cannot get ready from its start configuration", t0);
+  }
+  best->stats = sol_.stats;  // the work of every prefix's search
+  best->stats.total_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  return *best;
 }
 
 }  // namespace ctamp::tamp::detail

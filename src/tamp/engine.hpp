@@ -174,7 +174,14 @@ class Engine : public SkillContext {
   State moved_to(const State& s, const Eigen::VectorXd& q) const;
   double carried_mass(const State& s) const;
   Solution finish(Status st, const std::string& msg, Clock::time_point t0);
-  Branch put_down(const State& s);
+  // `alternatives` (if given) receives every way found, the best among them.
+  Branch put_down(const State& s, std::vector<Branch>* alternatives = nullptr);
+  // The ways to get ready to plan from the start: tuck the arm, stow what the
+  // goal wants carried, or put down what it does not (several places, which
+  // the root search weighs with what follows); {a zero-cost branch} when ready.
+  std::vector<Branch> ready_prefixes();
+  // The root search from the end of `prefix`, the prefix's actions prepended.
+  Solution run_after(const Branch& prefix, double incumbent, Clock::time_point t0);
   // `only`: every place on that surface; else on any surface or the floor.
   Branch carry_and_put_down(const State& s, const Isometry& obj_in_tool, const io::Surface* only = nullptr,
                             std::vector<Branch>* alternatives = nullptr);

@@ -378,3 +378,18 @@ TEST(Execution, AReplanReusesTheStepsOfTheTreeThatStillHold) {
     EXPECT_TRUE(r.accounting.ok) << describe(r);
   }
 }
+
+// The board falls, is picked again, and then an obstacle appears while it is
+// held: the replan puts it down where it is out of the way on (the put-down
+// places are weighed with the plan after them), not in the doorway, from
+// where it would be picked a third time.
+TEST(Execution, AnObjectPutDownInAReplanIsNotInTheWayAgain) {
+  const Outcome r = run(kLong,
+                        "faults:\n  - {type: drop, at: 0.3}\n  - {type: new_static, at: 0.6, size: [0.4, 0.4, 0.8]}\n");
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_EQ(r.report.replans, 2) << describe(r);
+  const auto picks = std::count_if(r.report.executed.begin(), r.report.executed.end(),
+                                   [](const ExecutedAction& a) { return a.name == "pick" && a.completed; });
+  EXPECT_EQ(picks, 2) << describe(r);  // the first and the one after the drop
+  EXPECT_TRUE(r.accounting.ok) << describe(r);
+}

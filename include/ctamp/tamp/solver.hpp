@@ -57,8 +57,9 @@ struct SolverOptions {
   /// every way) with the same seed, and start the branch and bound with that
   /// plan's effort as c*. The plan is then never dearer than the baseline's,
   /// and branches that cannot beat it are pruned from the start; the cost is
-  /// the baseline's planning time. False: c* starts at infinity (the paper's
-  /// Traverse as written).
+  /// the baseline's planning time, less the motion queries both ask, which
+  /// the effort search takes from the session's cache. False: c* starts at
+  /// infinity (the paper's Traverse as written).
   bool baseline_first = true;
   /// Push and pull objects out of the way (the domain's push and pull). Off
   /// for a robot or a World that cannot (execute() turns it off for a World

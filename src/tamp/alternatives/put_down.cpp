@@ -9,7 +9,7 @@ namespace ctamp::tamp::detail {
 // (the free floor, or a surface where the spot is over one), moving the arm
 // only, then tuck the arm; where none of those is in the arm's reach,
 // carry_and_put_down drives it elsewhere.
-Branch Engine::put_down(const State& s) {
+Branch Engine::put_down(const State& s, std::vector<Branch>* alternatives) {
   Branch best;
   const std::string obj = s.held;
   const io::SceneObject* so = sc_.scene.find_object(obj);
@@ -60,11 +60,12 @@ Branch Engine::put_down(const State& s) {
       continue;
     }
     ++found;
+    if (alternatives) alternatives->push_back(b);
     if (b.cost < best.cost) best = std::move(b);
   }
   if (best.cost == kInf) {
     std::string why;
-    if (!out_of_budget(why)) best = carry_and_put_down(s, obj_in_tool);
+    if (!out_of_budget(why)) best = carry_and_put_down(s, obj_in_tool, nullptr, alternatives);
     if (best.cost == kInf) {
       failures_.push_back("no place beside the robot to put " + obj + " down (" + std::to_string(no_ik) +
                           " out of the arm's reach, " + std::to_string(in_collision) + " in collision, " +
