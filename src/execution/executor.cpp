@@ -79,6 +79,7 @@ class Executor {
   WorldState belief_;
   ConditionalPlan plan_;
   tamp::Session session_;  // the nominal plans' KTree: a replan reuses its valid edges
+  int refused_at_once_ = 0;  // replanned plans the monitor refused before the robot moved
   int branch_ = 0;
   std::string expected_held_;
   std::string sliding_;  // the object a push or pull is moving with the base: seen moving as expected
@@ -204,6 +205,17 @@ bool Executor::replan(const std::string& reason, std::size_t idx) {
         if (!known) list.push_back(h);
       }
     }
+  }
+  // The plan just made was refused by the monitor before the robot moved: a
+  // replan from the same state with the same seed, tree and cached answers
+  // would make it again. The monitor checks the world more finely than the
+  // planner's motions were checked in places (a carried object swung close to
+  // a wall); so another seed, and the session's tree and answers set aside.
+  if (!rep_.replan_log.empty() && rep_.replan_log.back().time == time_) {
+    refused_at_once_ += 1;
+    so.seed += static_cast<std::uint64_t>(refused_at_once_);
+    session_ = tamp::Session();
+    event(idx, "replan", "the new plan was refused at once: planning again with seed " + std::to_string(so.seed));
   }
   try {
     p = plan_conditional(scene_, belief_, so, opt_.max_depth, opt_.reuse_tree ? &session_ : nullptr);
