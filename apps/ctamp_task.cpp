@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   double weight = 5.0, time_limit = 0.0;
   std::uint64_t max_expansions = 0;
   double max_memory_mb = 4096;
-  bool validate = false, quiet = false, no_landmarks = false, no_goal_agenda = false;
+  bool validate = false, quiet = false, no_landmarks = false, no_goal_agenda = false, ehc_generation_order = false;
   app.add_option("DOMAIN", domain_path, "PDDL domain file")->required();
   app.add_option("PROBLEM", problem_path, "PDDL problem file")->required();
   app.add_option("--search", search_name, "ff | gbfs | wastar | anytime | astar")->capture_default_str();
@@ -49,6 +49,8 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "print only the plan and the cost");
   app.add_flag("--no-landmarks", no_landmarks, "greedy best-first search without the landmark-count queues");
   app.add_flag("--no-goal-agenda", no_goal_agenda, "enforced hill-climbing on the whole goal at once (no FF goal agenda)");
+  app.add_flag("--ehc-generation-order", ehc_generation_order,
+               "enforced hill-climbing expands each depth in generation order, as FF (default: lowest h first)");
   app.add_option("--costs", cost_mode_name,
                  "auto | unit | costs: guide and count by action costs or by plan length (auto: costs for "
                  "wastar, anytime and astar on tasks with costs)")
@@ -76,6 +78,7 @@ int main(int argc, char** argv) {
   opt.weight = weight;
   opt.landmarks = !no_landmarks;
   opt.goal_agenda = !no_goal_agenda;
+  opt.ehc_layer_order = !ehc_generation_order;
   if (cost_mode_name == "unit") {
     opt.cost_mode = task::SearchOptions::CostMode::kUnit;
   } else if (cost_mode_name == "costs") {

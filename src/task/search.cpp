@@ -580,6 +580,36 @@ class Searcher {
                      std::vector<OpId>& plan, bool& pruned, Landmarks* lm = nullptr);
   // EHC from `start` to `goal`; `end` receives the state reached.
   Outcome ehc(Heuristic& h, const State& start, const Goal& goal, std::vector<OpId>& plan, State& end);
+  // The breadth-first search of one EHC step, its storage kept across steps.
+  struct Plateau {
+    struct Node {
+      int id;
+      int parent;  // index into nodes
+      OpId op;
+      double h;
+      int helpful_begin, helpful_end;  // its helpful actions, a range of `helpful`
+    };
+    std::vector<Node> nodes;
+    std::vector<OpId> helpful;
+    std::vector<std::uint32_t> seen;  // epoch per state id
+    std::uint32_t epoch = 0;
+    bool seen_now(int id) const { return static_cast<std::size_t>(id) < seen.size() && seen[id] == epoch; }
+    void mark_seen(int id) {
+      if (seen.size() <= static_cast<std::size_t>(id)) seen.resize(static_cast<std::size_t>(id) * 2 + 16, 0);
+      seen[id] = epoch;
+    }
+    // Of the last node.
+    void add_helpful(const std::vector<OpId>& ops) {
+      nodes.back().helpful_begin = static_cast<int>(helpful.size());
+      helpful.insert(helpful.end(), ops.begin(), ops.end());
+      nodes.back().helpful_end = static_cast<int>(helpful.size());
+    }
+    std::size_t bytes() const { return helpful.capacity() * sizeof(OpId) + nodes.capacity() * sizeof(Node); }
+  };
+  // One EHC step from state `cur`: kFound with `found` the index in p.nodes of
+  // a helpful-action descendant with h < cur_h.
+  Outcome escape_plateau(Heuristic& h, const Goal& goal, int cur, double cur_h, Plateau& p, int& found);
+  int expand_plateau_node(Heuristic& h, const Goal& goal, int n, double cur_h, Plateau& p, std::vector<int>& next);
   // FF's first phase: EHC over the goal agenda's growing goal sets.
   Outcome ehc_agenda(Heuristic& h, std::vector<OpId>& plan);
   // Greedy action elimination (after Nakhost & Mueller 2010): drops an action,
@@ -821,70 +851,88 @@ Searcher::Outcome Searcher::ehc(Heuristic& h, const State& start, const Goal& go
   double cur_h = evaluate(h, reg_->get(cur), goal);
   if (cur_h == kInfinity) return Outcome::kExhausted;
   plan.clear();
-  struct BfsNode {
-    int id;
-    int parent;  // index into the bfs vector
-    OpId op;
-  };
-  std::vector<BfsNode> bfs;
-  std::vector<std::uint32_t> seen;  // epoch per state id
-  std::uint32_t epoch = 0;
-  std::vector<OpId> helpful_flat;
-  std::vector<std::pair<int, int>> helpful_range;
+  Plateau p;
   while (!task_.satisfies(reg_->get(cur), goal)) {
-    ++epoch;
-    bfs.clear();
-    helpful_flat.clear();
-    helpful_range.clear();
-    bfs.push_back({cur, -1, -1});
-    if (seen.size() < static_cast<std::size_t>(reg_->size())) seen.resize(static_cast<std::size_t>(reg_->size()) * 2 + 16, 0);
-    seen[cur] = epoch;
-    evaluate(h, reg_->get(cur), goal);
-    helpful_range.emplace_back(0, static_cast<int>(h.helpful().size()));
-    helpful_flat.insert(helpful_flat.end(), h.helpful().begin(), h.helpful().end());
     int found = -1;
-    double found_h = cur_h;
-    for (std::size_t head = 0; head < bfs.size() && found < 0; ++head) {
+    const Outcome out = escape_plateau(h, goal, cur, cur_h, p, found);
+    if (out != Outcome::kFound) return out;
+    std::vector<OpId> seg;
+    for (int i = found; p.nodes[i].parent >= 0; i = p.nodes[i].parent) seg.push_back(p.nodes[i].op);
+    plan.insert(plan.end(), seg.rbegin(), seg.rend());
+    cur = p.nodes[found].id;
+    cur_h = p.nodes[found].h;
+  }
+  end.words().assign(reg_->get(cur), reg_->get(cur) + words_);
+  return Outcome::kFound;
+}
+
+// One step of EHC: breadth-first over helpful successors from `cur`, depth by
+// depth. FF expands a depth in the order its states were generated; with
+// SearchOptions::ehc_layer_order the states of a depth are expanded lowest h
+// first (ties in generation order). The improving state is found at the same
+// depth as FF's, which keeps EHC's short steps, but among the children of the
+// most promising states first: on plateaus that need several steps (a truck
+// that must drive, load and drive back before h falls) the last depth is then
+// mostly left unevaluated, and the state chosen is usually a better one.
+Searcher::Outcome Searcher::escape_plateau(Heuristic& h, const Goal& goal, int cur, double cur_h, Plateau& p,
+                                           int& found) {
+  ++p.epoch;
+  p.nodes.clear();
+  p.helpful.clear();
+  p.nodes.push_back({cur, -1, -1, cur_h, 0, 0});
+  p.mark_seen(cur);
+  evaluate(h, reg_->get(cur), goal);
+  p.add_helpful(h.helpful());
+  std::vector<int> layer = {0}, next;
+  std::size_t expanded = 0;
+  while (!layer.empty()) {
+    if (opt_.ehc_layer_order) {
+      std::stable_sort(layer.begin(), layer.end(), [&](int a, int b) { return p.nodes[a].h < p.nodes[b].h; });
+    }
+    next.clear();
+    for (int n : layer) {
       if (limit(why_)) return Outcome::kLimit;
       // A huge plateau is where EHC wastes its time: hand over to the complete search.
-      if (head >= kMaxPlateauExpansions) return Outcome::kExhausted;
+      if (expanded++ >= kMaxPlateauExpansions) return Outcome::kExhausted;
       ++stats_.expansions;
-      const int sid = bfs[head].id;
-      const auto [hb, he] = helpful_range[head];
-      for (int k = hb; k < he && found < 0; ++k) {
-        const OpId o = helpful_flat[static_cast<std::size_t>(k)];
-        successor(reg_->get(sid), o);
-        ++stats_.generated;
-        const int id = intern(child_, is_new);
-        if (seen.size() <= static_cast<std::size_t>(id)) seen.resize(static_cast<std::size_t>(id) * 2 + 16, 0);
-        if (seen[id] == epoch) continue;
-        seen[id] = epoch;
-        const double ch = evaluate(h, reg_->get(id), goal);
-        if (ch == kInfinity) continue;
-        bfs.push_back({id, static_cast<int>(head), o});
-        const int b = static_cast<int>(helpful_flat.size());
-        helpful_flat.insert(helpful_flat.end(), h.helpful().begin(), h.helpful().end());
-        helpful_range.emplace_back(b, static_cast<int>(helpful_flat.size()));
-        if (ch < cur_h) {
-          found = static_cast<int>(bfs.size()) - 1;
-          found_h = ch;
-        }
+      found = expand_plateau_node(h, goal, n, cur_h, p, next);
+      if (found >= 0) {
+        peak_search_bytes_ = std::max(peak_search_bytes_, memory() + p.bytes());
+        return Outcome::kFound;
       }
       if (out_of_memory()) {
         why_ = "search memory limit reached";
         return Outcome::kLimit;
       }
     }
-    peak_search_bytes_ = std::max(peak_search_bytes_, memory() + helpful_flat.capacity() * 4 + bfs.capacity() * 12);
-    if (found < 0) return Outcome::kExhausted;
-    std::vector<OpId> seg;
-    for (int i = found; bfs[i].parent >= 0; i = bfs[i].parent) seg.push_back(bfs[i].op);
-    plan.insert(plan.end(), seg.rbegin(), seg.rend());
-    cur = bfs[found].id;
-    cur_h = found_h;
+    layer.swap(next);
+    peak_search_bytes_ = std::max(peak_search_bytes_, memory() + p.bytes());
   }
-  end.words().assign(reg_->get(cur), reg_->get(cur) + words_);
-  return Outcome::kFound;
+  return Outcome::kExhausted;
+}
+
+// Evaluates the unseen helpful successors of plateau node `n`, appending them
+// to `next`; returns the first one better than `cur_h`, or -1.
+int Searcher::expand_plateau_node(Heuristic& h, const Goal& goal, int n, double cur_h, Plateau& p,
+                                  std::vector<int>& next) {
+  bool is_new = false;
+  const int sid = p.nodes[n].id;
+  for (int k = p.nodes[n].helpful_begin; k < p.nodes[n].helpful_end; ++k) {
+    const OpId o = p.helpful[static_cast<std::size_t>(k)];
+    successor(reg_->get(sid), o);
+    ++stats_.generated;
+    const int id = intern(child_, is_new);
+    if (p.seen_now(id)) continue;
+    p.mark_seen(id);
+    const double ch = evaluate(h, reg_->get(id), goal);
+    if (ch == kInfinity) continue;
+    p.nodes.push_back({id, n, o, ch, 0, 0});
+    p.add_helpful(h.helpful());
+    const int c = static_cast<int>(p.nodes.size()) - 1;
+    if (ch < cur_h) return c;
+    next.push_back(c);
+  }
+  return -1;
 }
 
 Searcher::Outcome Searcher::ehc_agenda(Heuristic& h, std::vector<OpId>& plan) {

@@ -49,6 +49,10 @@ struct SearchOptions {
   /// FF's goal agenda in enforced hill-climbing (kFF, the anytime mode's first
   /// plan): goals ordered by reasonable orderings, solved as growing goal sets.
   bool goal_agenda = true;
+  /// Enforced hill-climbing expands each depth of its breadth-first search
+  /// lowest h first (false: in generation order, as FF does). The improving
+  /// state is found at the same depth either way, with fewer evaluations.
+  bool ehc_layer_order = true;
   /// Bytes of search memory (state storage, node data and open lists); 0 = unlimited.
   std::size_t max_memory_bytes = std::size_t{4} << 30;
   /// Time, expansion and cancellation bound.
