@@ -424,6 +424,7 @@ void CollisionWorld::fingerprint(Fingerprint& f) const {
     f.number(o->movable ? 1 : 0);
     f.number(o->attached_link);
     f.pose(o->attached_link >= 0 ? o->attach_offset : o->pose);  // an attached object's pose is its link's
+    for (int l : o->touch_links) f.number(l);
   }
 }
 

@@ -393,3 +393,20 @@ TEST(Execution, AnObjectPutDownInAReplanIsNotInTheWayAgain) {
   EXPECT_EQ(picks, 2) << describe(r);  // the first and the one after the drop
   EXPECT_TRUE(r.accounting.ok) << describe(r);
 }
+
+// Seed 2: an obstacle appears while the board is held, and the replanned
+// board retreat grazes a wall between the planner's check points, which the
+// monitor's points meet. Replanning from the same state with the same seed
+// and cached answers made that plan five times over and gave up; a plan
+// refused before the robot moves now makes the next replan take another
+// seed, without the tree and the cache, and the run reaches the goal.
+TEST(Execution, APlanRefusedAtOnceIsNotMadeAgain) {
+  ExecutionOptions opt;
+  opt.solver.seed = 2;
+  SimulationOptions so;
+  so.seed = 2;
+  const Outcome r = run(kLong, "faults:\n  - {at: 0.25, type: new_static, size: [0.3, 0.3, 0.6]}\n", opt, so);
+  ASSERT_TRUE(r.report.succeeded) << describe(r);
+  EXPECT_LE(r.report.replans, 3) << describe(r);
+  EXPECT_TRUE(r.accounting.ok) << describe(r);
+}
