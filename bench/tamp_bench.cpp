@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -501,6 +502,14 @@ int main(int argc, char** argv) {
   app.add_option("--scenes", scenes_dir, "folder to write every generated scene to (YAML, base_dir = examples)");
   app.add_option("--dump", dump_dir, "folder for the YAML scenes where the engine looked wrong");
   CLI11_PARSE(app, argc, argv);
+  // The folders the scenes go to: made here, so that a scene is never silently not written.
+  for (const std::string& dir : {scenes_dir, dump_dir}) {
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::create_directories(dir, ec) && ec) {
+      std::fprintf(stderr, "tamp_bench: cannot make the folder %s: %s\n", dir.c_str(), ec.message().c_str());
+      return 2;
+    }
+  }
   const bool do_corridor = families.find("corridor") != std::string::npos;
   const bool do_rooms = families.find("rooms") != std::string::npos;
   const bool do_furniture = families.find("furniture") != std::string::npos;

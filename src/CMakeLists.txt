@@ -1,7 +1,7 @@
 ctamp_add_module(pddl SOURCES
   pddl/error.cpp pddl/ast.cpp pddl/lexer.cpp pddl/parser.cpp pddl/validator.cpp)
 ctamp_add_module(task SOURCES
-  task/grounder.cpp task/heuristics.cpp task/lmcut.cpp task/search.cpp
+  task/grounder.cpp task/ground_task.cpp task/heuristics.cpp task/lmcut.cpp task/search.cpp
   PUBLIC_DEPS ctamp::pddl)
 
 add_library(ctamp_ctamp INTERFACE)
@@ -44,7 +44,7 @@ if(NOT CTAMP_SYMBOLIC_ONLY)
 endif()
 
 if(NOT CTAMP_SYMBOLIC_ONLY)
-  ctamp_add_module(tamp SOURCES tamp/solver.cpp tamp/engine.cpp tamp/goal.cpp tamp/plan_goal.cpp tamp/skills/drive.cpp tamp/skills/fetch.cpp tamp/skills/carry.cpp tamp/skills/builtin.cpp tamp/skill_context.cpp tamp/root_search.cpp tamp/traverse.cpp tamp/plan_check.cpp tamp/session.cpp tamp/query.cpp
+  ctamp_add_module(tamp SOURCES tamp/solver.cpp tamp/engine.cpp tamp/task_call.cpp tamp/goal.cpp tamp/plan_goal.cpp tamp/skills/drive.cpp tamp/skills/fetch.cpp tamp/skills/carry.cpp tamp/skills/builtin.cpp tamp/skill_context.cpp tamp/root_search.cpp tamp/traverse.cpp tamp/plan_check.cpp tamp/session.cpp tamp/query.cpp
                  tamp/alternatives/relocate.cpp tamp/alternatives/slide.cpp tamp/alternatives/clear_surface.cpp tamp/alternatives/put_down.cpp
                  PUBLIC_DEPS ctamp::motion ctamp::io ctamp::task)
   ctamp_add_module(execution SOURCES execution/conditional.cpp execution/simulated_world.cpp execution/executor.cpp

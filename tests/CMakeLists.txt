@@ -78,7 +78,7 @@ if(CTAMP_PACKAGE_TESTS AND CTAMP_INSTALL)
                    -DGEN=${CMAKE_GENERATOR} -P ${CMAKE_CURRENT_SOURCE_DIR}/symbolic_only.cmake)
   set_tests_properties(symbolic_modules_build_alone PROPERTIES LABELS package TIMEOUT 900)
 endif()
-ctamp_add_gtest(test_task SOURCES task/test_grounder.cpp task/test_search.cpp task/test_conditional.cpp LIBS ctamp::task)
+ctamp_add_gtest(test_task SOURCES task/test_grounder.cpp task/test_search.cpp task/test_cost_view.cpp task/test_conditional.cpp LIBS ctamp::task)
 add_test(NAME cli_task COMMAND ${CMAKE_COMMAND} -DTASK=$<TARGET_FILE:ctamp-task>
          -DVALIDATE=$<TARGET_FILE:ctamp-validate> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_task
          -P ${CMAKE_CURRENT_SOURCE_DIR}/task/cli_task.cmake)

@@ -71,61 +71,6 @@ Engine::Engine(const io::LoadedScene& sc, const SolverOptions& opt) : sc_(sc), o
   touch_links_ = touch_links(*sc.model);
 }
 
-std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(const pddl::Problem& p, bool optimal) {
-  ++sol_.stats.task_planner_calls;
-  task_limited_ = false;
-  const auto t0 = Clock::now();
-  task::GroundingOptions go;
-  go.termination = deadline_.sub(5.0);
-  std::shared_ptr<const task::GroundTask> task;
-  try {
-    task = task::GroundTask::ground(domain_, p, go);
-  } catch (const task::GroundingStopped&) {
-    // The deadline, a stop request or this call's 5 s cap: no plan, as for a
-    // search cut short (a caller that finds the budget left reports no plan).
-    sol_.stats.task_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-    task_limited_ = true;
-    return {};
-  }
-  // `optimal`: A* on LM-cut first (relocation problems are small), FF's search
-  // when it runs out of expansions. Else FF's search alone (enforced
-  // hill-climbing with helpful actions, best-first search when it fails): on
-  // a root plan over eight objects A* spent 2.7 s where FF took 16 ms, and on
-  // four objects both found plans of the same effort. Budgets in expansions,
-  // so that a loaded machine gets the same plan; the wall clock is only the
-  // outer limit.
-  constexpr std::uint64_t kOptimalExpansions = 5000, kGreedyExpansions = 200000;
-  task::SearchOptions so;
-  so.algorithm = task::SearchAlgorithm::kAStar;
-  so.heuristic = task::HeuristicKind::kLmCut;
-  so.termination = deadline_.sub(5.0);
-  so.termination.set_max_expansions(kOptimalExpansions);
-  task::SearchResult r;
-  if (optimal) r = task::search(*task, so);
-  if (!optimal || (r.status == task::SearchStatus::kLimitReached && !deadline_.should_stop())) {
-    so.algorithm = task::SearchAlgorithm::kFF;
-    so.heuristic = task::HeuristicKind::kFF;
-    so.termination = deadline_.sub(5.0);
-    so.termination.set_max_expansions(kGreedyExpansions);
-    r = task::search(*task, so);
-    if (optimal) {
-      trace("task plan: the optimum not found within %llu expansions; FF's search: %s",
-            static_cast<unsigned long long>(kOptimalExpansions), r.status == task::SearchStatus::kSolved ? "solved" : "no plan");
-    }
-  }
-  sol_.stats.task_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-  std::vector<std::pair<std::string, std::vector<std::string>>> out;
-  task_limited_ = r.status == task::SearchStatus::kLimitReached;
-  if (r.status != task::SearchStatus::kSolved) return out;
-  for (task::OpId o : r.plan) {
-    const auto& op = task->op(o);
-    std::vector<std::string> args;
-    for (int a : op.args) args.push_back(p.objects[a].name);
-    out.emplace_back(domain_.actions[op.action].name, args);
-  }
-  return out;
-}
-
 // The symbolic problem of relocating `object` from place p-old to p-new: picked
 // from `pick_base`, placed from `place_base`; bases[0] is where the robot is.
 // Drive costs are the straight-line bounds, arm and hand costs estimates: the

@@ -280,6 +280,16 @@ class Engine : public SkillContext {
     return n.id;
   }
 
+  // A symbolic problem as the task planner searches it: a shared grounding
+  // seen from the problem's initial state, with its goal and its costs.
+  struct TaskView {
+    std::shared_ptr<const task::GroundTask> task;
+    task::State init;
+    task::Goal goal;
+  };
+  TaskView task_view(const pddl::Problem& problem);
+  std::map<std::string, std::shared_ptr<const task::GroundTask>> groundings_;  // without a session's cache
+  std::vector<char> static_predicates_;  // of domain_, 1 where no action changes the predicate
   // TP: a plan of the problem; empty when none was found in budget.
   std::vector<std::pair<std::string, std::vector<std::string>>> task_plan(const pddl::Problem& problem, bool optimal = true);
   Branch refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,

@@ -47,6 +47,7 @@ void add_stats(SolverStats& to, const SolverStats& from) {
   to.branches_pruned += from.branches_pruned;
   to.reused_edges += from.reused_edges;
   to.cached_queries += from.cached_queries;
+  to.task_groundings += from.task_groundings;
   to.task_seconds += from.task_seconds;
   to.motion_seconds += from.motion_seconds;
 }

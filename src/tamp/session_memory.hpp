@@ -3,11 +3,15 @@
 // root search's KTree with the branches on its edges, and the answers to the
 // motion queries asked.
 #include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
 #include "ctamp/motion/robot_motion.hpp"
 #include "ctamp/tamp/ktree.hpp"
+#include "ctamp/task/task.hpp"
 #include "state.hpp"
 
 namespace ctamp::tamp::detail {
@@ -16,8 +20,12 @@ namespace ctamp::tamp::detail {
 // and of the motion layer's world: the effort search after the baseline asks
 // most of the baseline's queries again (all 79 on the cluttered table), and a
 // replan those of the plan it replaces that its event did not change.
+// Also the task planner's groundings (Engine::task_view), by domain, object
+// set and static facts: a replan's symbolic problems are those of the solve
+// before.
 struct QueryCache {
   std::unordered_map<std::uint64_t, motion::RobotMotionResult> results;
+  std::map<std::string, std::shared_ptr<const task::GroundTask>> groundings;
 };
 
 // The root search's KTree, the branch refined on each of its edges (by

@@ -16,6 +16,7 @@
 #include <unordered_set>
 
 #include "ctamp/task/task.hpp"
+#include "ground_task_index.hpp"
 
 namespace ctamp::task {
 
@@ -25,14 +26,6 @@ using pddl::Formula;
 using pddl::Term;
 
 namespace {
-
-struct VecHash {
-  std::size_t operator()(const std::vector<int>& v) const noexcept {
-    std::size_t h = 0x9e3779b97f4a7c15ull ^ v.size();
-    for (int x : v) h = (h ^ static_cast<std::size_t>(x)) * 0x100000001b3ull + (h >> 29);
-    return h;
-  }
-};
 
 // A literal of a normalised condition. For equality, args holds the two terms.
 struct Lit {
@@ -47,11 +40,6 @@ using Dnf = std::vector<Conj>;
 constexpr std::size_t kMaxDisjuncts = 100000;
 
 }  // namespace
-
-struct GroundTask::Index {
-  std::unordered_map<std::vector<int>, FactId, VecHash> fact_ids;  // [pred, args...]
-  std::unordered_set<std::vector<int>, VecHash> statics;           // [pred, args...]
-};
 
 class Grounder {
  public:
@@ -640,7 +628,14 @@ void Grounder::ground_effect(const Effect& e, std::vector<int>& binding, Operato
       ground_when(e, binding, op, into);
       return;
     case EK::kIncrease:
-      if (p_.minimize_total_cost) op.cost += eval_cost(e.cost, binding);
+      if (p_.minimize_total_cost) {
+        op.cost += eval_cost(e.cost, binding);
+        CostTerm t;
+        t.function = e.cost.kind == pddl::CostExpr::Kind::kFunction ? e.cost.function : -1;
+        t.value = e.cost.value;
+        for (const Term& a : e.cost.args) t.args.push_back(a.is_variable() ? binding[a.index] : a.index);
+        op.cost_terms.push_back(std::move(t));
+      }
       return;
   }
 }
@@ -959,106 +954,6 @@ std::shared_ptr<const GroundTask> GroundTask::ground(const pddl::Domain& domain,
                                                      const GroundingOptions& options) {
   Grounder g(domain, problem, options);
   return g.run();
-}
-
-FactId GroundTask::find_fact(int predicate, const std::vector<int>& args) const {
-  std::vector<int> k{predicate};
-  k.insert(k.end(), args.begin(), args.end());
-  auto it = index_->fact_ids.find(k);
-  return it == index_->fact_ids.end() ? -1 : it->second;
-}
-
-FactId GroundTask::find_fact(const std::string& text) const {
-  std::string t;
-  for (char c : text) t += (c == '(' || c == ')') ? ' ' : static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  std::istringstream ss(t);
-  std::string pred, arg;
-  if (!(ss >> pred)) return -1;
-  const int p = domain_.find_predicate(pred);
-  if (p < 0) return pred == "ctamp-goal-reached" ? find_fact(static_cast<int>(domain_.predicates.size()), {}) : -1;
-  std::vector<int> args;
-  while (ss >> arg) {
-    const int o = problem_.find_object(arg);
-    if (o < 0) return -1;
-    args.push_back(o);
-  }
-  return find_fact(p, args);
-}
-
-bool GroundTask::static_holds(int predicate, const std::vector<int>& args) const {
-  std::vector<int> k{predicate};
-  k.insert(k.end(), args.begin(), args.end());
-  return index_->statics.count(k) != 0;
-}
-
-std::string GroundTask::fact_name(FactId f) const {
-  const Fact& x = facts_[static_cast<std::size_t>(f)];
-  if (x.predicate >= static_cast<int>(domain_.predicates.size())) return "(ctamp-goal-reached)";
-  std::string s = "(" + domain_.predicates[x.predicate].name;
-  for (int o : x.args) s += " " + problem_.objects[o].name;
-  return s + ")";
-}
-
-State GroundTask::make_state(const std::vector<FactId>& facts) const {
-  State s(num_facts());
-  for (FactId f : facts) {
-    if (f >= 0 && f < num_facts()) s.set(f);
-  }
-  return s;
-}
-
-namespace {
-inline bool test_word(const std::uint64_t* w, FactId f) { return (w[f >> 6] >> (f & 63)) & 1u; }
-}  // namespace
-
-bool GroundTask::applicable(const std::uint64_t* w, OpId o) const {
-  const Operator& op = ops_[static_cast<std::size_t>(o)];
-  for (FactId f : op.pre_pos) {
-    if (!test_word(w, f)) return false;
-  }
-  for (FactId f : op.pre_neg) {
-    if (test_word(w, f)) return false;
-  }
-  return true;
-}
-
-void GroundTask::apply(const std::uint64_t* w, OpId o, State& out) const {
-  const Operator& op = ops_[static_cast<std::size_t>(o)];
-  out.words().assign(w, w + (facts_.size() + 63) / 64);
-  // Conditions read the old state; every delete goes before every add so that adds win.
-  thread_local std::vector<const ConditionalEffect*> fired;
-  fired.clear();
-  for (const ConditionalEffect& ce : op.cond) {
-    bool ok = true;
-    for (FactId f : ce.pre_pos) ok = ok && test_word(w, f);
-    for (FactId f : ce.pre_neg) ok = ok && !test_word(w, f);
-    if (ok) fired.push_back(&ce);
-  }
-  for (FactId f : op.del) out.reset(f);
-  for (const auto* ce : fired) {
-    for (FactId f : ce->del) out.reset(f);
-  }
-  for (FactId f : op.add) out.set(f);
-  for (const auto* ce : fired) {
-    for (FactId f : ce->add) out.set(f);
-  }
-}
-
-State GroundTask::apply(const State& s, OpId o) const {
-  State r;
-  apply(s.words().data(), o, r);
-  return r;
-}
-
-bool GroundTask::satisfies(const std::uint64_t* w, const Goal& g) const {
-  if (g.impossible) return false;
-  for (FactId f : g.pos) {
-    if (!test_word(w, f)) return false;
-  }
-  for (FactId f : g.neg) {
-    if (test_word(w, f)) return false;
-  }
-  return true;
 }
 
 }  // namespace ctamp::task

@@ -45,6 +45,10 @@ TEST(GoalsPlan, TransportCarriesTheCanPastItsRingAndDrivesBack) {
       EXPECT_NEAR(p[1], start.y(), 1e-9) << d;
     }
     EXPECT_EQ(s.actions.back().name, "move-base");
+    // The relocations of the cups are symbolic problems over the same few
+    // objects: each object set is grounded once, the other calls search it.
+    EXPECT_GT(s.stats.task_groundings, 0);
+    EXPECT_LT(2 * s.stats.task_groundings, s.stats.task_planner_calls);
   }
 }
 

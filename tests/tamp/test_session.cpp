@@ -35,6 +35,7 @@ TEST(Session, ASecondSolveFromTheSameStateReusesEveryStep) {
   ASSERT_EQ(again.status, tamp::Status::kSolved) << again.message;
   EXPECT_GT(again.stats.reused_edges, 2);
   EXPECT_EQ(again.stats.motion_queries, 0);  // nothing planned anew
+  EXPECT_EQ(again.stats.task_groundings, 0);  // the symbolic problems are those grounded before
   EXPECT_DOUBLE_EQ(again.total_effort, first.total_effort);
   ASSERT_EQ(again.actions.size(), first.actions.size());
   for (std::size_t i = 0; i < first.actions.size(); ++i) EXPECT_EQ(again.actions[i].name, first.actions[i].name);
@@ -82,6 +83,9 @@ TEST(Session, TheEffortSearchTakesTheBaselinesAnswersFromTheCache) {
   ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
   EXPECT_GT(s.stats.cached_queries, 0);
   EXPECT_LT(s.stats.cached_queries, s.stats.motion_queries);
+  // The effort search's symbolic problem is the baseline's, grounded once.
+  EXPECT_GT(s.stats.task_groundings, 0);
+  EXPECT_LT(s.stats.task_groundings, s.stats.task_planner_calls);
   EXPECT_EQ(conflict(ls, s), "");
   opt.mode = tamp::Mode::kBlockedOnly;
   const tamp::Solution baseline = tamp::solve(ls, opt);

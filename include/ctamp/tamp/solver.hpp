@@ -125,6 +125,11 @@ struct SolverStats {
   /// baseline run or an earlier solve, in the same world): counted in
   /// motion_queries, not planned again.
   int cached_queries = 0;
+  /// Symbolic problems grounded: a task planner call whose objects and
+  /// static facts were grounded before (in this solve or, in a Session, an
+  /// earlier one) searches that grounding from its own state, goal and
+  /// costs instead, so this is at most task_planner_calls.
+  int task_groundings = 0;
   double task_seconds = 0, motion_seconds = 0, total_seconds = 0;
 };
 

@@ -4,6 +4,7 @@
 /// the TAMP engine calls the planner from arbitrary states to arbitrary goals.
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,6 +29,14 @@ struct ConditionalEffect {
   std::vector<FactId> add, del;
 };
 
+/// One summand of an operator's cost under the metric: a cost function's
+/// value at ground arguments (`function` >= 0), or the number `value`.
+struct CostTerm {
+  int function = -1;      ///< index into the domain's functions, -1 for a number
+  std::vector<int> args;  ///< object ids
+  double value = 0.0;
+};
+
 /// A ground operator. Static preconditions are already compiled away.
 struct Operator {
   std::string name;       ///< "(action obj ...)", IPC plan syntax
@@ -37,6 +46,9 @@ struct Operator {
   std::vector<FactId> add, del;  ///< unconditional effects
   std::vector<ConditionalEffect> cond;
   double cost = 1.0;      ///< action cost under the metric, 1 without one
+  /// What `cost` sums (empty without a metric): GroundTask::with_costs
+  /// evaluates them again under other function values.
+  std::vector<CostTerm> cost_terms;
   bool artificial = false;  ///< compiles a complex goal; never printed in plans
 };
 
@@ -114,6 +126,15 @@ class GroundTask {
   const Fact& fact(FactId f) const { return facts_[static_cast<std::size_t>(f)]; }
   const Operator& op(OpId o) const { return ops_[static_cast<std::size_t>(o)]; }
 
+  /// The same task with every operator's cost evaluated under `values`
+  /// instead of the problem's :init function values: a cost view, for a
+  /// caller whose action costs change between calls while the objects and
+  /// static facts stay (the TAMP engine's drive costs). Copies the operators;
+  /// facts, index and grounding are shared in meaning, not regrounded. Throws
+  /// GroundingError naming the function when a value an operator needs is
+  /// missing or negative.
+  std::shared_ptr<const GroundTask> with_costs(const std::vector<pddl::FunctionValue>& values) const;
+
   /// The initial state of the problem.
   const State& initial_state() const { return init_; }
   /// The goal of the problem.
@@ -164,6 +185,7 @@ class GroundTask {
  private:
   friend class Grounder;
   GroundTask() = default;
+  double recost(const Operator& op, const std::map<std::vector<int>, double>& values) const;
 
   pddl::Domain domain_;
   pddl::Problem problem_;
