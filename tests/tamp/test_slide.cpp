@@ -131,6 +131,31 @@ TEST(Slide, ABlockerOffTheDirectPathIsFoundPastOneNoSkillCanMove) {
   EXPECT_LT(effort.total_effort, 0.7 * base.total_effort);
 }
 
+// The crate on the direct line can be slid, but barely (199.8 N of friction
+// against the robot's 200 N: any slide takes over 35 s); the light box in the
+// side door is off that line. Moving the crate is possible but dearer than the
+// detour, so the box's route is found by taking the crate as a wall all the same.
+TEST(Slide, ABlockerOffTheDirectPathIsFoundPastOneMovedOnlyDearly) {
+  io::Scene sc = scene("side_door.yaml");
+  ASSERT_EQ(sc.objects[0].name, "crate");
+  sc.objects[0].mass = 67.9;
+  sc.objects[0].friction = 0.3;
+  const tamp::Solution effort = run(sc, tamp::Mode::kEffort);
+  ASSERT_EQ(effort.status, tamp::Status::kSolved) << effort.message;
+  EXPECT_EQ(effort.moved_objects, std::vector<std::string>{"box"});
+  const tamp::Solution base = run(sc, tamp::Mode::kBlockedOnly);
+  ASSERT_EQ(base.status, tamp::Status::kSolved) << base.message;
+  EXPECT_TRUE(base.moved_objects.empty());
+  EXPECT_LT(effort.total_effort, 0.7 * base.total_effort);
+  // With the side door walled up, the crate is the only thing worth moving, and
+  // moving it does not beat the detour.
+  sc.objects[1].movable = false;
+  const tamp::Solution walled = run(sc, tamp::Mode::kEffort);
+  ASSERT_EQ(walled.status, tamp::Status::kSolved) << walled.message;
+  EXPECT_TRUE(walled.moved_objects.empty());
+  EXPECT_NEAR(walled.total_effort, base.total_effort, 1e-6);
+}
+
 // Stilman's order: the crate (push only) can go only north, where the box
 // stands; the box is pulled away first, then the crate pushed.
 TEST(Slide, TwoPiecesAreMovedInTheRightOrder) {

@@ -104,18 +104,22 @@ void Engine::refine_after_moves(std::vector<Branch> moves, const Eigen::VectorXd
 
 // The first object along the path that can be moved aside; each way found
 // is a branch, most promising first (its cost plus the straight line on to
-// the target). Where an object of the path can be moved by no way at all
-// (too heavy to slide, too wide to grasp), another route may pass other
-// movables: the lazy query again, with those objects as walls, up to kRoutes times.
+// the target). Then other routes, each the lazy query again with the objects
+// tried so far as walls, up to kRoutes in all: a route past another movable
+// may be the cheaper one where the first object can be moved only dearly, or
+// by no way at all (too heavy to slide, too wide to grasp), or only by ways
+// the incumbent prunes. A route past no other movable is the detour, planned
+// by the caller.
 std::vector<Branch> Engine::moves_for(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
                                       int parent, double cost_so_far, int depth) {
   std::vector<Branch> moves;
   std::vector<std::string> walls;
   motion::RobotMotionResult route = lazy;
-  for (int r = 0; r < kRoutes; ++r) {
+  for (int r = 0;; ++r) {
     const std::size_t walls_before = walls.size();
-    moves = blocker_moves(s, route, target, parent, cost_so_far, depth, walls);
-    if (!moves.empty() || walls.size() == walls_before) break;
+    std::vector<Branch> more = blocker_moves(s, route, target, parent, cost_so_far, depth, walls);
+    for (Branch& b : more) moves.push_back(std::move(b));
+    if (r + 1 >= kRoutes || walls.size() == walls_before) break;
     auto m2 = motion_for(s);
     for (const std::string& w : walls) {
       const geometry::Shape shape = m2->world().shape(w);
@@ -124,18 +128,20 @@ std::vector<Branch> Engine::moves_for(const State& s, const motion::RobotMotionR
       m2->world().add_object(w, shape, at, false);
     }
     route = query(*m2, motion::Group::kBase, s.q, target, CheckMode::kStaticOnly, carried_mass(s));
-    // A route past no other movable is the detour, planned by the caller.
     if (!route.exact() || route.blocking.empty()) break;
-    trace("depth %d: another route, past %s (%zu objects in the way for good)", depth, route.blocking.front().object.c_str(),
-          walls.size());
+    // Optimistic as it is, a route that cannot beat c* opens nothing.
+    if (cost_so_far + route.effort >= incumbent_) break;
+    trace("depth %d: another route, past %s (%zu objects in the way taken as walls)", depth,
+          route.blocking.front().object.c_str(), walls.size());
   }
   return moves;
 }
 
 std::vector<Branch> Engine::blocker_moves(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
-                                          int parent, double cost_so_far, int depth, std::vector<std::string>& stuck) {
+                                          int parent, double cost_so_far, int depth, std::vector<std::string>& tried) {
   for (const auto& contact : lazy.blocking) {
-    if (std::find(stuck.begin(), stuck.end(), contact.object) != stuck.end()) continue;
+    if (std::find(tried.begin(), tried.end(), contact.object) != tried.end()) continue;
+    tried.push_back(contact.object);
     // Before sampling anything: moving it aside costs at least a grasp and a
     // release (or making and breaking contact), and a drive that passes
     // within reach of it (1.1 m) on the way; a slid object may be wider than
@@ -154,7 +160,6 @@ std::vector<Branch> Engine::blocker_moves(const State& s, const motion::RobotMot
     }
     std::vector<Branch> moves = move_aside(s, {contact.object, lazy.path, target}, parent, incumbent_ - cost_so_far);
     if (!moves.empty()) return moves;
-    if (!movable_at_all(s, contact.object)) stuck.push_back(contact.object);
   }
   return {};
 }
