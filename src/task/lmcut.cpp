@@ -49,73 +49,8 @@ class LmCutHeuristic final : public Heuristic {
         break;
       }
       if (goal_h <= 1e-9) break;
-      // Goal zone: facts from which a goal is reached through zero-cost
-      // justification edges (pcf -> effect).
-      std::fill(zone_.begin(), zone_.end(), 0);
-      stack_.clear();
-      for (FactId f : g.pos) {
-        // Only the goal fact with maximal h_max justifies the artificial goal.
-        if (hmax_[f] == goal_h && !zone_[f]) {
-          zone_[f] = 1;
-          stack_.push_back(f);
-          break;
-        }
-      }
-      while (!stack_.empty()) {
-        const int f = stack_.back();
-        stack_.pop_back();
-        for (int i = rt_.ach_begin[f]; i < rt_.ach_begin[f + 1]; ++i) {
-          const int r = rt_.ach[i];
-          if (cost_[r] > 1e-12 || pcf_[r] == -2) continue;
-          const int p = pcf_[r];
-          if (p >= 0 && !zone_[p]) {
-            zone_[p] = 1;
-            stack_.push_back(p);
-          }
-        }
-      }
-      // Forward from the state without entering the goal zone; operators
-      // whose precondition choice is reached and that add a zone fact form the cut.
-      std::fill(reached_.begin(), reached_.end(), 0);
-      cut_.clear();
-      stack_.clear();
-      auto visit_op = [&](int r) {
-        const RelaxedOp& op = rt_.ops[r];
-        bool into_zone = false;
-        for (int i = op.eff_begin; i < op.eff_end; ++i) into_zone = into_zone || zone_[rt_.eff[i]];
-        if (into_zone) {
-          cut_.push_back(r);
-          return;
-        }
-        for (int i = op.eff_begin; i < op.eff_end; ++i) {
-          const int e = rt_.eff[i];
-          if (!reached_[e]) {
-            reached_[e] = 1;
-            stack_.push_back(e);
-          }
-        }
-      };
-      const auto& words = s.words();
-      for (std::size_t w = 0; w < words.size(); ++w) {
-        for (std::uint64_t bits = words[w]; bits; bits &= bits - 1) {
-          const int f = static_cast<int>(w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits)));
-          if (!reached_[f] && !zone_[f]) {
-            reached_[f] = 1;
-            stack_.push_back(f);
-          }
-        }
-      }
-      for (int r : rt_.no_pre) {
-        if (pcf_[r] == -1) visit_op(r);
-      }
-      while (!stack_.empty()) {
-        const int f = stack_.back();
-        stack_.pop_back();
-        for (int i = rt_.pre_of_begin[f]; i < rt_.pre_of_begin[f + 1]; ++i) {
-          const int r = rt_.pre_of[i];
-          if (pcf_[r] == f) visit_op(r);
-        }
-      }
+      mark_goal_zone(g, goal_h);
+      find_cut(s);
       double m = kInfinity;
       for (int r : cut_) m = std::min(m, cost_[r]);
       if (cut_.empty() || m == kInfinity || m <= 0) break;  // cannot happen with h_max > 0; guards a loop
@@ -127,6 +62,80 @@ class LmCutHeuristic final : public Heuristic {
   }
 
  private:
+  // Goal zone: facts from which a goal is reached through zero-cost
+  // justification edges (pcf -> effect).
+  void mark_goal_zone(const Goal& g, double goal_h) {
+    std::fill(zone_.begin(), zone_.end(), 0);
+    stack_.clear();
+    for (FactId f : g.pos) {
+      // Only the goal fact with maximal h_max justifies the artificial goal.
+      if (hmax_[f] == goal_h && !zone_[f]) {
+        zone_[f] = 1;
+        stack_.push_back(f);
+        break;
+      }
+    }
+    while (!stack_.empty()) {
+      const int f = stack_.back();
+      stack_.pop_back();
+      for (int i = rt_.ach_begin[f]; i < rt_.ach_begin[f + 1]; ++i) {
+        const int r = rt_.ach[i];
+        if (cost_[r] > 1e-12 || pcf_[r] == -2) continue;
+        const int p = pcf_[r];
+        if (p >= 0 && !zone_[p]) {
+          zone_[p] = 1;
+          stack_.push_back(p);
+        }
+      }
+    }
+  }
+
+  // Forward from the state without entering the goal zone; operators
+  // whose precondition choice is reached and that add a zone fact form the cut.
+  void find_cut(const State& s) {
+    std::fill(reached_.begin(), reached_.end(), 0);
+    cut_.clear();
+    stack_.clear();
+    const auto& words = s.words();
+    for (std::size_t w = 0; w < words.size(); ++w) {
+      for (std::uint64_t bits = words[w]; bits; bits &= bits - 1) {
+        const int f = static_cast<int>(w * 64 + static_cast<std::size_t>(__builtin_ctzll(bits)));
+        if (!reached_[f] && !zone_[f]) {
+          reached_[f] = 1;
+          stack_.push_back(f);
+        }
+      }
+    }
+    for (int r : rt_.no_pre) {
+      if (pcf_[r] == -1) visit_cut_op(r);
+    }
+    while (!stack_.empty()) {
+      const int f = stack_.back();
+      stack_.pop_back();
+      for (int i = rt_.pre_of_begin[f]; i < rt_.pre_of_begin[f + 1]; ++i) {
+        const int r = rt_.pre_of[i];
+        if (pcf_[r] == f) visit_cut_op(r);
+      }
+    }
+  }
+  // An operator reached by find_cut: into the cut if it adds a zone fact, else its effects are reached.
+  void visit_cut_op(int r) {
+    const RelaxedOp& op = rt_.ops[r];
+    bool into_zone = false;
+    for (int i = op.eff_begin; i < op.eff_end; ++i) into_zone = into_zone || zone_[rt_.eff[i]];
+    if (into_zone) {
+      cut_.push_back(r);
+      return;
+    }
+    for (int i = op.eff_begin; i < op.eff_end; ++i) {
+      const int e = rt_.eff[i];
+      if (!reached_[e]) {
+        reached_[e] = 1;
+        stack_.push_back(e);
+      }
+    }
+  }
+
   // h_max under cost_, recording each operator's precondition choice function
   // (pcf = its precondition with the largest h_max; -1 = no precondition,
   // -2 = never reached).
