@@ -154,89 +154,22 @@ class Landmarks {
   Landmarks(const GroundTask& t, const std::uint64_t* init, const Goal& goal) : rt_(t, {}) {
     const int nf = rt_.num_facts;
     lm_of_.assign(static_cast<std::size_t>(nf), -1);
-    auto in_init = [&](int f) { return (init[f >> 6] >> (f & 63)) & 1u; };
-    auto add = [&](int f, bool is_goal) {
-      if (lm_of_[f] < 0) {
-        lm_of_[f] = static_cast<int>(fact_.size());
-        fact_.push_back(f);
-        goal_.push_back(0);
-        pred_.emplace_back();
-        succ_.emplace_back();
-      }
-      if (is_goal) goal_[lm_of_[f]] = 1;
-      return lm_of_[f];
-    };
     for (FactId f : goal.pos) add(f, true);
-    std::vector<char> reach(static_cast<std::size_t>(nf));
-    std::vector<int> unsat(rt_.ops.size()), stack, count(static_cast<std::size_t>(nf), 0), touched;
+    Backchaining b;
+    b.reach.resize(static_cast<std::size_t>(nf));
+    b.unsat.resize(rt_.ops.size());
+    b.count.assign(static_cast<std::size_t>(nf), 0);
     // Bounds the preprocessing on large tasks: each backchaining step is one relaxed exploration.
     const double work = static_cast<double>(rt_.ops.size() + rt_.pre.size() + static_cast<std::size_t>(nf)) + 1.0;
     const std::size_t max_steps = static_cast<std::size_t>(std::clamp(4e7 / work, 1.0, 4000.0));
     for (std::size_t next = 0; next < fact_.size() && next < max_steps; ++next) {
       const int L = fact_[next];
-      if (in_init(L)) continue;
-      // Relaxed reachability from the initial state without the achievers of L.
-      std::fill(reach.begin(), reach.end(), 0);
-      stack.clear();
-      for (int f = 0; f < nf; ++f) {
-        if (in_init(f)) reach[f] = 1, stack.push_back(f);
-      }
-      auto fire = [&](int r) {
-        const detail::RelaxedOp& op = rt_.ops[static_cast<std::size_t>(r)];
-        for (int i = op.eff_begin; i < op.eff_end; ++i) {
-          if (rt_.eff[i] == L) return;
-        }
-        for (int i = op.eff_begin; i < op.eff_end; ++i) {
-          const int e = rt_.eff[i];
-          if (!reach[e]) reach[e] = 1, stack.push_back(e);
-        }
-      };
-      for (std::size_t r = 0; r < rt_.ops.size(); ++r) unsat[r] = rt_.ops[r].pre_end - rt_.ops[r].pre_begin;
-      for (int r : rt_.no_pre) fire(r);
-      while (!stack.empty()) {
-        const int f = stack.back();
-        stack.pop_back();
-        for (int i = rt_.pre_of_begin[f]; i < rt_.pre_of_begin[f + 1]; ++i) {
-          const int r = rt_.pre_of[i];
-          if (--unsat[static_cast<std::size_t>(r)] == 0) fire(r);
-        }
-      }
-      // Preconditions shared by all first achievers.
-      int achievers = 0;
-      touched.clear();
-      for (int i = rt_.ach_begin[L]; i < rt_.ach_begin[L + 1]; ++i) {
-        const detail::RelaxedOp& op = rt_.ops[static_cast<std::size_t>(rt_.ach[i])];
-        bool ok = true;
-        for (int k = op.pre_begin; k < op.pre_end && ok; ++k) ok = reach[rt_.pre[k]];
-        if (!ok) continue;
-        ++achievers;
-        for (int k = op.pre_begin; k < op.pre_end; ++k) {
-          if (count[rt_.pre[k]]++ == 0) touched.push_back(rt_.pre[k]);
-        }
-      }
-      const int to = lm_of_[L];
-      for (int f : touched) {
-        if (count[f] == achievers && f != L) {
-          const int from = add(f, false);
-          if (std::find(pred_[to].begin(), pred_[to].end(), from) == pred_[to].end()) {
-            pred_[to].push_back(from);
-            succ_[from].push_back(to);
-          }
-        }
-        count[f] = 0;
-      }
+      if (test(init, L)) continue;
+      reach_without_achievers_of(L, init, b);
+      order_shared_preconditions(L, b);
     }
     words_ = std::max(1, (static_cast<int>(fact_.size()) + 63) / 64);
-    // LAMA's landmark cost with "cost + 1": the cheapest achiever's cost plus one.
-    cost_.assign(fact_.size(), kInfinity);
-    for (std::size_t i = 0; i < fact_.size(); ++i) {
-      const int L = fact_[i];
-      for (int k = rt_.ach_begin[L]; k < rt_.ach_begin[L + 1]; ++k) {
-        const Operator& op = t.op(rt_.ops[static_cast<std::size_t>(rt_.ach[k])].op);
-        cost_[i] = std::min(cost_[i], op.artificial ? 0.0 : op.cost + 1.0);
-      }
-      if (cost_[i] == kInfinity) cost_[i] = 1.0;  // true initially, nothing adds it again
-    }
+    compute_costs(t);
   }
 
   int size() const { return static_cast<int>(fact_.size()); }
@@ -278,6 +211,96 @@ class Landmarks {
   }
 
  private:
+  // The backchaining's scratch space, kept across its steps.
+  struct Backchaining {
+    std::vector<char> reach;  // per fact: reached in the relaxation without the landmark's achievers
+    std::vector<int> unsat, stack, count, touched;
+  };
+
+  // The landmark of fact f, made one if it is not yet.
+  int add(int f, bool is_goal) {
+    if (lm_of_[f] < 0) {
+      lm_of_[f] = static_cast<int>(fact_.size());
+      fact_.push_back(f);
+      goal_.push_back(0);
+      pred_.emplace_back();
+      succ_.emplace_back();
+    }
+    if (is_goal) goal_[lm_of_[f]] = 1;
+    return lm_of_[f];
+  }
+
+  // Relaxed reachability from the initial state without the achievers of L (into b.reach).
+  void reach_without_achievers_of(int L, const std::uint64_t* init, Backchaining& b) const {
+    const int nf = rt_.num_facts;
+    std::fill(b.reach.begin(), b.reach.end(), 0);
+    b.stack.clear();
+    for (int f = 0; f < nf; ++f) {
+      if (test(init, f)) b.reach[f] = 1, b.stack.push_back(f);
+    }
+    auto fire = [&](int r) {
+      const detail::RelaxedOp& op = rt_.ops[static_cast<std::size_t>(r)];
+      for (int i = op.eff_begin; i < op.eff_end; ++i) {
+        if (rt_.eff[i] == L) return;
+      }
+      for (int i = op.eff_begin; i < op.eff_end; ++i) {
+        const int e = rt_.eff[i];
+        if (!b.reach[e]) b.reach[e] = 1, b.stack.push_back(e);
+      }
+    };
+    for (std::size_t r = 0; r < rt_.ops.size(); ++r) b.unsat[r] = rt_.ops[r].pre_end - rt_.ops[r].pre_begin;
+    for (int r : rt_.no_pre) fire(r);
+    while (!b.stack.empty()) {
+      const int f = b.stack.back();
+      b.stack.pop_back();
+      for (int i = rt_.pre_of_begin[f]; i < rt_.pre_of_begin[f + 1]; ++i) {
+        const int r = rt_.pre_of[i];
+        if (--b.unsat[static_cast<std::size_t>(r)] == 0) fire(r);
+      }
+    }
+  }
+
+  // Preconditions shared by all first achievers of L (those b.reach allows)
+  // become landmarks ordered before it.
+  void order_shared_preconditions(int L, Backchaining& b) {
+    int achievers = 0;
+    b.touched.clear();
+    for (int i = rt_.ach_begin[L]; i < rt_.ach_begin[L + 1]; ++i) {
+      const detail::RelaxedOp& op = rt_.ops[static_cast<std::size_t>(rt_.ach[i])];
+      bool ok = true;
+      for (int k = op.pre_begin; k < op.pre_end && ok; ++k) ok = b.reach[rt_.pre[k]];
+      if (!ok) continue;
+      ++achievers;
+      for (int k = op.pre_begin; k < op.pre_end; ++k) {
+        if (b.count[rt_.pre[k]]++ == 0) b.touched.push_back(rt_.pre[k]);
+      }
+    }
+    const int to = lm_of_[L];
+    for (int f : b.touched) {
+      if (b.count[f] == achievers && f != L) {
+        const int from = add(f, false);
+        if (std::find(pred_[to].begin(), pred_[to].end(), from) == pred_[to].end()) {
+          pred_[to].push_back(from);
+          succ_[from].push_back(to);
+        }
+      }
+      b.count[f] = 0;
+    }
+  }
+
+  // LAMA's landmark cost with "cost + 1": the cheapest achiever's cost plus one.
+  void compute_costs(const GroundTask& t) {
+    cost_.assign(fact_.size(), kInfinity);
+    for (std::size_t i = 0; i < fact_.size(); ++i) {
+      const int L = fact_[i];
+      for (int k = rt_.ach_begin[L]; k < rt_.ach_begin[L + 1]; ++k) {
+        const Operator& op = t.op(rt_.ops[static_cast<std::size_t>(rt_.ach[k])].op);
+        cost_[i] = std::min(cost_[i], op.artificial ? 0.0 : op.cost + 1.0);
+      }
+      if (cost_[i] == kInfinity) cost_[i] = 1.0;  // true initially, nothing adds it again
+    }
+  }
+
   static bool test(const std::uint64_t* s, int f) { return (s[f >> 6] >> (f & 63)) & 1u; }
   static bool get(const std::uint64_t* b, int i) { return (b[i >> 6] >> (i & 63)) & 1u; }
   static void set(std::uint64_t* b, int i) { b[i >> 6] |= std::uint64_t{1} << (i & 63); }
