@@ -336,145 +336,169 @@ std::vector<int> goal_literals(const Goal& g) {
   return lits;
 }
 
+constexpr int kMaxAgendaGoals = 4000;  // the orderings take n^2 / 64 words
+
 // Goals are literals: f for a positive goal, ~f (negative) for (not f), whose
 // achievers are f's deleters and whose destroyers are f's adders (as FF's
 // agenda sees the NOT- facts it compiles negative goals into).
-constexpr int kMaxAgendaGoals = 4000;  // the orderings take n^2 / 64 words
-std::vector<std::vector<int>> compute_goal_agenda(const GroundTask& t, const std::uint64_t* init,
-                                                  const std::vector<int>& goals) {
-  const int n = static_cast<int>(goals.size());
-  if (n <= 1 || n > kMaxAgendaGoals) return {goals};
-  const int nf = t.num_facts();
+// The ground task's effects, each conditional effect one of them, with the
+// facts they add, delete and need (CSR), and which of them are unusable after
+// the goal under test.
+class GoalOrderings {
+ public:
+  GoalOrderings(const GroundTask& t, const std::uint64_t* init) : t_(t), init_(init) {
+    for (OpId o = 0; o < t.num_operators(); ++o) {
+      effs_.push_back({o, -1});
+      for (int c = 0; c < static_cast<int>(t.op(o).cond.size()); ++c) effs_.push_back({o, c});
+    }
+    index_facts();
+    unusable_.assign(effs_.size(), 0);
+    del_count_.assign(static_cast<std::size_t>(t.num_facts()), 0);
+    last_.assign(static_cast<std::size_t>(t.num_facts()), 0);
+  }
+
+  // before[j] bit i (rows of `words` words): goal j is ordered before goal i.
+  std::vector<std::uint64_t> orderings(const std::vector<int>& goals, int words) {
+    const int n = static_cast<int>(goals.size());
+    std::vector<std::uint64_t> before(static_cast<std::size_t>(n) * words, 0);
+    for (int i = 0; i < n; ++i) {
+      mark_unusable_after(goals[i]);
+      for (int j = 0; j < n; ++j) {
+        if (j != i && !possibly_achievable(goals[j])) {
+          before[static_cast<std::size_t>(j) * words + (i >> 6)] |= std::uint64_t{1} << (i & 63);
+        }
+      }
+      for (int k : touched_) unusable_[static_cast<std::size_t>(k)] = 0;
+    }
+    return before;
+  }
+
+ private:
   struct Eff {
     OpId op;
     int cond;  // -1: the unconditional effect
   };
-  std::vector<Eff> effs;
-  auto pre_of_eff = [&](const Eff& e, auto&& f) {
-    for (FactId p : t.op(e.op).pre_pos) f(p);
+  template <class F>
+  void pre_of_eff(const Eff& e, F&& f) const {
+    for (FactId p : t_.op(e.op).pre_pos) f(p);
     if (e.cond >= 0) {
-      for (FactId p : t.op(e.op).cond[static_cast<std::size_t>(e.cond)].pre_pos) f(p);
+      for (FactId p : t_.op(e.op).cond[static_cast<std::size_t>(e.cond)].pre_pos) f(p);
     }
-  };
-  auto del_of_eff = [&](const Eff& e, auto&& f) {
-    for (FactId d : t.op(e.op).del) f(d);
-    if (e.cond >= 0) {
-      for (FactId d : t.op(e.op).cond[static_cast<std::size_t>(e.cond)].del) f(d);
-    }
-  };
-  auto add_of_eff = [&](const Eff& e) -> const std::vector<FactId>& {
-    return e.cond < 0 ? t.op(e.op).add : t.op(e.op).cond[static_cast<std::size_t>(e.cond)].add;
-  };
-  for (OpId o = 0; o < t.num_operators(); ++o) {
-    effs.push_back({o, -1});
-    for (int c = 0; c < static_cast<int>(t.op(o).cond.size()); ++c) effs.push_back({o, c});
   }
+  template <class F>
+  void del_of_eff(const Eff& e, F&& f) const {
+    for (FactId d : t_.op(e.op).del) f(d);
+    if (e.cond >= 0) {
+      for (FactId d : t_.op(e.op).cond[static_cast<std::size_t>(e.cond)].del) f(d);
+    }
+  }
+  const std::vector<FactId>& add_of_eff(const Eff& e) const {
+    return e.cond < 0 ? t_.op(e.op).add : t_.op(e.op).cond[static_cast<std::size_t>(e.cond)].add;
+  }
+
   // fact -> effects adding it, deleting it, needing it (CSR).
-  const int ne = static_cast<int>(effs.size());
-  std::vector<int> ach_b(static_cast<std::size_t>(nf) + 1, 0), del_b(ach_b), pre_b(ach_b);
-  for (const Eff& e : effs) {
-    for (FactId a : add_of_eff(e)) ++ach_b[a + 1];
-    del_of_eff(e, [&](FactId d) { ++del_b[d + 1]; });
-    pre_of_eff(e, [&](FactId p) { ++pre_b[p + 1]; });
-  }
-  for (int f = 0; f < nf; ++f) {
-    ach_b[f + 1] += ach_b[f];
-    del_b[f + 1] += del_b[f];
-    pre_b[f + 1] += pre_b[f];
-  }
-  std::vector<int> ach(static_cast<std::size_t>(ach_b[nf])), dels(static_cast<std::size_t>(del_b[nf])),
-      pres(static_cast<std::size_t>(pre_b[nf]));
-  {
-    std::vector<int> fa(ach_b.begin(), ach_b.end() - 1), fd(del_b.begin(), del_b.end() - 1),
-        fp(pre_b.begin(), pre_b.end() - 1);
+  void index_facts() {
+    const int nf = t_.num_facts();
+    const int ne = static_cast<int>(effs_.size());
+    ach_b_.assign(static_cast<std::size_t>(nf) + 1, 0);
+    del_b_ = ach_b_;
+    pre_b_ = ach_b_;
+    for (const Eff& e : effs_) {
+      for (FactId a : add_of_eff(e)) ++ach_b_[a + 1];
+      del_of_eff(e, [&](FactId d) { ++del_b_[d + 1]; });
+      pre_of_eff(e, [&](FactId p) { ++pre_b_[p + 1]; });
+    }
+    for (int f = 0; f < nf; ++f) {
+      ach_b_[f + 1] += ach_b_[f];
+      del_b_[f + 1] += del_b_[f];
+      pre_b_[f + 1] += pre_b_[f];
+    }
+    ach_.resize(static_cast<std::size_t>(ach_b_[nf]));
+    dels_.resize(static_cast<std::size_t>(del_b_[nf]));
+    pres_.resize(static_cast<std::size_t>(pre_b_[nf]));
+    std::vector<int> fa(ach_b_.begin(), ach_b_.end() - 1), fd(del_b_.begin(), del_b_.end() - 1),
+        fp(pre_b_.begin(), pre_b_.end() - 1);
     for (int k = 0; k < ne; ++k) {
-      for (FactId a : add_of_eff(effs[k])) ach[fa[a]++] = k;
-      del_of_eff(effs[k], [&](FactId d) { dels[fd[d]++] = k; });
-      pre_of_eff(effs[k], [&](FactId p) { pres[fp[p]++] = k; });
+      for (FactId a : add_of_eff(effs_[k])) ach_[fa[a]++] = k;
+      del_of_eff(effs_[k], [&](FactId d) { dels_[fd[d]++] = k; });
+      pre_of_eff(effs_[k], [&](FactId p) { pres_[fp[p]++] = k; });
     }
   }
-  auto in_init = [&](FactId f) { return (init[f >> 6] >> (f & 63)) & 1u; };
-  std::vector<char> unusable(static_cast<std::size_t>(ne), 0);
-  std::vector<int> touched, del_count(static_cast<std::size_t>(nf), 0), counted, last(static_cast<std::size_t>(nf), 0);
-  int stamp = 0;
-  // A fact is achievable after A if a usable effect adds it, or if it holds
-  // initially and nothing deletes it (a fluent only the start state sets).
-  auto fact_ok = [&](FactId p) {
-    if (ach_b[p] == ach_b[p + 1] && del_b[p] == del_b[p + 1]) return static_cast<bool>(in_init(p));
-    for (int i = ach_b[p]; i < ach_b[p + 1]; ++i) {
-      if (!unusable[static_cast<std::size_t>(ach[i])]) return true;
-    }
-    return false;
-  };
-  auto possibly_achievable = [&](FactId b) {
-    for (int i = ach_b[b]; i < ach_b[b + 1]; ++i) {
-      const int k = ach[i];
-      if (unusable[static_cast<std::size_t>(k)]) continue;
-      bool ok = true;
-      pre_of_eff(effs[k], [&](FactId p) { ok = ok && fact_ok(p); });
-      if (ok) return true;
-    }
-    return false;
-  };
-  auto achievers = [&](int lit, int& b, int& e) -> const std::vector<int>& {
+
+  // The effects achieving literal `lit`, list[b, e).
+  const std::vector<int>& achievers(int lit, int& b, int& e) const {
     const FactId f = lit >= 0 ? lit : ~lit;
-    b = lit >= 0 ? ach_b[f] : del_b[f];
-    e = lit >= 0 ? ach_b[f + 1] : del_b[f + 1];
-    return lit >= 0 ? ach : dels;
-  };
-  auto destroyers = [&](int lit, int& b, int& e) -> const std::vector<int>& { return achievers(~lit, b, e); };
-  auto possibly_achievable_lit = [&](int lit) {
-    if (lit >= 0) return possibly_achievable(lit);
-    int b = 0, e = 0;
-    const std::vector<int>& list = achievers(lit, b, e);
-    for (int i = b; i < e; ++i) {
-      const int k = list[i];
-      if (unusable[static_cast<std::size_t>(k)]) continue;
-      bool ok = true;
-      pre_of_eff(effs[k], [&](FactId p) { ok = ok && fact_ok(p); });
-      if (ok) return true;
-    }
-    return false;
-  };
-  const int words = (n + 63) / 64;
-  // before[j] bit i: goal j is ordered before goal i.
-  std::vector<std::uint64_t> before(static_cast<std::size_t>(n) * words, 0);
-  auto bit = [&](int j, int i) -> bool { return (before[static_cast<std::size_t>(j) * words + (i >> 6)] >> (i & 63)) & 1u; };
-  for (int i = 0; i < n; ++i) {
-    const int a = goals[i];
-    // The false set of A.
+    b = lit >= 0 ? ach_b_[f] : del_b_[f];
+    e = lit >= 0 ? ach_b_[f + 1] : del_b_[f + 1];
+    return lit >= 0 ? ach_ : dels_;
+  }
+  const std::vector<int>& destroyers(int lit, int& b, int& e) const { return achievers(~lit, b, e); }
+
+  // Marks (in touched_) the effects unusable once goal `a` holds: those
+  // destroying it and those needing a fact of its false set.
+  void mark_unusable_after(int a) {
     int ab = 0, ae = 0, db = 0, de = 0;
     const std::vector<int>& a_ach = achievers(a, ab, ae);
     const std::vector<int>& a_del = destroyers(a, db, de);
     const int adders = ae - ab;
-    counted.clear();
+    // The false set of A.
+    counted_.clear();
     for (int k = ab; k < ae; ++k) {
-      ++stamp;
-      del_of_eff(effs[a_ach[k]], [&](FactId d) {
-        if (last[d] == stamp) return;  // deleted twice by one effect: count it once
-        last[d] = stamp;
-        if (del_count[d]++ == 0) counted.push_back(d);
+      ++stamp_;
+      del_of_eff(effs_[a_ach[k]], [&](FactId d) {
+        if (last_[d] == stamp_) return;  // deleted twice by one effect: count it once
+        last_[d] = stamp_;
+        if (del_count_[d]++ == 0) counted_.push_back(d);
       });
     }
-    touched.clear();
+    touched_.clear();
     auto mark = [&](int k) {
-      if (!unusable[static_cast<std::size_t>(k)]) unusable[static_cast<std::size_t>(k)] = 1, touched.push_back(k);
+      if (!unusable_[static_cast<std::size_t>(k)]) unusable_[static_cast<std::size_t>(k)] = 1, touched_.push_back(k);
     };
     for (int k = db; k < de; ++k) mark(a_del[k]);
-    for (FactId d : counted) {
-      if (adders > 0 && del_count[d] == adders) {
-        for (int k = pre_b[d]; k < pre_b[d + 1]; ++k) mark(pres[k]);
+    for (FactId d : counted_) {
+      if (adders > 0 && del_count_[d] == adders) {
+        for (int k = pre_b_[d]; k < pre_b_[d + 1]; ++k) mark(pres_[k]);
       }
-      del_count[d] = 0;
+      del_count_[d] = 0;
     }
-    for (int j = 0; j < n; ++j) {
-      if (j != i && !possibly_achievable_lit(goals[j])) {
-        before[static_cast<std::size_t>(j) * words + (i >> 6)] |= std::uint64_t{1} << (i & 63);
-      }
-    }
-    for (int k : touched) unusable[static_cast<std::size_t>(k)] = 0;
   }
-  // Transitive closure (Warshall on bit rows).
+
+  // A fact is achievable after A if a usable effect adds it, or if it holds
+  // initially and nothing deletes it (a fluent only the start state sets).
+  bool fact_ok(FactId p) const {
+    if (ach_b_[p] == ach_b_[p + 1] && del_b_[p] == del_b_[p + 1]) return (init_[p >> 6] >> (p & 63)) & 1u;
+    for (int i = ach_b_[p]; i < ach_b_[p + 1]; ++i) {
+      if (!unusable_[static_cast<std::size_t>(ach_[i])]) return true;
+    }
+    return false;
+  }
+  // Some usable achiever of `lit` has every precondition achievable.
+  bool possibly_achievable(int lit) const {
+    int b = 0, e = 0;
+    const std::vector<int>& list = achievers(lit, b, e);
+    for (int i = b; i < e; ++i) {
+      const int k = list[i];
+      if (unusable_[static_cast<std::size_t>(k)]) continue;
+      bool ok = true;
+      pre_of_eff(effs_[k], [&](FactId p) { ok = ok && fact_ok(p); });
+      if (ok) return true;
+    }
+    return false;
+  }
+
+  const GroundTask& t_;
+  const std::uint64_t* init_;
+  std::vector<Eff> effs_;
+  std::vector<int> ach_b_, del_b_, pre_b_, ach_, dels_, pres_;
+  std::vector<char> unusable_;
+  std::vector<int> touched_, del_count_, counted_, last_;
+  int stamp_ = 0;
+};
+
+// Transitive closure of the orderings (Warshall on bit rows).
+void close_transitively(std::vector<std::uint64_t>& before, int n, int words) {
+  auto bit = [&](int j, int i) -> bool { return (before[static_cast<std::size_t>(j) * words + (i >> 6)] >> (i & 63)) & 1u; };
   for (int k = 0; k < n; ++k) {
     for (int i = 0; i < n; ++i) {
       if (i != k && bit(i, k)) {
@@ -482,6 +506,13 @@ std::vector<std::vector<int>> compute_goal_agenda(const GroundTask& t, const std
       }
     }
   }
+}
+
+// The entries: goals grouped by degree (ordered before minus ordered after), unordered goals last.
+std::vector<std::vector<int>> group_by_degree(const std::vector<int>& goals, const std::vector<std::uint64_t>& before,
+                                              int words) {
+  const int n = static_cast<int>(goals.size());
+  auto bit = [&](int j, int i) -> bool { return (before[static_cast<std::size_t>(j) * words + (i >> 6)] >> (i & 63)) & 1u; };
   std::vector<int> degree(static_cast<std::size_t>(n), 0), hits(static_cast<std::size_t>(n), 0);
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
@@ -503,6 +534,16 @@ std::vector<std::vector<int>> compute_goal_agenda(const GroundTask& t, const std
     agenda.back().push_back(goals[i]);
   }
   return agenda;
+}
+
+std::vector<std::vector<int>> compute_goal_agenda(const GroundTask& t, const std::uint64_t* init,
+                                                  const std::vector<int>& goals) {
+  const int n = static_cast<int>(goals.size());
+  if (n <= 1 || n > kMaxAgendaGoals) return {goals};
+  const int words = (n + 63) / 64;
+  std::vector<std::uint64_t> before = GoalOrderings(t, init).orderings(goals, words);
+  close_transitively(before, n, words);
+  return group_by_degree(goals, before, words);
 }
 
 // ------------------------------------------------------------ the engine
