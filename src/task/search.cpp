@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <stdexcept>
 
@@ -642,6 +643,7 @@ class Searcher {
   // lm: also alternate with landmark-count queues (lazy search only), as lama-first.
   Outcome best_first(Heuristic& h, double wg, double wh, bool preferred, bool lazy, double bound,
                      std::vector<OpId>& plan, bool& pruned, Landmarks* lm = nullptr);
+  class BestFirst;  // one best_first call: its open lists and the steps of its loop
   // EHC from `start` to `goal`; `end` receives the state reached.
   Outcome ehc(Heuristic& h, const State& start, const Goal& goal, std::vector<OpId>& plan, State& end);
   // The breadth-first search of one EHC step, its storage kept across steps.
@@ -712,12 +714,25 @@ class Searcher {
   std::uint64_t round_budget_end_ = std::numeric_limits<std::uint64_t>::max();
 };
 
-Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool preferred, bool lazy,
-                                       double bound, std::vector<OpId>& plan, bool& pruned, Landmarks* lm) {
-  reset_space();
-  if (!lazy) lm = nullptr;  // the landmark queues are a lazy-search feature (as in LAMA)
-  lm_bits_.clear();
-  const int lw = lm ? lm->words() : 0;
+class Searcher::BestFirst {
+ public:
+  BestFirst(Searcher& s, Heuristic& h, double wg, double wh, bool preferred, bool lazy, double bound, Landmarks* lm)
+      : s_(s), h_(h), wg_(wg), wh_(wh), preferred_(preferred), lazy_(lazy), bound_(bound), lm_(lm),
+        lw_(lm ? lm->words() : 0),
+        // Optimal settings test the goal on expansion; the others as early as possible.
+        goal_on_expand_(lazy || (wg > 0 && wh <= 1.0)) {
+    // Alternation order on equal priorities: preferred queues first (FD's alternation).
+    order_ = {0};
+    if (preferred) order_.insert(order_.begin(), 1);
+    if (lm) {
+      order_.push_back(2);
+      if (preferred) order_.insert(order_.begin() + 1, 3);
+    }
+  }
+
+  Outcome run(std::vector<OpId>& plan, bool& pruned);
+
+ private:
   // 24 bytes: lazy search pushes every successor into up to four queues, so
   // the open lists can outweigh the states. An entry whose node was expanded
   // since (closed) is skipped; one whose node was reached again more cheaply
@@ -737,170 +752,232 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
   struct Queue : std::priority_queue<Entry, std::vector<Entry>, Cmp> {
     std::size_t bytes() const { return c.capacity() * sizeof(Entry); }
   };
-  // 0: h, 1: h over preferred successors, 2: landmark count, 3: landmark count over preferred successors.
-  Queue open[4];
-  auto open_bytes = [&]() { return open[0].bytes() + open[1].bytes() + open[2].bytes() + open[3].bytes(); };
-  int priority[4] = {0, 0, 0, 0};
-  // Alternation order on equal priorities: preferred queues first (FD's alternation).
-  std::vector<int> order = {0};
-  if (preferred) order.insert(order.begin(), 1);
-  if (lm) {
-    order.push_back(2);
-    if (preferred) order.insert(order.begin() + 1, 3);
+
+  // The root into the open list; kFound when it is a goal, kExhausted when it is a dead end.
+  std::optional<Outcome> start(std::vector<OpId>& plan);
+  bool any_open() const {
+    for (int q : order_) {
+      if (!open_[q].empty()) return true;
+    }
+    return false;
   }
-  std::uint32_t tie = 0;
-  // Optimal settings test the goal on expansion; the others as early as possible.
-  const bool goal_on_expand = lazy || (wg > 0 && wh <= 1.0);
+  // The next entry, from the queue of lowest priority.
+  Entry pop() {
+    int q = -1;
+    for (int c : order_) {
+      if (!open_[c].empty() && (q < 0 || priority_[c] < priority_[q])) q = c;
+    }
+    const Entry e = open_[q].top();
+    open_[q].pop();
+    ++priority_[q];
+    return e;
+  }
+  bool evaluate_parent(int parent, double& parent_lm);
+  bool expand(int parent, double parent_lm, std::vector<OpId>& plan, bool& pruned);
+  bool generate(int parent, OpId o, double parent_lm, int& goal_id, bool& pruned);
+  std::uint64_t* bits_of(int id) {
+    return s_.lm_bits_.data() + static_cast<std::size_t>(id) * static_cast<std::size_t>(lw_);
+  }
+  void ensure_bits() {
+    if (lm_ && s_.lm_bits_.size() < s_.nodes_.size() * static_cast<std::size_t>(lw_)) {
+      s_.lm_bits_.resize(s_.nodes_.size() * static_cast<std::size_t>(lw_) * 2, 0);
+    }
+  }
+  std::size_t open_bytes() const { return open_[0].bytes() + open_[1].bytes() + open_[2].bytes() + open_[3].bytes(); }
+
+  Searcher& s_;
+  Heuristic& h_;
+  const double wg_, wh_;
+  const bool preferred_, lazy_;
+  const double bound_;
+  Landmarks* const lm_;
+  const int lw_;
+  const bool goal_on_expand_;
+  // 0: h, 1: h over preferred successors, 2: landmark count, 3: landmark count over preferred successors.
+  Queue open_[4];
+  int priority_[4] = {0, 0, 0, 0};
+  std::vector<int> order_;
+  std::uint32_t tie_ = 0;
+  int root_ = -1;
+  std::vector<OpId> root_helpful_;
+  double best_h_ = kInfinity, best_lm_ = kInfinity;
+  std::vector<OpId> ops_, helpful_;
+  std::vector<char> is_helpful_;
+  std::vector<std::uint64_t> parent_bits_;
+  // The expanded node's g and h.
+  double parent_g_ = 0.0, parent_h_ = 0.0;
+};
+
+Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool preferred, bool lazy,
+                                       double bound, std::vector<OpId>& plan, bool& pruned, Landmarks* lm) {
+  reset_space();
+  if (!lazy) lm = nullptr;  // the landmark queues are a lazy-search feature (as in LAMA)
+  lm_bits_.clear();
+  return BestFirst(*this, h, wg, wh, preferred, lazy, bound, lm).run(plan, pruned);
+}
+
+Searcher::Outcome Searcher::BestFirst::run(std::vector<OpId>& plan, bool& pruned) {
+  if (const std::optional<Outcome> done = start(plan)) return *done;
+  while (any_open()) {
+    if (s_.limit(s_.why_)) return Outcome::kLimit;
+    if (s_.stats_.evaluations >= s_.round_budget_end_) return Outcome::kBudget;
+    const Entry e = pop();
+    if (s_.nodes_[e.id].closed) continue;  // stale entry
+    const int parent = e.id;
+    helpful_.clear();
+    double parent_lm = 0.0;
+    if (!evaluate_parent(parent, parent_lm)) continue;
+    if (goal_on_expand_ && s_.task_.satisfies(s_.reg_->get(parent), s_.goal_)) {
+      plan = s_.trace(parent);
+      return Outcome::kFound;
+    }
+    if (expand(parent, parent_lm, plan, pruned)) return Outcome::kFound;
+  }
+  return Outcome::kExhausted;
+}
+
+std::optional<Searcher::Outcome> Searcher::BestFirst::start(std::vector<OpId>& plan) {
   bool is_new = false;
-  const int root = intern(init_, is_new);
-  nodes_[root].h = evaluate(h, reg_->get(root));
-  std::vector<OpId> root_helpful = h.helpful();
-  if (nodes_[root].h == kInfinity) return Outcome::kExhausted;
-  if (task_.satisfies(reg_->get(root), goal_)) {
+  root_ = s_.intern(s_.init_, is_new);
+  Node& root = s_.nodes_[root_];
+  root.h = s_.evaluate(h_, s_.reg_->get(root_));
+  root_helpful_ = h_.helpful();
+  if (root.h == kInfinity) return Outcome::kExhausted;
+  if (s_.task_.satisfies(s_.reg_->get(root_), s_.goal_)) {
     plan.clear();
     return Outcome::kFound;
   }
-  auto bits_of = [&](int id) { return lm_bits_.data() + static_cast<std::size_t>(id) * static_cast<std::size_t>(lw); };
-  auto ensure_bits = [&]() {
-    if (lm && lm_bits_.size() < nodes_.size() * static_cast<std::size_t>(lw)) {
-      lm_bits_.resize(nodes_.size() * static_cast<std::size_t>(lw) * 2, 0);
-    }
-  };
-  double best_lm = kInfinity;
-  if (lm) {
+  if (lm_) {
     ensure_bits();
-    lm->initial(reg_->get(root), bits_of(root));
-    best_lm = lm->value(reg_->get(root), bits_of(root), lm_costs_);
+    lm_->initial(s_.reg_->get(root_), bits_of(root_));
+    best_lm_ = lm_->value(s_.reg_->get(root_), bits_of(root_), s_.lm_costs_);
   }
-  open[0].push({wh * nodes_[root].h, nodes_[root].h, tie++, root});
-  double best_h = nodes_[root].h;
-  std::vector<OpId> ops, helpful;
-  std::vector<char> is_helpful(static_cast<std::size_t>(task_.num_operators()), 0);
-  std::vector<std::uint64_t> parent_bits(static_cast<std::size_t>(lw));
-  auto any_open = [&]() {
-    for (int q : order) {
-      if (!open[q].empty()) return true;
+  open_[0].push({wh_ * root.h, root.h, tie_++, root_});
+  best_h_ = root.h;
+  is_helpful_.assign(static_cast<std::size_t>(s_.task_.num_operators()), 0);
+  parent_bits_.assign(static_cast<std::size_t>(lw_), 0);
+  return std::nullopt;
+}
+
+// The helpful actions of `parent` (into helpful_) and its landmark value;
+// false when lazy evaluation finds it a dead end (it is closed).
+bool Searcher::BestFirst::evaluate_parent(int parent, double& parent_lm) {
+  if (parent == root_) {
+    helpful_ = root_helpful_;
+    if (lm_) parent_lm = best_lm_;
+    return true;
+  }
+  if (!(lazy_ || preferred_)) return true;
+  // Lazy search evaluates on expansion; eager search re-evaluates only for
+  // the preferred operators (relaxation heuristics are cheap to redo).
+  const double hv = s_.evaluate(h_, s_.reg_->get(parent));
+  if (lazy_) {
+    s_.nodes_[parent].h = hv;
+    if (hv == kInfinity) {
+      s_.nodes_[parent].closed = true;
+      return false;
     }
+    bool progress = false;
+    if (hv < best_h_) {
+      best_h_ = hv;
+      progress = true;
+    }
+    if (lm_) {
+      parent_lm = lm_->value(s_.reg_->get(parent), bits_of(parent), s_.lm_costs_);
+      if (parent_lm < best_lm_) {
+        best_lm_ = parent_lm;
+        progress = true;
+      }
+    }
+    if (progress) {
+      // progress: favour the preferred queues (FD's boost)
+      priority_[1] -= 1000;
+      priority_[3] -= 1000;
+    }
+  }
+  helpful_ = h_.helpful();
+  return true;
+}
+
+// Expands `parent`; true when a successor is a goal (eager search tests on generation): `plan` reaches it.
+bool Searcher::BestFirst::expand(int parent, double parent_lm, std::vector<OpId>& plan, bool& pruned) {
+  s_.nodes_[parent].closed = true;
+  ++s_.stats_.expansions;
+  parent_g_ = s_.nodes_[parent].g;
+  parent_h_ = s_.nodes_[parent].h;
+  if (lm_) std::copy(bits_of(parent), bits_of(parent) + lw_, parent_bits_.begin());
+  if (preferred_) {
+    for (OpId o : helpful_) is_helpful_[o] = 1;
+  }
+  s_.gen_.applicable(s_.reg_->get(parent), s_.words_, ops_);
+  for (OpId o : ops_) {
+    int goal_id = -1;
+    if (generate(parent, o, parent_lm, goal_id, pruned)) {
+      plan = s_.trace(goal_id);
+      return true;
+    }
+  }
+  for (OpId o : helpful_) is_helpful_[o] = 0;
+  s_.extra_bytes_ = open_bytes() + s_.lm_bits_.capacity() * 8;
+  s_.peak_search_bytes_ = std::max(s_.peak_search_bytes_, s_.memory());
+  return false;
+}
+
+// The successor of `parent` by `o` into the open lists; true when it is a goal found on generation (`goal_id`).
+bool Searcher::BestFirst::generate(int parent, OpId o, double parent_lm, int& goal_id, bool& pruned) {
+  s_.successor(s_.reg_->get(parent), o);
+  ++s_.stats_.generated;
+  const double g = parent_g_ + s_.op_cost(o);
+  if (g >= bound_) {
+    pruned = true;
     return false;
-  };
-  while (any_open()) {
-    if (limit(why_)) return Outcome::kLimit;
-    if (stats_.evaluations >= round_budget_end_) return Outcome::kBudget;
-    int q = -1;
-    for (int c : order) {
-      if (!open[c].empty() && (q < 0 || priority[c] < priority[q])) q = c;
-    }
-    const Entry e = open[q].top();
-    open[q].pop();
-    ++priority[q];
-    if (nodes_[e.id].closed) continue;  // stale entry
-    const int parent = e.id;
-    helpful.clear();
-    double parent_lm = 0.0;
-    if (parent == root) {
-      helpful = root_helpful;
-      if (lm) parent_lm = best_lm;
-    } else if (lazy || preferred) {
-      // Lazy search evaluates on expansion; eager search re-evaluates only for
-      // the preferred operators (relaxation heuristics are cheap to redo).
-      const double hv = evaluate(h, reg_->get(parent));
-      if (lazy) {
-        nodes_[parent].h = hv;
-        if (hv == kInfinity) {
-          nodes_[parent].closed = true;
-          continue;
-        }
-        bool progress = false;
-        if (hv < best_h) {
-          best_h = hv;
-          progress = true;
-        }
-        if (lm) {
-          parent_lm = lm->value(reg_->get(parent), bits_of(parent), lm_costs_);
-          if (parent_lm < best_lm) {
-            best_lm = parent_lm;
-            progress = true;
-          }
-        }
-        if (progress) {
-          // progress: favour the preferred queues (FD's boost)
-          priority[1] -= 1000;
-          priority[3] -= 1000;
-        }
-      }
-      helpful = h.helpful();
-    }
-    if (goal_on_expand && task_.satisfies(reg_->get(parent), goal_)) {
-      plan = trace(parent);
-      return Outcome::kFound;
-    }
-    nodes_[parent].closed = true;
-    ++stats_.expansions;
-    const double parent_g = nodes_[parent].g;
-    const double parent_h = nodes_[parent].h;
-    if (lm) std::copy(bits_of(parent), bits_of(parent) + lw, parent_bits.begin());
-    if (preferred) {
-      for (OpId o : helpful) is_helpful[o] = 1;
-    }
-    gen_.applicable(reg_->get(parent), words_, ops);
-    for (OpId o : ops) {
-      successor(reg_->get(parent), o);
-      ++stats_.generated;
-      const double g = parent_g + op_cost(o);
-      if (g >= bound) {
-        pruned = true;
-        continue;
-      }
-      const int id = intern(child_, is_new);
-      Node& c = nodes_[id];
-      if (!is_new) {
-        if (g >= c.g) continue;
-        if (c.h == kInfinity) continue;
-        if (c.closed && wg == 0.0) continue;  // GBFS: no reopening
-        c.closed = false;
-      }
-      c.g = g;
-      c.parent = parent;
-      c.op = o;
-      bool reaches_landmark = false;
-      if (lm) {
-        ensure_bits();
-        lm->progress(parent_bits.data(), child_.words().data(), bits_of(id));
-        reaches_landmark = !std::equal(parent_bits.begin(), parent_bits.end(), bits_of(id));
-      }
-      double ch = parent_h;
-      if (!lazy) {
-        if (c.h < 0) {
-          c.h = evaluate(h, reg_->get(id));
-          if (c.h == kInfinity) continue;
-          if (!goal_on_expand && task_.satisfies(reg_->get(id), goal_)) {
-            plan = trace(id);
-            return Outcome::kFound;
-          }
-        }
-        ch = c.h;
-        if (ch < best_h) {
-          best_h = ch;
-          priority[1] -= 1000;
-        }
-      }
-      const double f = wg * g + wh * ch;
-      const bool pref = preferred && is_helpful[o];
-      open[0].push({f, ch, tie++, id});
-      if (pref) open[1].push({f, ch, tie++, id});
-      if (lm) {
-        const double fl = wg * g + wh * parent_lm;
-        open[2].push({fl, parent_lm, tie++, id});
-        // Preferred for the landmark queues: reaching a new landmark (LAMA's
-        // landmark preferred operators), else the helpful actions.
-        if (reaches_landmark || pref) open[3].push({fl, parent_lm, tie++, id});
-      }
-    }
-    for (OpId o : helpful) is_helpful[o] = 0;
-    extra_bytes_ = open_bytes() + lm_bits_.capacity() * 8;
-    peak_search_bytes_ = std::max(peak_search_bytes_, memory());
   }
-  return Outcome::kExhausted;
+  bool is_new = false;
+  const int id = s_.intern(s_.child_, is_new);
+  Node& c = s_.nodes_[id];
+  if (!is_new) {
+    if (g >= c.g) return false;
+    if (c.h == kInfinity) return false;
+    if (c.closed && wg_ == 0.0) return false;  // GBFS: no reopening
+    c.closed = false;
+  }
+  c.g = g;
+  c.parent = parent;
+  c.op = o;
+  bool reaches_landmark = false;
+  if (lm_) {
+    ensure_bits();
+    lm_->progress(parent_bits_.data(), s_.child_.words().data(), bits_of(id));
+    reaches_landmark = !std::equal(parent_bits_.begin(), parent_bits_.end(), bits_of(id));
+  }
+  double ch = parent_h_;
+  if (!lazy_) {
+    if (c.h < 0) {
+      c.h = s_.evaluate(h_, s_.reg_->get(id));
+      if (c.h == kInfinity) return false;
+      if (!goal_on_expand_ && s_.task_.satisfies(s_.reg_->get(id), s_.goal_)) {
+        goal_id = id;
+        return true;
+      }
+    }
+    ch = c.h;
+    if (ch < best_h_) {
+      best_h_ = ch;
+      priority_[1] -= 1000;
+    }
+  }
+  const double f = wg_ * g + wh_ * ch;
+  const bool pref = preferred_ && is_helpful_[o];
+  open_[0].push({f, ch, tie_++, id});
+  if (pref) open_[1].push({f, ch, tie_++, id});
+  if (lm_) {
+    const double fl = wg_ * g + wh_ * parent_lm;
+    open_[2].push({fl, parent_lm, tie_++, id});
+    // Preferred for the landmark queues: reaching a new landmark (LAMA's
+    // landmark preferred operators), else the helpful actions.
+    if (reaches_landmark || pref) open_[3].push({fl, parent_lm, tie_++, id});
+  }
+  return false;
 }
 
 constexpr std::size_t kMaxPlateauExpansions = 5000;
