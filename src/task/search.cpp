@@ -644,6 +644,15 @@ class Searcher {
   Outcome best_first(Heuristic& h, double wg, double wh, bool preferred, bool lazy, double bound,
                      std::vector<OpId>& plan, bool& pruned, Landmarks* lm = nullptr);
   class BestFirst;  // one best_first call: its open lists and the steps of its loop
+  class Anytime;    // the anytime schedule (run with SearchAlgorithm::kAnytime)
+  // The result's statistics, and a solved plan without its artificial actions and with its cost.
+  SearchResult& finish(SearchResult& r) const;
+  // Landmarks for the greedy searches, built on first use (EHC often needs none); null when there are none.
+  Landmarks* landmarks() {
+    if (!opt_.landmarks) return nullptr;
+    if (!landmarks_) landmarks_ = std::make_unique<Landmarks>(task_, init_.words().data(), goal_);
+    return landmarks_->size() > 0 ? landmarks_.get() : nullptr;
+  }
   // EHC from `start` to `goal`; `end` receives the state reached.
   Outcome ehc(Heuristic& h, const State& start, const Goal& goal, std::vector<OpId>& plan, State& end);
   // The breadth-first search of one EHC step, its storage kept across steps.
@@ -712,6 +721,8 @@ class Searcher {
   std::size_t extra_bytes_ = 0;  // open lists and landmark bits of the running search
   // best_first stops with kBudget once stats_.evaluations reaches this (the anytime rounds).
   std::uint64_t round_budget_end_ = std::numeric_limits<std::uint64_t>::max();
+  std::chrono::steady_clock::time_point run_start_;
+  std::unique_ptr<Landmarks> landmarks_;
 };
 
 class Searcher::BestFirst {
@@ -1209,24 +1220,253 @@ double plan_cost(const GroundTask& t, const std::vector<OpId>& plan) {
   return c;
 }
 
-SearchResult Searcher::run() {
-  const auto t0 = std::chrono::steady_clock::now();
-  SearchResult res;
-  auto finish = [&](SearchResult& r) -> SearchResult& {
-    r.stats = stats_;
-    r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    r.stats.search_memory_bytes = std::max(peak_search_bytes_, reg_ ? memory() : 0);
-    r.stats.peak_rss_bytes = peak_rss();
-    if (r.status == SearchStatus::kSolved) {
-      std::vector<OpId> clean;
-      for (OpId o : r.plan) {
-        if (!task_.op(o).artificial) clean.push_back(o);
-      }
-      r.plan.swap(clean);
-      r.cost = plan_cost(task_, r.plan);
+SearchResult& Searcher::finish(SearchResult& r) const {
+  r.stats = stats_;
+  r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start_).count();
+  r.stats.search_memory_bytes = std::max(peak_search_bytes_, reg_ ? memory() : 0);
+  r.stats.peak_rss_bytes = peak_rss();
+  if (r.status == SearchStatus::kSolved) {
+    std::vector<OpId> clean;
+    for (OpId o : r.plan) {
+      if (!task_.op(o).artificial) clean.push_back(o);
     }
-    return r;
+    r.plan.swap(clean);
+    r.cost = plan_cost(task_, r.plan);
+  }
+  return r;
+}
+
+// LAMA's schedule (seq-sat-lama-2011), each iteration a fresh search:
+//  1. a first plan from FF's mode with unit costs (as lama-first);
+//  2. lazy greedy best-first search with unit costs, with and without the
+//     landmark queues (the first is lama-first's search, whose plans are
+//     often cheaper than EHC's); then the same guided by cost-aware h (cost + 1, so
+//     that zero-cost actions are not free to the heuristic) and the
+//     cost-weighted landmark count, with preferred operators;
+//  3. lazy weighted A* with the same guidance, w = 5, 3, 2, 1 and then 1
+//     again for as long as plans keep improving;
+//  4. not LAMA's: on tasks with costs, eager weighted A* guided by h_add
+//     with the costs, w = 5, 3, 2, 1 (below);
+// 2, 3 and 4 take turns under evaluation budgets (below); 2 ends when its rounds are over.
+// g counts the search's costs; states with g >= the incumbent's cost are
+// pruned, so every plan found is strictly cheaper, and an exhausted
+// weighted-A* round (which reopens) proves the incumbent optimal.
+class Searcher::Anytime {
+ public:
+  Anytime(Searcher& s, Heuristic& h, HeuristicKind hk)
+      : s_(s),
+        h_unit_(make_heuristic(s.task_, hk, false, s.opt_.helpful_actions)),
+        h_plus_one_(s.use_costs_ ? make_heuristic_cost_offset(s.task_, hk, 1.0, s.opt_.helpful_actions) : nullptr),
+        h_round_(h_plus_one_ ? *h_plus_one_ : h) {}
+
+  // kFound with the cheapest plan found, else how the first search ended; `message` says why it stopped.
+  Outcome run(std::vector<OpId>& plan, bool& pruned, std::string& message) {
+    first_plan(pruned);
+    if (have_best_) improve();
+    if (!have_best_) return last_;
+    plan = best_;
+    if (last_ == Outcome::kLimit) message = std::string("anytime search stopped: ") + s_.why_;
+    return Outcome::kFound;
+  }
+
+ private:
+  struct GreedyRound {
+    bool unit, landmarks;
   };
+  static constexpr double kWeights[] = {0.0, 5.0, 3.0, 2.0, 1.0};  // 0: greedy (f = h)
+  static constexpr int kNumWeights = 5;
+
+  bool improved(std::vector<OpId>& p);
+  void first_plan(bool& pruned);
+  void improve();
+  void plan_greedy_rounds();
+  void next_greedy();
+  bool take_turn(int turn);
+  bool search_neighbourhood();
+
+  Searcher& s_;
+  std::unique_ptr<Heuristic> h_unit_, h_plus_one_, h_eager_;
+  Heuristic& h_round_;
+  std::vector<OpId> best_;
+  bool have_best_ = false;
+  double best_g_ = kInfinity;
+  Outcome last_ = Outcome::kExhausted;
+  std::vector<GreedyRound> greedy_rounds_;
+  std::vector<char> greedy_finished_;
+  std::size_t greedy_round_ = 0;
+  bool greedy_done_ = false;
+  int wi_ = 1;  // index into kWeights of the next lazy weighted A* round
+  int ei_ = 1;  // the same for the eager rounds
+  // Budgets count evaluations, which is where the time goes: an eager
+  // expansion evaluates every child, a lazy one only itself.
+  std::uint64_t budget_ = 2000;
+};
+
+// `p`, with its redundant actions eliminated, as the incumbent if it is cheaper (it is then taken from `p`).
+bool Searcher::Anytime::improved(std::vector<OpId>& p) {
+  s_.eliminate_actions(p);
+  const double g = s_.path_cost(p);
+  if (have_best_ && !(g < best_g_)) return false;
+  have_best_ = true;
+  best_g_ = g;
+  best_.swap(p);
+  ++s_.stats_.plans_found;
+  s_.stats_.improvements.push_back(
+      {std::chrono::duration<double>(std::chrono::steady_clock::now() - s_.run_start_).count(),
+       plan_cost(s_.task_, best_)});
+  return true;
+}
+
+// Step 1: FF's mode with unit costs.
+void Searcher::Anytime::first_plan(bool& pruned) {
+  const bool saved = s_.use_costs_;
+  s_.use_costs_ = false;
+  std::vector<OpId> p;
+  last_ = s_.ehc_agenda(*h_unit_, p);
+  if (last_ == Outcome::kExhausted) {
+    s_.stats_.ehc_failed = true;
+    last_ = s_.best_first(*h_unit_, 0.0, 1.0, s_.opt_.helpful_actions, true, kInfinity, p, pruned, s_.landmarks());
+  }
+  s_.use_costs_ = saved;
+  if (last_ == Outcome::kFound) improved(p);
+}
+
+// Sequences of rounds share the time: the greedy round, which
+// matters when the first plan is far from cheap (it finds a cheaper
+// plan quickly where weighted A* drowns in g), the lazy weighted A*
+// rounds, which matter when the first plan is already decent (greedy
+// search then wanders under the tight bound), and on tasks with costs
+// the eager ones (below). They take turns with evaluation budgets
+// doubling each cycle, a round cut off by its budget restarting under
+// the current bound in the next cycle. None can starve the others:
+// each gets an equal share of the evaluations (checked between
+// expansions, so an eager one may overrun by one expansion's
+// children), and the restarts cost a sequence at most as much again as
+// its last, successful try.
+void Searcher::Anytime::improve() {
+  plan_greedy_rounds();
+  // A third sequence on tasks with costs: eager weighted A* guided by
+  // h_add with the costs, w = 5, 3, 2, 1. Eager search ranks each child by
+  // its own h, where lazy search ranks it by its parent's; with costs that
+  // finds the cheaper machine or vehicle where the lazy rounds follow the
+  // unit-cost plan's shape (woodworking: 1290 against 1655 after 60 s).
+  if (s_.use_costs_) h_eager_ = make_heuristic(s_.task_, HeuristicKind::kAdd, true, s_.opt_.helpful_actions);
+  const int num_turns = h_eager_ ? 3 : 2;
+  while (!(best_g_ <= 0.0) && last_ != Outcome::kLimit) {
+    bool proven = false;
+    for (int turn = 0; turn < num_turns && !proven && last_ != Outcome::kLimit && !(best_g_ <= 0.0); ++turn) {
+      if (turn == 0 && greedy_done_) continue;
+      proven = take_turn(turn);
+    }
+    if (!proven) proven = search_neighbourhood();
+    if (proven) break;
+    budget_ *= 2;
+  }
+  s_.round_budget_end_ = std::numeric_limits<std::uint64_t>::max();
+  s_.lm_costs_ = false;
+}
+
+// Greedy rounds, each run once (as LAMA's): unit-cost search with the
+// landmark queues (lama-first's search; only after an EHC plan, else it
+// found the first plan) and without them (it wins on domains where the
+// landmark count misleads, elevators);
+// then cost + 1 guidance. A round cut by its budget hands the next cycle
+// to the next unfinished round, so that none starves the others.
+void Searcher::Anytime::plan_greedy_rounds() {
+  if (s_.use_costs_) {
+    if (!s_.stats_.ehc_failed) greedy_rounds_.push_back({true, true});
+    if (s_.landmarks()) greedy_rounds_.push_back({true, false});
+  }
+  greedy_rounds_.push_back({false, true});
+  greedy_finished_.assign(greedy_rounds_.size(), 0);
+}
+
+void Searcher::Anytime::next_greedy() {
+  for (std::size_t k = 1; k <= greedy_rounds_.size(); ++k) {
+    const std::size_t c = (greedy_round_ + k) % greedy_rounds_.size();
+    if (!greedy_finished_[c]) {
+      greedy_round_ = c;
+      return;
+    }
+  }
+  greedy_done_ = true;
+}
+
+// One turn of sequence `turn` (0: greedy, 1: lazy weighted A*, 2: eager
+// weighted A*): its rounds until the turn's budget is spent. A round that
+// finishes leaves the rest of its turn's budget to the next round of its
+// sequence. Every round has a budget, also a lone weighted A* sequence once
+// the greedy rounds are over: the neighbourhood search takes its turn after
+// each cycle (a restart costs at most as much again). True: the incumbent is
+// proven optimal.
+bool Searcher::Anytime::take_turn(int turn) {
+  const std::uint64_t turn_end = s_.stats_.evaluations + budget_;
+  while (!(best_g_ <= 0.0)) {
+    s_.round_budget_end_ = turn_end;
+    std::vector<OpId> p;
+    bool pr = false;
+    const GreedyRound gr = turn == 0 ? greedy_rounds_[greedy_round_] : GreedyRound{false, true};
+    s_.lm_costs_ = s_.use_costs_ && !gr.unit;
+    Heuristic& hr = turn == 2 ? *h_eager_ : gr.unit ? *h_unit_ : h_round_;
+    Landmarks* lmr = gr.landmarks ? s_.landmarks() : nullptr;
+    int& w = turn == 2 ? ei_ : wi_;
+    if (turn == 0) {
+      last_ = s_.best_first(hr, 0.0, 1.0, s_.opt_.helpful_actions, true, best_g_, p, pr, lmr);
+    } else {
+      last_ = s_.best_first(hr, 1.0, kWeights[w], s_.opt_.helpful_actions, turn == 1, best_g_, p, pr, lmr);
+    }
+    if (last_ == Outcome::kBudget && turn == 0) next_greedy();
+    if (last_ == Outcome::kLimit || last_ == Outcome::kBudget) return false;
+    if (last_ == Outcome::kFound && !improved(p)) return true;  // cannot happen under the bound; guards against looping
+    if (turn == 0) {
+      // Greedy rounds do not reopen, so their exhaustion proves nothing.
+      greedy_finished_[greedy_round_] = 1;
+      next_greedy();
+      if (greedy_done_ || s_.stats_.evaluations >= turn_end) return false;
+      continue;
+    }
+    if (last_ == Outcome::kExhausted) return true;  // exhausted with reopening: no cheaper plan exists
+    if (w + 1 < kNumWeights) ++w;
+    if (s_.stats_.evaluations >= turn_end) return false;
+  }
+  return false;
+}
+
+// Plan neighbourhood graph search around the incumbent, its state
+// limit growing with the budget; each plan it finds is searched
+// around again under the same limit (Nakhost & Mueller's schedule).
+// True: the incumbent is proven optimal.
+bool Searcher::Anytime::search_neighbourhood() {
+  // A breadth-first state costs a successor computation and a hash
+  // lookup, a small fraction of an evaluation of a relaxation heuristic.
+  constexpr std::size_t kNeighbourhoodStatesPerEvaluation = 4;
+  bool proven = false;
+  while (!proven && last_ != Outcome::kLimit && !(best_g_ <= 0.0)) {
+    std::vector<OpId> p;
+    bool complete = false;
+    // A quarter of the memory limit (vectors grow by doubling), so
+    // that the neighbourhood's own growth never ends the anytime
+    // search, as reaching the limit would.
+    std::size_t states = static_cast<std::size_t>(budget_) * kNeighbourhoodStatesPerEvaluation;
+    if (s_.opt_.max_memory_bytes) {
+      const std::size_t per_state = static_cast<std::size_t>(s_.words_) * 8 + sizeof(Node) + 8;
+      states = std::min(states, s_.opt_.max_memory_bytes / 4 / per_state);
+    }
+    const Outcome o = s_.neighbourhood(best_, states, best_g_, p, complete);
+    if (o == Outcome::kLimit) {
+      last_ = o;
+      break;
+    }
+    // The whole reachable space searched by Dijkstra: the cheapest plan is known.
+    if (complete) proven = true;
+    if (o != Outcome::kFound || !improved(p)) break;
+  }
+  return proven;
+}
+
+SearchResult Searcher::run() {
+  run_start_ = std::chrono::steady_clock::now();
+  SearchResult res;
   if (goal_.impossible) {
     res.status = SearchStatus::kUnsolvable;
     res.message = "the goal needs a fact that is false and static, or that no action can make true";
@@ -1254,24 +1494,17 @@ SearchResult Searcher::run() {
   std::vector<OpId> plan;
   bool pruned = false;
   Outcome out = Outcome::kExhausted;
-  // Landmarks for the greedy searches, built on first use (EHC often needs none).
-  std::unique_ptr<Landmarks> landmarks;
-  auto lm = [&]() -> Landmarks* {
-    if (!opt_.landmarks) return nullptr;
-    if (!landmarks) landmarks = std::make_unique<Landmarks>(task_, init_.words().data(), goal_);
-    return landmarks->size() > 0 ? landmarks.get() : nullptr;
-  };
   switch (opt_.algorithm) {
     case SearchAlgorithm::kFF: {
       out = ehc_agenda(*h, plan);
       if (out == Outcome::kExhausted) {
         stats_.ehc_failed = true;
-        out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, plan, pruned, lm());
+        out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, plan, pruned, landmarks());
       }
       break;
     }
     case SearchAlgorithm::kGBFS:
-      out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, plan, pruned, lm());
+      out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, plan, pruned, landmarks());
       break;
     case SearchAlgorithm::kWAStar:
       out = best_first(*h, 1.0, opt_.weight, opt_.helpful_actions, false, kInfinity, plan, pruned);
@@ -1283,195 +1516,9 @@ SearchResult Searcher::run() {
       }
       out = best_first(*h, 1.0, 1.0, false, false, kInfinity, plan, pruned);
       break;
-    case SearchAlgorithm::kAnytime: {
-      // LAMA's schedule (seq-sat-lama-2011), each iteration a fresh search:
-      //  1. a first plan from FF's mode with unit costs (as lama-first);
-      //  2. lazy greedy best-first search with unit costs, with and without the
-      //     landmark queues (the first is lama-first's search, whose plans are
-      //     often cheaper than EHC's); then the same guided by cost-aware h (cost + 1, so
-      //     that zero-cost actions are not free to the heuristic) and the
-      //     cost-weighted landmark count, with preferred operators;
-      //  3. lazy weighted A* with the same guidance, w = 5, 3, 2, 1 and then 1
-      //     again for as long as plans keep improving;
-      //  4. not LAMA's: on tasks with costs, eager weighted A* guided by h_add
-      //     with the costs, w = 5, 3, 2, 1 (below);
-      // 2, 3 and 4 take turns under evaluation budgets (below); 2 ends when its rounds are over.
-      // g counts the search's costs; states with g >= the incumbent's cost are
-      // pruned, so every plan found is strictly cheaper, and an exhausted
-      // weighted-A* round (which reopens) proves the incumbent optimal.
-      auto h_unit = make_heuristic(task_, hk, false, opt_.helpful_actions);
-      std::unique_ptr<Heuristic> h_plus_one;
-      if (use_costs_) h_plus_one = make_heuristic_cost_offset(task_, hk, 1.0, opt_.helpful_actions);
-      Heuristic& h_round = h_plus_one ? *h_plus_one : *h;
-      std::vector<OpId> best;
-      bool have_best = false;
-      double best_g = kInfinity;
-      const double weights[] = {0.0, 5.0, 3.0, 2.0, 1.0};  // 0: greedy (f = h)
-      constexpr int kNumWeights = 5;
-      Outcome last = Outcome::kExhausted;
-      auto improved = [&](std::vector<OpId>& p) {
-        eliminate_actions(p);
-        const double g = path_cost(p);
-        if (have_best && !(g < best_g)) return false;
-        have_best = true;
-        best_g = g;
-        best.swap(p);
-        ++stats_.plans_found;
-        stats_.improvements.push_back(
-            {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), plan_cost(task_, best)});
-        return true;
-      };
-      {
-        const bool saved = use_costs_;
-        use_costs_ = false;
-        std::vector<OpId> p;
-        last = ehc_agenda(*h_unit, p);
-        if (last == Outcome::kExhausted) {
-          stats_.ehc_failed = true;
-          last = best_first(*h_unit, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, p, pruned, lm());
-        }
-        use_costs_ = saved;
-        if (last == Outcome::kFound) improved(p);
-      }
-      if (have_best) {
-        // Sequences of rounds share the time: the greedy round, which
-        // matters when the first plan is far from cheap (it finds a cheaper
-        // plan quickly where weighted A* drowns in g), the lazy weighted A*
-        // rounds, which matter when the first plan is already decent (greedy
-        // search then wanders under the tight bound), and on tasks with costs
-        // the eager ones (below). They take turns with evaluation budgets
-        // doubling each cycle, a round cut off by its budget restarting under
-        // the current bound in the next cycle. None can starve the others:
-        // each gets an equal share of the evaluations (checked between
-        // expansions, so an eager one may overrun by one expansion's
-        // children), and the restarts cost a sequence at most as much again as
-        // its last, successful try.
-        // Greedy rounds, each run once (as LAMA's): unit-cost search with the
-        // landmark queues (lama-first's search; only after an EHC plan, else it
-        // found the first plan) and without them (it wins on domains where the
-        // landmark count misleads, elevators);
-        // then cost + 1 guidance. A round cut by its budget hands the next cycle
-        // to the next unfinished round, so that none starves the others.
-        struct GreedyRound {
-          bool unit, landmarks;
-        };
-        std::vector<GreedyRound> greedy_rounds;
-        if (use_costs_) {
-          if (!stats_.ehc_failed) greedy_rounds.push_back({true, true});
-          if (lm()) greedy_rounds.push_back({true, false});
-        }
-        greedy_rounds.push_back({false, true});
-        std::vector<char> greedy_finished(greedy_rounds.size(), 0);
-        std::size_t greedy_round = 0;
-        bool greedy_done = false;
-        auto next_greedy = [&]() {
-          for (std::size_t k = 1; k <= greedy_rounds.size(); ++k) {
-            const std::size_t c = (greedy_round + k) % greedy_rounds.size();
-            if (!greedy_finished[c]) {
-              greedy_round = c;
-              return;
-            }
-          }
-          greedy_done = true;
-        };
-        // A third sequence on tasks with costs: eager weighted A* guided by
-        // h_add with the costs, w = 5, 3, 2, 1. Eager search ranks each child by
-        // its own h, where lazy search ranks it by its parent's; with costs that
-        // finds the cheaper machine or vehicle where the lazy rounds follow the
-        // unit-cost plan's shape (woodworking: 1290 against 1655 after 60 s).
-        std::unique_ptr<Heuristic> h_eager;
-        if (use_costs_) h_eager = make_heuristic(task_, HeuristicKind::kAdd, true, opt_.helpful_actions);
-        const int num_turns = h_eager ? 3 : 2;
-        int wi = 1;  // index into weights of the next lazy weighted A* round
-        int ei = 1;  // the same for the eager rounds
-        // Budgets count evaluations, which is where the time goes: an eager
-        // expansion evaluates every child, a lazy one only itself.
-        std::uint64_t budget = 2000;
-        // A breadth-first state costs a successor computation and a hash
-        // lookup, a small fraction of an evaluation of a relaxation heuristic.
-        constexpr std::size_t kNeighbourhoodStatesPerEvaluation = 4;
-        while (!(best_g <= 0.0) && last != Outcome::kLimit) {
-          bool proven = false;
-          for (int turn = 0; turn < num_turns && !proven && last != Outcome::kLimit && !(best_g <= 0.0); ++turn) {
-            if (turn == 0 && greedy_done) continue;
-            // A round that finishes leaves the rest of its turn's budget to the next round of its sequence.
-            // Every round has a budget, also a lone weighted A* sequence once
-            // the greedy rounds are over: the neighbourhood search takes its
-            // turn after each cycle (a restart costs at most as much again).
-            const std::uint64_t turn_end = stats_.evaluations + budget;
-            while (!(best_g <= 0.0)) {
-              round_budget_end_ = turn_end;
-              std::vector<OpId> p;
-              bool pr = false;
-              const GreedyRound gr = turn == 0 ? greedy_rounds[greedy_round] : GreedyRound{false, true};
-              lm_costs_ = use_costs_ && !gr.unit;
-              Heuristic& hr = turn == 2 ? *h_eager : gr.unit ? *h_unit : h_round;
-              Landmarks* lmr = gr.landmarks ? lm() : nullptr;
-              int& w = turn == 2 ? ei : wi;
-              if (turn == 0) {
-                last = best_first(hr, 0.0, 1.0, opt_.helpful_actions, true, best_g, p, pr, lmr);
-              } else {
-                last = best_first(hr, 1.0, weights[w], opt_.helpful_actions, turn == 1, best_g, p, pr, lmr);
-              }
-              if (last == Outcome::kBudget && turn == 0) next_greedy();
-              if (last == Outcome::kLimit || last == Outcome::kBudget) break;
-              if (last == Outcome::kFound && !improved(p)) {
-                proven = true;  // cannot happen under the bound; guards against looping
-                break;
-              }
-              if (turn == 0) {
-                // Greedy rounds do not reopen, so their exhaustion proves nothing.
-                greedy_finished[greedy_round] = 1;
-                next_greedy();
-                if (greedy_done || stats_.evaluations >= turn_end) break;
-                continue;
-              }
-              if (last == Outcome::kExhausted) {
-                proven = true;  // exhausted with reopening: no cheaper plan exists
-                break;
-              }
-              if (w + 1 < kNumWeights) ++w;
-              if (stats_.evaluations >= turn_end) break;
-            }
-          }
-          // Plan neighbourhood graph search around the incumbent, its state
-          // limit growing with the budget; each plan it finds is searched
-          // around again under the same limit (Nakhost & Mueller's schedule).
-          while (!proven && last != Outcome::kLimit && !(best_g <= 0.0)) {
-            std::vector<OpId> p;
-            bool complete = false;
-            // A quarter of the memory limit (vectors grow by doubling), so
-            // that the neighbourhood's own growth never ends the anytime
-            // search, as reaching the limit would.
-            std::size_t states = static_cast<std::size_t>(budget) * kNeighbourhoodStatesPerEvaluation;
-            if (opt_.max_memory_bytes) {
-              const std::size_t per_state = static_cast<std::size_t>(words_) * 8 + sizeof(Node) + 8;
-              states = std::min(states, opt_.max_memory_bytes / 4 / per_state);
-            }
-            const Outcome o = neighbourhood(best, states, best_g, p, complete);
-            if (o == Outcome::kLimit) {
-              last = o;
-              break;
-            }
-            // The whole reachable space searched by Dijkstra: the cheapest plan is known.
-            if (complete) proven = true;
-            if (o != Outcome::kFound || !improved(p)) break;
-          }
-          if (proven) break;
-          budget *= 2;
-        }
-        round_budget_end_ = std::numeric_limits<std::uint64_t>::max();
-        lm_costs_ = false;
-      }
-      if (have_best) {
-        plan = best;
-        out = Outcome::kFound;
-        if (last == Outcome::kLimit) res.message = std::string("anytime search stopped: ") + why_;
-      } else {
-        out = last;
-      }
+    case SearchAlgorithm::kAnytime:
+      out = Anytime(*this, *h, hk).run(plan, pruned, res.message);
       break;
-    }
   }
   switch (out) {
     case Outcome::kFound:
