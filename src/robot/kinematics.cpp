@@ -91,9 +91,10 @@ Eigen::MatrixXd tool_jacobian(const RobotModel& model, const PlanningGroups& gro
   return jac;
 }
 
-std::optional<Eigen::VectorXd> solve_ik(const RobotModel& model, const PlanningGroups& groups,
-                                        const Isometry& target, const Eigen::VectorXd& seed, std::mt19937_64& rng,
-                                        const IkOptions& options) {
+namespace {
+
+void check_ik_arguments(const RobotModel& model, const PlanningGroups& groups, const Eigen::VectorXd& seed,
+                        const IkOptions& options) {
   check_groups(model, groups, "solve_ik");
   if (seed.size() != model.nq()) {
     std::ostringstream os;
@@ -106,130 +107,178 @@ std::optional<Eigen::VectorXd> solve_ik(const RobotModel& model, const PlanningG
   if (options.move_base && !(options.base_slack >= 0.0 && options.yaw_slack >= 0.0)) {
     throw std::invalid_argument("solve_ik: base_slack and yaw_slack must be >= 0");
   }
-  std::vector<int> qi = arm_q_indices(model, groups);
-  const int n_arm = static_cast<int>(qi.size());
-  const Joint* base = options.move_base ? &model.joints()[groups.base_joint] : nullptr;
-  if (base) {
-    for (int k = 0; k < 3; ++k) qi.push_back(base->q_index + k);
+}
+
+// One solve_ik call: the variables it moves (the arm joints, with move_base
+// the base's x, y and yaw too), their bounds, and the chain of joints they move.
+class IkSolver {
+ public:
+  IkSolver(const RobotModel& model, const PlanningGroups& groups, const Isometry& target, const Eigen::VectorXd& seed,
+           const IkOptions& options)
+      : model_(model), groups_(groups), target_(target), options_(options), data_(model.make_data()) {
+    qi_ = arm_q_indices(model, groups);
+    n_arm_ = static_cast<int>(qi_.size());
+    base_ = options.move_base ? &model.joints()[groups.base_joint] : nullptr;
+    if (base_) {
+      for (int k = 0; k < 3; ++k) qi_.push_back(base_->q_index + k);
+    }
+    n_ = static_cast<int>(qi_.size());
+    set_bounds(seed);
+    set_chain();
+    forward_kinematics(model, seed, data_);
   }
-  const int n = static_cast<int>(qi.size());
-  std::vector<double> lo(n), hi(n);
-  std::vector<bool> wraps(n);
-  for (int c = 0; c < n_arm; ++c) {
-    const Joint& j = model.joints()[groups.arm_joints[c]];
-    lo[c] = j.lower[0];
-    hi[c] = j.upper[0];
-    wraps[c] = j.type == Joint::Type::kContinuous;
+
+  // Levenberg-Marquardt from `q` (clamped to the bounds first); true when it converged, `q` the answer.
+  bool attempt(Eigen::VectorXd& q);
+  // A restart's start: `seed` with the arm joints drawn at random within their limits.
+  void randomise_arm(Eigen::VectorXd& q, std::mt19937_64& rng) const {
+    for (int c = 0; c < n_arm_; ++c) {
+      // Unbounded joints are drawn over one turn.
+      const double a = std::isfinite(lo_[c]) ? lo_[c] : -kPi;
+      const double b = std::isfinite(hi_[c]) ? hi_[c] : kPi;
+      q[qi_[c]] = std::uniform_real_distribution<double>(a, b)(rng);
+    }
   }
-  for (int c = n_arm; c < n; ++c) {
-    const double slack = c == n_arm + 2 ? options.yaw_slack : options.base_slack;
-    lo[c] = seed[qi[c]] - slack;
-    hi[c] = seed[qi[c]] + slack;
-    wraps[c] = false;  // the yaw too: bounded round the seed's
+  // The yaw was bounded round the seed's, not wrapped: wrapped on the way out.
+  Eigen::VectorXd done(Eigen::VectorXd& q) const {
+    if (base_) q[base_->q_index + 2] = wrap_angle(q[base_->q_index + 2]);
+    return q;
   }
-  KinematicsData data = model.make_data();
-  Eigen::VectorXd q = seed;
+
+ private:
+  void set_bounds(const Eigen::VectorXd& seed) {
+    lo_.resize(n_);
+    hi_.resize(n_);
+    wraps_.resize(n_);
+    for (int c = 0; c < n_arm_; ++c) {
+      const Joint& j = model_.joints()[groups_.arm_joints[c]];
+      lo_[c] = j.lower[0];
+      hi_[c] = j.upper[0];
+      wraps_[c] = j.type == Joint::Type::kContinuous;
+    }
+    for (int c = n_arm_; c < n_; ++c) {
+      const double slack = c == n_arm_ + 2 ? options_.yaw_slack : options_.base_slack;
+      lo_[c] = seed[qi_[c]] - slack;
+      hi_[c] = seed[qi_[c]] + slack;
+      wraps_[c] = false;  // the yaw too: bounded round the seed's
+    }
+  }
   // Only the joints from the first arm joint to the tool move: the attempts
   // update those links alone, on top of one full pass at the seed.
-  std::vector<int> chain;
-  for (int link = groups.tool_link; model.links()[link].parent_joint >= 0;) {
-    const int ji = model.links()[link].parent_joint;
-    chain.push_back(ji);
-    link = model.joints()[ji].parent_link;
-  }
-  std::reverse(chain.begin(), chain.end());
-  {
+  void set_chain() {
+    for (int link = groups_.tool_link; model_.links()[link].parent_joint >= 0;) {
+      const int ji = model_.links()[link].parent_joint;
+      chain_.push_back(ji);
+      link = model_.joints()[ji].parent_link;
+    }
+    std::reverse(chain_.begin(), chain_.end());
     auto moves = [&](int ji) {
-      const Joint& j = model.joints()[ji];
+      const Joint& j = model_.joints()[ji];
       const int src = j.mimic_of >= 0 ? j.mimic_of : ji;
-      return std::find(groups.arm_joints.begin(), groups.arm_joints.end(), src) != groups.arm_joints.end();
+      return std::find(groups_.arm_joints.begin(), groups_.arm_joints.end(), src) != groups_.arm_joints.end();
     };
-    const auto first = base ? std::find(chain.begin(), chain.end(), groups.base_joint)
-                            : std::find_if(chain.begin(), chain.end(), moves);
-    chain.erase(chain.begin(), first);
+    const auto first = base_ ? std::find(chain_.begin(), chain_.end(), groups_.base_joint)
+                             : std::find_if(chain_.begin(), chain_.end(), moves);
+    chain_.erase(chain_.begin(), first);
   }
-  forward_kinematics(model, seed, data);
-  auto fk = [&](const Eigen::VectorXd& v) { forward_kinematics_chain(model, v, chain, data); };
+  void fk(const Eigen::VectorXd& v) { forward_kinematics_chain(model_, v, chain_, data_); }
+  void clamp(Eigen::VectorXd& v) const {
+    for (int c = 0; c < n_; ++c) v[qi_[c]] = wraps_[c] ? wrap_angle(v[qi_[c]]) : std::clamp(v[qi_[c]], lo_[c], hi_[c]);
+  }
+  bool converged(const Eigen::Matrix<double, 6, 1>& e) const {
+    return e.head<3>().norm() <= options_.position_tolerance && e.tail<3>().norm() <= options_.orientation_tolerance;
+  }
+  Eigen::Matrix<double, 6, 1> error() const { return pose_error(target_, data_.link_poses[groups_.tool_link]); }
+  // The Jacobian of the tool over the variables, at the current forward kinematics.
+  Eigen::MatrixXd jacobian() const {
+    Eigen::MatrixXd jac(6, n_);
+    jac.leftCols(n_arm_) = tool_jacobian(model_, groups_, data_);
+    if (base_) {
+      // x and y move the tool along the joint frame's axes; the yaw turns it
+      // about the vertical through the base.
+      const Eigen::Matrix3d r = (data_.link_poses[base_->parent_link] * base_->origin).linear();
+      const Eigen::Vector3d lever =
+          data_.link_poses[groups_.tool_link].translation() - data_.link_poses[base_->child_link].translation();
+      jac.col(n_arm_) << r.col(0), Eigen::Vector3d::Zero();
+      jac.col(n_arm_ + 1) << r.col(1), Eigen::Vector3d::Zero();
+      jac.col(n_arm_ + 2) << r.col(2).cross(lever), r.col(2);
+    }
+    return jac;
+  }
+
+  const RobotModel& model_;
+  const PlanningGroups& groups_;
+  const Isometry& target_;
+  const IkOptions& options_;
+  KinematicsData data_;
+  std::vector<int> qi_;
+  int n_arm_ = 0, n_ = 0;
+  const Joint* base_ = nullptr;
+  std::vector<double> lo_, hi_;
+  std::vector<bool> wraps_;
+  std::vector<int> chain_;
+};
+
+// Levenberg-Marquardt style damping: `damping` is the starting value; it shrinks
+// after a step that lowers the error (fast convergence near the goal, where a
+// fixed damping only slows the last digits) and grows after one that does not
+// (the step is undone), which keeps the step safe near singularities and limits.
+bool IkSolver::attempt(Eigen::VectorXd& q) {
   // Steps are capped so that one iteration far from the goal cannot fling the arm
   // across its range (DLS steps grow near singularities).
   constexpr double kMaxStep = 0.4;  // rad or m per joint per iteration
-
-  auto converged = [&](const Eigen::Matrix<double, 6, 1>& e) {
-    return e.head<3>().norm() <= options.position_tolerance && e.tail<3>().norm() <= options.orientation_tolerance;
-  };
-  // Levenberg-Marquardt style damping: `damping` is the starting value; it shrinks
-  // after a step that lowers the error (fast convergence near the goal, where a
-  // fixed damping only slows the last digits) and grows after one that does not
-  // (the step is undone), which keeps the step safe near singularities and limits.
-  auto clamp_arm = [&](Eigen::VectorXd& v) {
-    for (int c = 0; c < n; ++c) v[qi[c]] = wraps[c] ? wrap_angle(v[qi[c]]) : std::clamp(v[qi[c]], lo[c], hi[c]);
-  };
-  auto attempt = [&]() -> bool {
-    clamp_arm(q);
-    fk(q);
-    Eigen::Matrix<double, 6, 1> e = pose_error(target, data.link_poses[groups.tool_link]);
-    double lambda = std::max(options.damping, 1e-6);
-    Eigen::VectorXd trial = q;
-    // An attempt that stops making progress is abandoned early: from a bad
-    // start LM creeps along a limit for its whole budget, and a restart from a
-    // fresh random configuration is the cheaper way out.
-    double checkpoint = e.squaredNorm();
-    for (int it = 0; it < options.max_iterations; ++it) {
-      if (converged(e)) return true;
-      if (it > 0 && it % 25 == 0) {
-        if (e.squaredNorm() > 0.5 * checkpoint) break;
-        checkpoint = e.squaredNorm();
-      }
-      Eigen::MatrixXd jac(6, n);
-      jac.leftCols(n_arm) = tool_jacobian(model, groups, data);
-      if (base) {
-        // x and y move the tool along the joint frame's axes; the yaw turns it
-        // about the vertical through the base.
-        const Eigen::Matrix3d r = (data.link_poses[base->parent_link] * base->origin).linear();
-        const Eigen::Vector3d lever =
-            data.link_poses[groups.tool_link].translation() - data.link_poses[base->child_link].translation();
-        jac.col(n_arm) << r.col(0), Eigen::Vector3d::Zero();
-        jac.col(n_arm + 1) << r.col(1), Eigen::Vector3d::Zero();
-        jac.col(n_arm + 2) << r.col(2).cross(lever), r.col(2);
-      }
-      Eigen::Matrix<double, 6, 6> a = jac * jac.transpose();
-      a.diagonal().array() += lambda * lambda;
-      Eigen::VectorXd dq = jac.transpose() * a.ldlt().solve(e);
-      const double biggest = dq.cwiseAbs().maxCoeff();
-      if (biggest > kMaxStep) dq *= kMaxStep / biggest;
-      trial = q;
-      for (int c = 0; c < n; ++c) trial[qi[c]] += dq[c];
-      clamp_arm(trial);
-      fk(trial);
-      const Eigen::Matrix<double, 6, 1> e_new = pose_error(target, data.link_poses[groups.tool_link]);
-      if (e_new.squaredNorm() < e.squaredNorm()) {
-        q = trial;
-        e = e_new;
-        lambda = std::max(lambda * 0.5, 1e-6);
-      } else {
-        lambda *= 4.0;
-        if (lambda > 1e3) break;  // no descent direction left within the limits: restart
-        fk(q);
-      }
+  clamp(q);
+  fk(q);
+  Eigen::Matrix<double, 6, 1> e = error();
+  double lambda = std::max(options_.damping, 1e-6);
+  Eigen::VectorXd trial = q;
+  // An attempt that stops making progress is abandoned early: from a bad
+  // start LM creeps along a limit for its whole budget, and a restart from a
+  // fresh random configuration is the cheaper way out.
+  double checkpoint = e.squaredNorm();
+  for (int it = 0; it < options_.max_iterations; ++it) {
+    if (converged(e)) return true;
+    if (it > 0 && it % 25 == 0) {
+      if (e.squaredNorm() > 0.5 * checkpoint) break;
+      checkpoint = e.squaredNorm();
     }
-    return converged(e);
-  };
+    const Eigen::MatrixXd jac = jacobian();
+    Eigen::Matrix<double, 6, 6> a = jac * jac.transpose();
+    a.diagonal().array() += lambda * lambda;
+    Eigen::VectorXd dq = jac.transpose() * a.ldlt().solve(e);
+    const double biggest = dq.cwiseAbs().maxCoeff();
+    if (biggest > kMaxStep) dq *= kMaxStep / biggest;
+    trial = q;
+    for (int c = 0; c < n_; ++c) trial[qi_[c]] += dq[c];
+    clamp(trial);
+    fk(trial);
+    const Eigen::Matrix<double, 6, 1> e_new = error();
+    if (e_new.squaredNorm() < e.squaredNorm()) {
+      q = trial;
+      e = e_new;
+      lambda = std::max(lambda * 0.5, 1e-6);
+    } else {
+      lambda *= 4.0;
+      if (lambda > 1e3) break;  // no descent direction left within the limits: restart
+      fk(q);
+    }
+  }
+  return converged(e);
+}
 
-  // The yaw was bounded round the seed's, not wrapped: wrapped on the way out.
-  auto done = [&]() {
-    if (base) q[base->q_index + 2] = wrap_angle(q[base->q_index + 2]);
-    return q;
-  };
-  if (attempt()) return done();
+}  // namespace
+
+std::optional<Eigen::VectorXd> solve_ik(const RobotModel& model, const PlanningGroups& groups,
+                                        const Isometry& target, const Eigen::VectorXd& seed, std::mt19937_64& rng,
+                                        const IkOptions& options) {
+  check_ik_arguments(model, groups, seed, options);
+  IkSolver solver(model, groups, target, seed, options);
+  Eigen::VectorXd q = seed;
+  if (solver.attempt(q)) return solver.done(q);
   for (int r = 0; r < options.restarts; ++r) {
     q = seed;
-    for (int c = 0; c < n_arm; ++c) {
-      // Unbounded joints are drawn over one turn.
-      const double a = std::isfinite(lo[c]) ? lo[c] : -kPi;
-      const double b = std::isfinite(hi[c]) ? hi[c] : kPi;
-      q[qi[c]] = std::uniform_real_distribution<double>(a, b)(rng);
-    }
-    if (attempt()) return done();
+    solver.randomise_arm(q, rng);
+    if (solver.attempt(q)) return solver.done(q);
   }
   return std::nullopt;
 }
