@@ -19,7 +19,7 @@ if(NOT CTAMP_SYMBOLIC_ONLY)
   # FCL, assimp, urdfdom and yaml-cpp stay out of public headers: private links.
   ctamp_add_module(geometry SOURCES geometry/shapes.cpp geometry/mesh.cpp geometry/collision_world.cpp
     PUBLIC_DEPS Eigen3::Eigen PRIVATE_DEPS fcl assimp::assimp)
-  ctamp_add_module(robot SOURCES robot/urdf_loader.cpp robot/robot_model.cpp robot/self_collision.cpp robot/reachability.cpp robot/kinematics.cpp robot/srdf.cpp robot/proof_cache.cpp
+  ctamp_add_module(robot SOURCES robot/urdf_loader.cpp robot/robot_model.cpp robot/self_collision.cpp robot/reachability.cpp robot/kinematics.cpp robot/base_poses.cpp robot/srdf.cpp robot/proof_cache.cpp
     PUBLIC_DEPS ctamp::geometry PRIVATE_DEPS urdfdom::urdfdom_model)
   ctamp_add_module(io SOURCES io/scene.cpp io/scene_robot.cpp io/world_builder.cpp
     PUBLIC_DEPS ctamp::robot PRIVATE_DEPS yaml-cpp)

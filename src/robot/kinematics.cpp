@@ -1,7 +1,8 @@
-// Jacobian, damped least squares IK, grasp generation and base-pose sampling.
+// Jacobian, damped least squares IK and grasp generation (base-pose sampling: base_poses.cpp).
 
 #include "ctamp/robot/kinematics.hpp"
-#include "ctamp/robot/reachability.hpp"
+
+#include "kinematics_detail.hpp"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
@@ -13,16 +14,12 @@ namespace ctamp::robot {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using detail::check_groups;
+using detail::kPi;
+using detail::wrap_angle;
 
 bool is_one_dof(Joint::Type t) {
   return t == Joint::Type::kRevolute || t == Joint::Type::kContinuous || t == Joint::Type::kPrismatic;
-}
-
-double wrap_angle(double a) {
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a < 0) a += 2.0 * kPi;
-  return a - kPi;
 }
 
 /// Position error, then rotation error as the angle-axis vector of R_target R^T (world frame).
@@ -44,12 +41,6 @@ Isometry make_frame(const Eigen::Vector3d& position, const Eigen::Vector3d& appr
   t.linear().col(2) = z;
   t.translation() = position;
   return t;
-}
-
-void check_groups(const RobotModel& model, const PlanningGroups& groups, const char* where) {
-  if (groups.tool_link < 0 || groups.tool_link >= model.num_links() || groups.arm_joints.empty()) {
-    throw std::invalid_argument(std::string(where) + ": groups have no arm (use make_groups)");
-  }
 }
 
 }  // namespace
@@ -361,298 +352,6 @@ double arm_reach(const RobotModel& model, const PlanningGroups& groups) {
     link = j.parent_link;
   }
   return reach + 0.05;  // slack for rounding in the bound
-}
-
-namespace {
-// The map's wider tolerance (m, rad): a grasp with no sample even this near is "unsupported".
-constexpr double kLooseDz = 0.1, kLooseTilt = 0.6;
-// Below this many strict proposals for a grasp, the loose ones join in, after
-// every strict one (their key is offset by more than any arm change, in rad).
-constexpr std::size_t kFewProposals = 8;
-constexpr double kLoosePenalty = 1000.0;
-}  // namespace
-
-std::vector<BaseSample> sample_base_poses(const RobotModel& model, const PlanningGroups& groups,
-                                          const geometry::CollisionWorld& world, const std::string& object_name,
-                                          const Isometry& object_pose, const std::vector<Isometry>& grasps,
-                                          const Eigen::VectorXd& seed, std::mt19937_64& rng, int count,
-                                          int max_tries, double min_radius, double max_radius, const Termination* stop) {
-  check_groups(model, groups, "sample_base_poses");
-  if (groups.base_joint < 0) throw std::invalid_argument("sample_base_poses: the groups have no planar base joint");
-  if (seed.size() != model.nq()) {
-    std::ostringstream os;
-    os << "sample_base_poses: seed has size " << seed.size() << " but robot '" << model.name()
-       << "' has nq = " << model.nq();
-    throw std::invalid_argument(os.str());
-  }
-  if (!(min_radius >= 0.0 && max_radius >= min_radius)) {
-    throw std::invalid_argument("sample_base_poses: need 0 <= min_radius <= max_radius");
-  }
-  std::vector<BaseSample> out;
-  if (count <= 0 || grasps.empty()) return out;
-
-  // The robot drives to the base with the seed's arm, clear of everything,
-  // the target too (`around`); at the grasp the arm may touch the target, so
-  // the IK answer is checked without it (`w`).
-  geometry::CollisionWorld around = world;
-  if (around.robot_bodies().empty()) {
-    around.set_robot(model.collision_bodies(), model.num_links());
-    model.exempt_self_collision(around);
-  }
-  geometry::CollisionWorld w = around;
-  if (!object_name.empty() && w.has_object(object_name)) w.remove_object(object_name);
-
-  const Joint& base = model.joints()[groups.base_joint];
-  const int bq = base.q_index;
-  KinematicsData data = model.make_data();
-  // x, y, yaw are in the planar joint's frame; find where that frame is (it does
-  // not depend on the base's own values) and express the object in it.
-  Eigen::VectorXd q0 = seed;
-  forward_kinematics(model, q0, data);
-  const Isometry joint_frame = data.link_poses[base.parent_link] * base.origin;
-  const Eigen::Vector3d obj = joint_frame.inverse() * object_pose.translation();
-
-  // A cheap reach bound prunes bases from which IK is hopeless.
-  // Targets beyond the sampled reach (plus a margin) are not worth an IK solve.
-  double reach = arm_reach(model, groups);
-  if (groups.sampled_reach > 0.0) reach = std::min(reach, 1.05 * groups.sampled_reach + 0.02);
-  const int arm_root_link = model.joints()[groups.arm_joints.front()].parent_link;
-  // The shoulder's height does not depend on where the base stands.
-  const double shoulder_z = (joint_frame.inverse() * data.link_poses[arm_root_link].translation()).z();
-
-  IkOptions ik;
-  ik.restarts = 2;  // many bases are tried: a failed base is cheaper to replace than to retry
-  // The base moves too: from a base a little out of reach (most random ones
-  // near the edge of the arm's workspace) IK still converges.
-  ik.move_base = true;
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::normal_distribution<double> yaw_noise(0.0, 0.25);
-  const int ng = static_cast<int>(grasps.size());
-
-  // Bases the reachability map proposes: each puts a sampled tool pose on a
-  // grasp, with the arm configuration that does as the IK seed, so IK only
-  // corrects the map's tolerances. Postures near the seed's arm first (the
-  // arm goes out to the grasp and back from it: a random posture cost up to
-  // 2 s more each way than one near tucked), the order jittered by `rng` (a
-  // caller asking again gets other bases, not the same ones); three attempts
-  // in four while they last, the fourth (and all once they run out) from the
-  // annulus below, which needs no map.
-  struct Proposed {
-    ReachabilityMap::Proposal p;
-    int grasp;
-    double key;  // largest arm joint change from the seed (rad or m), plus the jitter
-    bool loose;  // from the wider tolerance: IK moves the base to make up the difference
-  };
-  std::vector<Proposed> proposed;
-  const std::vector<int> arm_qi = arm_q_indices(model, groups);
-  std::vector<char> wraps(arm_qi.size(), 0);
-  for (std::size_t c = 0; c < arm_qi.size(); ++c) {
-    wraps[c] = model.joints()[groups.arm_joints[c]].type == Joint::Type::kContinuous;
-  }
-  // The largest arm joint change from the seed, a continuous joint the short way round.
-  auto arm_change = [&](auto&& value_of) {
-    double m = 0.0;
-    for (std::size_t c = 0; c < arm_qi.size(); ++c) {
-      const double d = value_of(c) - seed[arm_qi[c]];
-      m = std::max(m, std::abs(wraps[c] ? std::remainder(d, 2.0 * kPi) : d));
-    }
-    return m;
-  };
-  const auto map = reachability_map(model, groups, seed);
-  // Grasps with no sample even near them (a side grasp below the arm's lowest
-  // reach) get the annulus samples' IK only one attempt in eight (always, if
-  // no grasp has any): most IK calls there failed on them, each after all its
-  // restarts, yet a sliver of the workspace the map's samples miss may hold them.
-  std::vector<char> supported(ng, 0);
-  std::uniform_real_distribution<double> jitter(0.0, 0.3);
-  for (int g = 0; g < ng; ++g) {
-    const Isometry target = joint_frame.inverse() * (object_pose * grasps[g]);
-    const auto loose = map->propose(target, kLooseDz, kLooseTilt);
-    supported[g] = !loose.empty();
-    auto add = [&](const std::vector<ReachabilityMap::Proposal>& ps, bool is_loose) {
-      std::size_t added = 0;
-      for (const auto& p : ps) {
-        const double r = std::hypot(p.x - obj.x(), p.y - obj.y());
-        if (r < min_radius || r > max_radius) continue;
-        const Eigen::VectorXd a = map->arm(p.entry);
-        const double change = arm_change([&](std::size_t c) { return a[static_cast<Eigen::Index>(c)]; });
-        proposed.push_back({p, g, change + jitter(rng) + (is_loose ? kLoosePenalty : 0.0), is_loose});
-        ++added;
-      }
-      return added;
-    };
-    const auto strict = map->propose(target);
-    // Near the edge of the workspace (a board on the floor) few samples fall
-    // within the strict tolerance and the annulus; the wider tolerance's seeds
-    // are still far better than the annulus' random bases, and whole-body IK
-    // closes the gap.
-    if (add(strict, false) < kFewProposals) {
-      std::vector<char> taken(static_cast<std::size_t>(map->size()), 0);
-      for (const auto& p : strict) taken[static_cast<std::size_t>(p.entry)] = 1;
-      std::vector<ReachabilityMap::Proposal> extra;
-      for (const auto& p : loose) {
-        if (!taken[static_cast<std::size_t>(p.entry)]) extra.push_back(p);
-      }
-      add(extra, true);
-    }
-  }
-  std::sort(proposed.begin(), proposed.end(), [](const Proposed& a, const Proposed& b) { return a.key < b.key; });
-  const bool none_supported = std::none_of(supported.begin(), supported.end(), [](char c) { return c != 0; });
-  std::size_t next_proposed = 0;
-  IkOptions ik_near;
-  ik_near.restarts = 0;  // a seed near the answer either converges or the base is not worth retrying
-  IkOptions ik_loose = ik_near;
-  ik_loose.move_base = true;
-  // Whole-body IK moved the base with the arm: is it still in the annulus, and
-  // clear there with the seed's arm (the robot drives there with it)?
-  auto moved_base_ok = [&](const Eigen::VectorXd& sol) {
-    const double r_sol = std::hypot(sol[bq] - obj.x(), sol[bq + 1] - obj.y());
-    if (r_sol < min_radius || r_sol > max_radius) return false;
-    Eigen::VectorXd tucked = seed;
-    tucked.segment<3>(bq) = sol.segment<3>(bq);
-    forward_kinematics(model, tucked, data);
-    return !around.robot_in_collision(data.link_poses, geometry::CheckMode::kAll);
-  };
-  for (int attempt = 0; attempt < max_tries && static_cast<int>(out.size()) < count; ++attempt) {
-    if (stop && stop->should_stop()) break;  // the caller's budget or a cancellation
-    if (attempt % 4 != 3 && next_proposed < proposed.size()) {
-      // The next proposal whose base is clear with the seed's arm (a few
-      // microseconds each, not an attempt: most stand in whatever holds the
-      // object).
-      Eigen::VectorXd q = seed;
-      bool clear = false;
-      while (!clear && next_proposed < proposed.size()) {
-        const ReachabilityMap::Proposal& p = proposed[next_proposed++].p;
-        // Neighbouring samples propose near-copies of a base already taken.
-        const bool copy = std::any_of(out.begin(), out.end(), [&](const BaseSample& b) {
-          return std::hypot(b.x - p.x, b.y - p.y) < 0.05 && std::abs(std::remainder(b.yaw - p.yaw, 2.0 * kPi)) < 0.1;
-        });
-        if (copy) continue;
-        q[bq] = p.x;
-        q[bq + 1] = p.y;
-        q[bq + 2] = wrap_angle(p.yaw);
-        forward_kinematics(model, q, data);
-        clear = !around.robot_in_collision(data.link_poses, geometry::CheckMode::kAll);
-      }
-      if (!clear) continue;
-      const Proposed& pr = proposed[next_proposed - 1];
-      const Eigen::VectorXd a = map->arm(pr.p.entry);
-      for (std::size_t c = 0; c < arm_qi.size(); ++c) q[arm_qi[c]] = a[static_cast<Eigen::Index>(c)];
-      std::optional<Eigen::VectorXd> sol =
-          solve_ik(model, groups, object_pose * grasps[pr.grasp], q, rng, pr.loose ? ik_loose : ik_near);
-      if (!sol) continue;
-      if (pr.loose) {
-        if (!moved_base_ok(*sol)) continue;
-        q.segment<3>(bq) = sol->segment<3>(bq);
-      }
-      // The map's posture is a random one; from the seed's arm, at the base now
-      // known to reach, IK often lands nearer the seed (a shorter arm motion
-      // there and back). The nearer of the two that is collision free, by the
-      // largest joint change.
-      Eigen::VectorXd from_seed = seed;
-      from_seed.segment<3>(bq) = q.segment<3>(bq);
-      const auto alt = solve_ik(model, groups, object_pose * grasps[pr.grasp], from_seed, rng, ik_near);
-      auto change = [&](const Eigen::VectorXd& v) { return arm_change([&](std::size_t c) { return v[arm_qi[c]]; }); };
-      auto free = [&](const Eigen::VectorXd& v) {
-        forward_kinematics(model, v, data);
-        return !w.robot_collides(data.link_poses, geometry::CheckMode::kAll, true);
-      };
-      std::optional<Eigen::VectorXd> chosen;
-      const Eigen::VectorXd* answers[] = {&*sol, alt ? &*alt : nullptr};
-      for (const Eigen::VectorXd* c : answers) {
-        if (c && (!chosen || change(*c) < change(*chosen)) && free(*c)) chosen = *c;
-      }
-      if (!chosen) continue;
-      sol = chosen;
-      BaseSample s;
-      s.x = q[bq];
-      s.y = q[bq + 1];
-      s.yaw = q[bq + 2];
-      s.q = *sol;
-      s.grasp = pr.grasp;
-      out.push_back(std::move(s));
-      continue;
-    }
-    // Uniform over the annulus' area, not its radius.
-    const double r = std::sqrt(min_radius * min_radius + unit(rng) * (max_radius * max_radius - min_radius * min_radius));
-    const double theta = 2.0 * kPi * unit(rng);
-    double x = obj.x() + r * std::cos(theta);
-    double y = obj.y() + r * std::sin(theta);
-    // Of these (one attempt in four while the map's proposals last, then all),
-    // three in four stand behind a side grasp, along its approach, near the
-    // arm's reach: a grasp that reaches into a niche or between objects is
-    // met from a narrow window, which uniform samples over the annulus rarely hit.
-    int directed = -1;
-    const int annulus_attempt = next_proposed < proposed.size() ? attempt / 4 : attempt;
-    if (annulus_attempt % 4 != 0) {
-      const int g = std::uniform_int_distribution<int>(0, ng - 1)(rng);
-      const Isometry tool = joint_frame.inverse() * (object_pose * grasps[g]);
-      const Eigen::Vector3d approach = tool.linear().col(2);
-      const double dz = tool.translation().z() - shoulder_z;
-      if (approach.head<2>().norm() > 0.5 && std::abs(dz) < reach) {
-        directed = g;
-        const Eigen::Vector2d dir = approach.head<2>().normalized(), side(-dir.y(), dir.x());
-        const double horizontal = std::sqrt(reach * reach - dz * dz);
-        const double lateral = 0.25 * (2.0 * unit(rng) - 1.0);
-        // From a random distance, backed off until the robot is clear: near a
-        // table this stands at its edge, as close to the object as it can.
-        double back = horizontal * (0.3 + 0.6 * unit(rng));
-        for (; back < horizontal; back += 0.03) {
-          const Eigen::Vector2d b = tool.translation().head<2>() - dir * back + side * lateral;
-          Eigen::VectorXd probe = seed;
-          probe[bq] = b.x();
-          probe[bq + 1] = b.y();
-          probe[bq + 2] = std::atan2(obj.y() - b.y(), obj.x() - b.x());
-          forward_kinematics(model, probe, data);
-          if (!around.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) break;
-        }
-        const Eigen::Vector2d b = tool.translation().head<2>() - dir * back + side * lateral;
-        // The caller's annulus still holds (its bounds prune on it).
-        const double r_b = (b - obj.head<2>()).norm();
-        if (r_b >= min_radius && r_b <= max_radius) {
-          x = b.x();
-          y = b.y();
-        } else {
-          directed = -1;
-        }
-      }
-    }
-    const double yaw = wrap_angle(std::atan2(obj.y() - y, obj.x() - x) + yaw_noise(rng));
-    Eigen::VectorXd q = seed;
-    q[bq] = x;
-    q[bq + 1] = y;
-    q[bq + 2] = yaw;
-    forward_kinematics(model, q, data);
-    // Unreachable by driving (the arm keeps the seed's posture on the way):
-    // about two IK calls in five in a cluttered corridor, each costing more
-    // than this check. Standing on the target itself counts: near a board in a
-    // doorway most samples did, and every caller then dropped them.
-    if (around.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) continue;
-    const Eigen::Vector3d shoulder = data.link_poses[arm_root_link].translation();
-    const int start = directed >= 0 ? directed : std::uniform_int_distribution<int>(0, ng - 1)(rng);
-    for (int k = 0; k < ng; ++k) {
-      const int gi = (start + k) % ng;
-      const Isometry target = object_pose * grasps[gi];
-      if (!supported[gi] && !none_supported && attempt % 8 != 7) continue;
-      // The base may move by the IK's slack: so may the reach.
-      if ((target.translation() - shoulder).norm() > reach + std::hypot(ik.base_slack, ik.base_slack)) continue;
-      std::optional<Eigen::VectorXd> sol = solve_ik(model, groups, target, q, rng, ik);
-      if (!sol) continue;
-      if (!moved_base_ok(*sol)) continue;
-      forward_kinematics(model, *sol, data);
-      if (w.robot_in_collision(data.link_poses, geometry::CheckMode::kAll)) continue;
-      if (w.robot_self_collision(data.link_poses)) continue;
-      BaseSample s;
-      s.x = (*sol)[bq];
-      s.y = (*sol)[bq + 1];
-      s.yaw = (*sol)[bq + 2];
-      s.q = *sol;
-      s.grasp = gi;
-      out.push_back(std::move(s));
-      break;
-    }
-  }
-  return out;
 }
 
 }  // namespace ctamp::robot
