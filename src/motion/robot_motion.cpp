@@ -208,51 +208,65 @@ double RobotMotion::base_lower_bound(const Eigen::VectorXd& q_from, const Eigen:
   return base_motion_lower_bound(a.head<3>(), b.head<3>(), timing(Group::kBase));
 }
 
-void RobotMotion::base_grid_plan(const Eigen::VectorXd& q_start, const MotionQuery& q, geometry::CheckMode mode,
-                                 const ValidityFn& fn, MotionResult& mr) const {
-  const BaseExtent e = base_extent(*model_, groups_, world_, q_start);
-  // At most about a million cells: a large workspace gets a coarser grid (the
-  // proof then only gets weaker, the guide only less tight).
-  const double area = (x_max_ - x_min_) * (y_max_ - y_min_);
-  const double res = std::max(grid_resolution_, std::sqrt(area / 1e6));
-  const Eigen::Vector2d from = q.start.head<2>(), to = q.goal.head<2>();
-  // The proof first: it is cheap, and a sampling planner would spend its whole budget.
-  const double proof_radius = e.inscribed - 0.5 * std::sqrt(2.0) * res;
-  if (proof_radius > 0.0) {
-    BaseGrid::Options o;
-    o.resolution = res;
-    o.radius = proof_radius;
-    o.z_min = e.base_z_min;
-    o.z_max = e.base_z_max;
-    o.upright_primitives_only = true;
-    const auto proof = BaseGrid::shared(world_, mode, x_min_, x_max_, y_min_, y_max_, o);
-    if (proof->free(from) && proof->free(to)) {
-      if (!proof->connected(from, to)) {
-        mr.status = MotionStatus::kNoPath;
-        return;
-      }
-      // Every path is at least the grid's step distance less one cell long.
-      if (std::isfinite(q.max_length) && !std::isfinite(proof->step_distance(from, to, q.max_length + res))) {
-        mr.status = MotionStatus::kTooLong;
-        return;
-      }
-    }
+namespace {
+
+// The floor a base query's grids cover: the world, its bounds and the cell side.
+struct GridArea {
+  const geometry::CollisionWorld& world;
+  geometry::CheckMode mode;
+  double x_min, x_max, y_min, y_max;
+  double res;
+  std::shared_ptr<const BaseGrid> grid(const BaseGrid::Options& o) const {
+    return BaseGrid::shared(world, mode, x_min, x_max, y_min, y_max, o);
   }
-  // Guides at three radii, from the circumscribed one (any heading fits) down to
-  // the inscribed one (only some do): the shortest taut path the exact checker
-  // accepts wins. A wide load may fit a gap only sideways, and the way round
-  // that the safe radius finds can be many times longer.
-  const double yaw_span = std::remainder(q.goal[2] - q.start[2], 2.0 * M_PI);
-  std::vector<std::pair<double, std::vector<Eigen::Vector2d>>> guides;
+};
+
+// The proof first: it is cheap, and a sampling planner would spend its whole
+// budget. True when it settles the query (no path, or every path too long:
+// mr.status says which).
+bool proven_impossible(const GridArea& a, const BaseExtent& e, const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                       const MotionQuery& q, MotionResult& mr) {
+  const double proof_radius = e.inscribed - 0.5 * std::sqrt(2.0) * a.res;
+  if (!(proof_radius > 0.0)) return false;
+  BaseGrid::Options o;
+  o.resolution = a.res;
+  o.radius = proof_radius;
+  o.z_min = e.base_z_min;
+  o.z_max = e.base_z_max;
+  o.upright_primitives_only = true;
+  const auto proof = a.grid(o);
+  if (!(proof->free(from) && proof->free(to))) return false;
+  if (!proof->connected(from, to)) {
+    mr.status = MotionStatus::kNoPath;
+    return true;
+  }
+  // Every path is at least the grid's step distance less one cell long.
+  if (std::isfinite(q.max_length) && !std::isfinite(proof->step_distance(from, to, q.max_length + a.res))) {
+    mr.status = MotionStatus::kTooLong;
+    return true;
+  }
+  return false;
+}
+
+// A guide: a grid path's length and corners.
+using Guide = std::pair<double, std::vector<Eigen::Vector2d>>;
+
+// Guides at three radii, from the circumscribed one (any heading fits) down to
+// the inscribed one (only some do), shortest first: the shortest taut path the
+// exact checker accepts wins. A wide load may fit a gap only sideways, and the
+// way round that the safe radius finds can be many times longer.
+std::vector<Guide> base_guides(const GridArea& a, const BaseExtent& e, const Eigen::Vector2d& from,
+                               const Eigen::Vector2d& to) {
+  std::vector<Guide> guides;
   for (const double radius : {e.circumscribed, 0.5 * (e.circumscribed + e.inscribed), e.inscribed}) {
     if (!(radius > 0.0)) continue;
     BaseGrid::Options o;
-    o.resolution = res;
+    o.resolution = a.res;
     o.radius = radius;
     o.z_min = e.z_min;
     o.z_max = e.z_max;
-    const auto guide = BaseGrid::shared(world_, mode, x_min_, x_max_, y_min_, y_max_, o);
-    std::vector<Eigen::Vector2d> corners = guide->shortest_path(from, to, radius + res);
+    const auto guide = a.grid(o);
+    std::vector<Eigen::Vector2d> corners = guide->shortest_path(from, to, radius + a.res);
     if (corners.size() < 2) continue;
     double length = 0.0;
     for (std::size_t i = 0; i + 1 < corners.size(); ++i) length += (corners[i + 1] - corners[i]).norm();
@@ -262,48 +276,67 @@ void RobotMotion::base_grid_plan(const Eigen::VectorXd& q_start, const MotionQue
     guides.emplace_back(length, std::move(corners));
   }
   std::reverse(guides.begin(), guides.end());  // shortest first
-  for (const auto& guide : guides) {
+  return guides;
+}
+
+// The base path along `corners` (`cum`: the distance along them to each) with
+// heading profile `profile`: 0, the heading turning evenly along the way (the
+// base is holonomic); 1 to 4, for a wide robot or load in a narrow passage, a
+// fixed heading per leg relative to its direction (ahead, sideways either way,
+// backwards), turning on the spot at the corners.
+std::vector<Eigen::VectorXd> heading_path(const std::vector<Eigen::Vector2d>& corners, const std::vector<double>& cum,
+                                          int profile, const MotionQuery& q) {
+  const double yaw_span = std::remainder(q.goal[2] - q.start[2], 2.0 * M_PI);
+  std::vector<Eigen::VectorXd> path;
+  Eigen::VectorXd w = q.start;
+  path.push_back(w);
+  if (profile == 0) {
+    for (std::size_t i = 1; i < corners.size(); ++i) {
+      w.head<2>() = corners[i];
+      w[2] = q.start[2] + yaw_span * (cum.back() > 0 ? cum[i] / cum.back() : 1.0);
+      path.push_back(w);
+    }
+  } else {
+    const double offset = profile == 1 ? 0.0 : profile == 2 ? M_PI / 2 : profile == 3 ? -M_PI / 2 : M_PI;
+    for (std::size_t i = 0; i + 1 < corners.size(); ++i) {
+      const Eigen::Vector2d d = corners[i + 1] - corners[i];
+      if (d.norm() < 1e-9) continue;
+      // Turn the short way to the leg's heading, on the spot, then drive.
+      w[2] = w[2] + std::remainder(std::atan2(d.y(), d.x()) + offset - w[2], 2.0 * M_PI);
+      path.push_back(w);
+      w.head<2>() = corners[i + 1];
+      path.push_back(w);
+    }
+  }
+  // The goal ends the path (profile 0: its heading equals the last one up to whole turns;
+  // the others turn on the spot to it).
+  if (profile == 0) {
+    path.back() = q.goal;
+  } else {
+    path.push_back(q.goal);
+  }
+  return path;
+}
+
+}  // namespace
+
+void RobotMotion::base_grid_plan(const Eigen::VectorXd& q_start, const MotionQuery& q, geometry::CheckMode mode,
+                                 const ValidityFn& fn, MotionResult& mr) const {
+  const BaseExtent e = base_extent(*model_, groups_, world_, q_start);
+  // At most about a million cells: a large workspace gets a coarser grid (the
+  // proof then only gets weaker, the guide only less tight).
+  const double area = (x_max_ - x_min_) * (y_max_ - y_min_);
+  const GridArea a{world_, mode, x_min_, x_max_, y_min_, y_max_, std::max(grid_resolution_, std::sqrt(area / 1e6))};
+  const Eigen::Vector2d from = q.start.head<2>(), to = q.goal.head<2>();
+  if (proven_impossible(a, e, from, to, q, mr)) return;
+  for (const Guide& guide : base_guides(a, e, from, to)) {
     if (q.termination.should_stop()) return;
     const std::vector<Eigen::Vector2d>& corners = guide.second;
     std::vector<double> cum{0.0};
     for (std::size_t i = 0; i + 1 < corners.size(); ++i) cum.push_back(cum.back() + (corners[i + 1] - corners[i]).norm());
-    auto validate = [&](const std::vector<Eigen::VectorXd>& path) {
-      return polyline_valid(path, q.resolution, 2, fn, mr.validity_checks);
-    };
-    // Heading profiles: first the heading turning evenly along the way (the base
-    // is holonomic); then, for a wide robot or load in a narrow passage, a fixed
-    // heading per leg relative to its direction (ahead, sideways either way,
-    // backwards), turning on the spot at the corners.
     for (int profile = 0; profile < 5; ++profile) {
-      std::vector<Eigen::VectorXd> path;
-      Eigen::VectorXd w = q.start;
-      path.push_back(w);
-      if (profile == 0) {
-        for (std::size_t i = 1; i < corners.size(); ++i) {
-          w.head<2>() = corners[i];
-          w[2] = q.start[2] + yaw_span * (cum.back() > 0 ? cum[i] / cum.back() : 1.0);
-          path.push_back(w);
-        }
-      } else {
-        const double offset = profile == 1 ? 0.0 : profile == 2 ? M_PI / 2 : profile == 3 ? -M_PI / 2 : M_PI;
-        for (std::size_t i = 0; i + 1 < corners.size(); ++i) {
-          const Eigen::Vector2d d = corners[i + 1] - corners[i];
-          if (d.norm() < 1e-9) continue;
-          // Turn the short way to the leg's heading, on the spot, then drive.
-          w[2] = w[2] + std::remainder(std::atan2(d.y(), d.x()) + offset - w[2], 2.0 * M_PI);
-          path.push_back(w);
-          w.head<2>() = corners[i + 1];
-          path.push_back(w);
-        }
-      }
-      // The goal ends the path (profile 0: its heading equals the last one up to whole turns;
-      // the others turn on the spot to it).
-      if (profile == 0) {
-        path.back() = q.goal;
-      } else {
-        path.push_back(q.goal);
-      }
-      if (validate(path)) {
+      std::vector<Eigen::VectorXd> path = heading_path(corners, cum, profile, q);
+      if (polyline_valid(path, q.resolution, 2, fn, mr.validity_checks)) {
         mr.status = MotionStatus::kExact;
         mr.path = std::move(path);
         return;
