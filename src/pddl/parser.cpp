@@ -125,6 +125,13 @@ class Parser {
   void parse_predicates();
   void parse_functions();
   void parse_action();
+  // ---- problem sections ----
+  void parse_problem_header(Problem& p);
+  void parse_domain_name(Problem& p);
+  void parse_objects(Problem& p);
+  void parse_init(Problem& p);
+  FunctionValue parse_init_function_value();
+  void parse_metric(Problem& p);
   Formula parse_gd(std::vector<TypedName>& slots);
   Effect parse_effect(std::vector<TypedName>& slots);
   Atom parse_atom_body(const Token& head, std::vector<TypedName>& slots, bool ground_only);
@@ -666,16 +673,7 @@ Problem Parser::parse_problem(const Domain& d) {
   prob_ = &p;
   p.file = file_;
   for (const auto& c : d.constants) p.objects.push_back(c);
-  if (peek().kind == K::kEnd) fail(peek(), "'(define (problem NAME) ...)'");
-  expect(K::kLParen, "'(' to start '(define (problem NAME) ...)'");
-  expect_keyword("define");
-  expect(K::kLParen, "'(' before 'problem'");
-  if (peek().kind == K::kSymbol && peek().text == "domain") {
-    fail_msg(peek(), "this is a domain file, but a problem was expected");
-  }
-  expect_keyword("problem");
-  p.name = expect_symbol("the problem name");
-  expect(K::kRParen, "')' after the problem name");
+  parse_problem_header(p);
   bool have_goal = false, have_init = false;
   while (peek().kind == K::kLParen) {
     next();
@@ -684,65 +682,15 @@ Problem Parser::parse_problem(const Domain& d) {
     const std::string k = kw.text;
     next();
     if (k == ":domain") {
-      const Token& dn = peek();
-      p.domain_name = expect_symbol("the domain name");
-      if (p.domain_name != d.name) {
-        fail_msg(dn, "problem is for domain '" + p.domain_name + "' but the domain is '" + d.name + "'");
-      }
-      expect(K::kRParen, "')' after the domain name");
+      parse_domain_name(p);
     } else if (k == ":requirements") {
       std::uint32_t r = 0;
       parse_requirements(r);
     } else if (k == ":objects") {
-      for (const auto& r : parse_typed_list(false)) {
-        if (p.find_object(r.name) >= 0) {
-          throw ParseError(r.loc, "duplicate object '" + r.name + "'", "", "'" + r.name + "'");
-        }
-        p.objects.push_back({r.name, resolve_types(r), r.loc});
-      }
-      next();
+      parse_objects(p);
     } else if (k == ":init") {
       have_init = true;
-      std::vector<TypedName> none;
-      std::set<std::pair<int, std::vector<int>>> seen;
-      while (!at_close()) {
-        expect(K::kLParen, "'(' starting an initial fact");
-        const Token head = peek();
-        if (head.kind != K::kSymbol) fail(head, "a predicate name or '='");
-        next();
-        if (head.text == "=") {
-          expect(K::kLParen, "'(' starting a function term");
-          const Token& fn = peek();
-          const std::string name = expect_symbol("a function name");
-          const int f = d.find_function(name);
-          if (f < 0) fail_msg(fn, "undefined function '" + name + "'");
-          FunctionValue fv;
-          fv.function = f;
-          while (!at_close()) fv.args.push_back(parse_term(none, true).index);
-          if (fv.args.size() != d.functions[f].params.size()) {
-            throw ParseError(loc(fn), "wrong number of arguments for function '" + name + "': expected " +
-                                          std::to_string(d.functions[f].params.size()) + ", found " +
-                                          std::to_string(fv.args.size()));
-          }
-          next();
-          const Token& num = peek();
-          if (num.kind != K::kNumber) fail(num, "a number");
-          fv.value = number_value(num);
-          next();
-          expect(K::kRParen, "')' closing '='");
-          p.init_functions.push_back(std::move(fv));
-        } else if (head.text == "not") {
-          fail_msg(head, "negative initial facts are not needed (closed world): remove the 'not'");
-        } else if (head.text == "at" && peek().kind == K::kNumber) {
-          fail_msg(head, "unsupported construct: timed initial literal");
-        } else {
-          Atom a = parse_atom_body(head, none, true);
-          GroundAtom g{a.predicate, {}};
-          for (const auto& t : a.args) g.args.push_back(t.index);
-          if (seen.insert({g.predicate, g.args}).second) p.init.push_back(std::move(g));
-        }
-      }
-      next();
+      parse_init(p);
     } else if (k == ":goal") {
       if (have_goal) fail_msg(kw, "duplicate ':goal'");
       have_goal = true;
@@ -750,18 +698,7 @@ Problem Parser::parse_problem(const Domain& d) {
       p.goal = parse_gd(p.goal_variables);
       expect(K::kRParen, "')' closing ':goal'");
     } else if (k == ":metric") {
-      const Token& dir = peek();
-      const std::string m = expect_symbol("'minimize'");
-      if (m != "minimize") fail_msg(dir, "unsupported metric '" + m + "' (only minimize (total-cost))");
-      expect(K::kLParen, "'(total-cost)'");
-      const Token& fn = peek();
-      const std::string name = expect_symbol("'total-cost'");
-      if (name != "total-cost" || d.total_cost_function < 0) {
-        fail_msg(fn, "unsupported metric '" + name + "' (only minimize (total-cost) of a declared total-cost)");
-      }
-      expect(K::kRParen, "')' after 'total-cost'");
-      expect(K::kRParen, "')' closing ':metric'");
-      p.minimize_total_cost = true;
+      parse_metric(p);
     } else if (k == ":constraints" || k == ":length") {
       fail_msg(kw, "unsupported construct '" + k + "'");
     } else {
@@ -775,6 +712,107 @@ Problem Parser::parse_problem(const Domain& d) {
   if (!have_goal) throw ParseError(close_loc, "problem has no ':goal' section");
   prob_ = nullptr;
   return p;
+}
+
+// '(define (problem NAME)', saying so when the file is a domain instead.
+void Parser::parse_problem_header(Problem& p) {
+  if (peek().kind == K::kEnd) fail(peek(), "'(define (problem NAME) ...)'");
+  expect(K::kLParen, "'(' to start '(define (problem NAME) ...)'");
+  expect_keyword("define");
+  expect(K::kLParen, "'(' before 'problem'");
+  if (peek().kind == K::kSymbol && peek().text == "domain") {
+    fail_msg(peek(), "this is a domain file, but a problem was expected");
+  }
+  expect_keyword("problem");
+  p.name = expect_symbol("the problem name");
+  expect(K::kRParen, "')' after the problem name");
+}
+
+// ':domain NAME)', which must name the domain given.
+void Parser::parse_domain_name(Problem& p) {
+  const Token& dn = peek();
+  p.domain_name = expect_symbol("the domain name");
+  if (p.domain_name != dom_->name) {
+    fail_msg(dn, "problem is for domain '" + p.domain_name + "' but the domain is '" + dom_->name + "'");
+  }
+  expect(K::kRParen, "')' after the domain name");
+}
+
+void Parser::parse_objects(Problem& p) {
+  for (const auto& r : parse_typed_list(false)) {
+    if (p.find_object(r.name) >= 0) {
+      throw ParseError(r.loc, "duplicate object '" + r.name + "'", "", "'" + r.name + "'");
+    }
+    p.objects.push_back({r.name, resolve_types(r), r.loc});
+  }
+  next();
+}
+
+// The initial facts and function values, a fact listed twice kept once.
+void Parser::parse_init(Problem& p) {
+  std::vector<TypedName> none;
+  std::set<std::pair<int, std::vector<int>>> seen;
+  while (!at_close()) {
+    expect(K::kLParen, "'(' starting an initial fact");
+    const Token head = peek();
+    if (head.kind != K::kSymbol) fail(head, "a predicate name or '='");
+    next();
+    if (head.text == "=") {
+      p.init_functions.push_back(parse_init_function_value());
+    } else if (head.text == "not") {
+      fail_msg(head, "negative initial facts are not needed (closed world): remove the 'not'");
+    } else if (head.text == "at" && peek().kind == K::kNumber) {
+      fail_msg(head, "unsupported construct: timed initial literal");
+    } else {
+      Atom a = parse_atom_body(head, none, true);
+      GroundAtom g{a.predicate, {}};
+      for (const auto& t : a.args) g.args.push_back(t.index);
+      if (seen.insert({g.predicate, g.args}).second) p.init.push_back(std::move(g));
+    }
+  }
+  next();
+}
+
+// '(FUNCTION ARGS...) NUMBER)' after an initial '(= '.
+FunctionValue Parser::parse_init_function_value() {
+  const Domain& d = *dom_;
+  std::vector<TypedName> none;
+  expect(K::kLParen, "'(' starting a function term");
+  const Token& fn = peek();
+  const std::string name = expect_symbol("a function name");
+  const int f = d.find_function(name);
+  if (f < 0) fail_msg(fn, "undefined function '" + name + "'");
+  FunctionValue fv;
+  fv.function = f;
+  while (!at_close()) fv.args.push_back(parse_term(none, true).index);
+  if (fv.args.size() != d.functions[f].params.size()) {
+    throw ParseError(loc(fn), "wrong number of arguments for function '" + name + "': expected " +
+                                  std::to_string(d.functions[f].params.size()) + ", found " +
+                                  std::to_string(fv.args.size()));
+  }
+  next();
+  const Token& num = peek();
+  if (num.kind != K::kNumber) fail(num, "a number");
+  fv.value = number_value(num);
+  next();
+  expect(K::kRParen, "')' closing '='");
+  return fv;
+}
+
+// 'minimize (total-cost))', the only metric supported.
+void Parser::parse_metric(Problem& p) {
+  const Token& dir = peek();
+  const std::string m = expect_symbol("'minimize'");
+  if (m != "minimize") fail_msg(dir, "unsupported metric '" + m + "' (only minimize (total-cost))");
+  expect(K::kLParen, "'(total-cost)'");
+  const Token& fn = peek();
+  const std::string name = expect_symbol("'total-cost'");
+  if (name != "total-cost" || dom_->total_cost_function < 0) {
+    fail_msg(fn, "unsupported metric '" + name + "' (only minimize (total-cost) of a declared total-cost)");
+  }
+  expect(K::kRParen, "')' after 'total-cost'");
+  expect(K::kRParen, "')' closing ':metric'");
+  p.minimize_total_cost = true;
 }
 
 }  // namespace
