@@ -1,7 +1,7 @@
 ctamp_add_module(pddl SOURCES
   pddl/error.cpp pddl/ast.cpp pddl/lexer.cpp pddl/parser.cpp pddl/validator.cpp)
 ctamp_add_module(task SOURCES
-  task/grounder.cpp task/heuristics.cpp task/lmcut.cpp task/search.cpp
+  task/grounder.cpp task/heuristics.cpp task/lmcut.cpp task/search.cpp task/goal_agenda.cpp
   PUBLIC_DEPS ctamp::pddl)
 
 add_library(ctamp_ctamp INTERFACE)
