@@ -1,5 +1,7 @@
 #include "ctamp/task/search.hpp"
 
+#include "goal_agenda.hpp"
+#include "landmarks.hpp"
 #include "relaxed.hpp"
 
 #include <sys/resource.h>
@@ -9,12 +11,17 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <stdexcept>
 
 namespace ctamp::task {
 
 namespace {
+
+using detail::compute_goal_agenda;
+using detail::goal_literals;
+using detail::Landmarks;
 
 // ------------------------------------------------------------ state storage
 
@@ -141,347 +148,6 @@ std::size_t peak_rss() {
   return static_cast<std::size_t>(ru.ru_maxrss) * 1024;
 }
 
-// ------------------------------------------------------------ landmarks
-
-// Fact landmarks by backchaining from the goal (Zhu & Givan; the fact part of
-// Richter, Helmert & Westphal's method): a fact that is a precondition of every
-// possible first achiever of a landmark is a landmark ordered greedy-necessarily
-// before it. The first achievers are those reachable in the delete relaxation
-// without the landmark. The count heuristic (LAMA's h_LM with unit costs) is
-// path dependent: each node keeps the set of landmarks reached on its path.
-class Landmarks {
- public:
-  Landmarks(const GroundTask& t, const std::uint64_t* init, const Goal& goal) : rt_(t, {}) {
-    const int nf = rt_.num_facts;
-    lm_of_.assign(static_cast<std::size_t>(nf), -1);
-    auto in_init = [&](int f) { return (init[f >> 6] >> (f & 63)) & 1u; };
-    auto add = [&](int f, bool is_goal) {
-      if (lm_of_[f] < 0) {
-        lm_of_[f] = static_cast<int>(fact_.size());
-        fact_.push_back(f);
-        goal_.push_back(0);
-        pred_.emplace_back();
-        succ_.emplace_back();
-      }
-      if (is_goal) goal_[lm_of_[f]] = 1;
-      return lm_of_[f];
-    };
-    for (FactId f : goal.pos) add(f, true);
-    std::vector<char> reach(static_cast<std::size_t>(nf));
-    std::vector<int> unsat(rt_.ops.size()), stack, count(static_cast<std::size_t>(nf), 0), touched;
-    // Bounds the preprocessing on large tasks: each backchaining step is one relaxed exploration.
-    const double work = static_cast<double>(rt_.ops.size() + rt_.pre.size() + static_cast<std::size_t>(nf)) + 1.0;
-    const std::size_t max_steps = static_cast<std::size_t>(std::clamp(4e7 / work, 1.0, 4000.0));
-    for (std::size_t next = 0; next < fact_.size() && next < max_steps; ++next) {
-      const int L = fact_[next];
-      if (in_init(L)) continue;
-      // Relaxed reachability from the initial state without the achievers of L.
-      std::fill(reach.begin(), reach.end(), 0);
-      stack.clear();
-      for (int f = 0; f < nf; ++f) {
-        if (in_init(f)) reach[f] = 1, stack.push_back(f);
-      }
-      auto fire = [&](int r) {
-        const detail::RelaxedOp& op = rt_.ops[static_cast<std::size_t>(r)];
-        for (int i = op.eff_begin; i < op.eff_end; ++i) {
-          if (rt_.eff[i] == L) return;
-        }
-        for (int i = op.eff_begin; i < op.eff_end; ++i) {
-          const int e = rt_.eff[i];
-          if (!reach[e]) reach[e] = 1, stack.push_back(e);
-        }
-      };
-      for (std::size_t r = 0; r < rt_.ops.size(); ++r) unsat[r] = rt_.ops[r].pre_end - rt_.ops[r].pre_begin;
-      for (int r : rt_.no_pre) fire(r);
-      while (!stack.empty()) {
-        const int f = stack.back();
-        stack.pop_back();
-        for (int i = rt_.pre_of_begin[f]; i < rt_.pre_of_begin[f + 1]; ++i) {
-          const int r = rt_.pre_of[i];
-          if (--unsat[static_cast<std::size_t>(r)] == 0) fire(r);
-        }
-      }
-      // Preconditions shared by all first achievers.
-      int achievers = 0;
-      touched.clear();
-      for (int i = rt_.ach_begin[L]; i < rt_.ach_begin[L + 1]; ++i) {
-        const detail::RelaxedOp& op = rt_.ops[static_cast<std::size_t>(rt_.ach[i])];
-        bool ok = true;
-        for (int k = op.pre_begin; k < op.pre_end && ok; ++k) ok = reach[rt_.pre[k]];
-        if (!ok) continue;
-        ++achievers;
-        for (int k = op.pre_begin; k < op.pre_end; ++k) {
-          if (count[rt_.pre[k]]++ == 0) touched.push_back(rt_.pre[k]);
-        }
-      }
-      const int to = lm_of_[L];
-      for (int f : touched) {
-        if (count[f] == achievers && f != L) {
-          const int from = add(f, false);
-          if (std::find(pred_[to].begin(), pred_[to].end(), from) == pred_[to].end()) {
-            pred_[to].push_back(from);
-            succ_[from].push_back(to);
-          }
-        }
-        count[f] = 0;
-      }
-    }
-    words_ = std::max(1, (static_cast<int>(fact_.size()) + 63) / 64);
-    // LAMA's landmark cost with "cost + 1": the cheapest achiever's cost plus one.
-    cost_.assign(fact_.size(), kInfinity);
-    for (std::size_t i = 0; i < fact_.size(); ++i) {
-      const int L = fact_[i];
-      for (int k = rt_.ach_begin[L]; k < rt_.ach_begin[L + 1]; ++k) {
-        const Operator& op = t.op(rt_.ops[static_cast<std::size_t>(rt_.ach[k])].op);
-        cost_[i] = std::min(cost_[i], op.artificial ? 0.0 : op.cost + 1.0);
-      }
-      if (cost_[i] == kInfinity) cost_[i] = 1.0;  // true initially, nothing adds it again
-    }
-  }
-
-  int size() const { return static_cast<int>(fact_.size()); }
-  int words() const { return words_; }
-
-  // The landmarks true in the initial state are reached.
-  void initial(const std::uint64_t* s, std::uint64_t* out) const {
-    std::fill(out, out + words_, 0);
-    for (int i = 0; i < size(); ++i) {
-      if (test(s, fact_[i])) set(out, i);
-    }
-  }
-  // A landmark becomes reached when it holds and all its predecessors were reached before.
-  void progress(const std::uint64_t* parent, const std::uint64_t* s, std::uint64_t* out) const {
-    std::copy(parent, parent + words_, out);
-    for (int i = 0; i < size(); ++i) {
-      if (get(parent, i) || !test(s, fact_[i])) continue;
-      bool ok = true;
-      for (int p : pred_[i]) ok = ok && get(parent, p);
-      if (ok) set(out, i);
-    }
-  }
-  // Landmarks not yet reached, plus reached ones needed again: false goals and
-  // false predecessors of landmarks not yet reached. Each counts 1, or with
-  // `costs` its cheapest achiever's cost + 1 (LAMA's landmark-sum with cost + 1).
-  double value(const std::uint64_t* s, const std::uint64_t* reached, bool costs = false) const {
-    double h = 0;
-    for (int i = 0; i < size(); ++i) {
-      bool count = false;
-      if (!get(reached, i)) {
-        count = true;
-      } else if (!test(s, fact_[i])) {
-        count = goal_[i];
-        for (int j : succ_[i]) count = count || !get(reached, j);
-      }
-      if (count) h += costs ? cost_[static_cast<std::size_t>(i)] : 1.0;
-    }
-    return h;
-  }
-
- private:
-  static bool test(const std::uint64_t* s, int f) { return (s[f >> 6] >> (f & 63)) & 1u; }
-  static bool get(const std::uint64_t* b, int i) { return (b[i >> 6] >> (i & 63)) & 1u; }
-  static void set(std::uint64_t* b, int i) { b[i >> 6] |= std::uint64_t{1} << (i & 63); }
-
-  detail::RelaxedTask rt_;
-  std::vector<int> lm_of_, fact_;
-  std::vector<char> goal_;
-  std::vector<double> cost_;
-  std::vector<std::vector<int>> pred_, succ_;
-  int words_ = 1;
-};
-
-// ------------------------------------------------------------ goal agenda
-
-// FF's goal agenda (Koehler & Hoffmann, "On reasonable and forced goal
-// orderings and their use in an agenda-driven planning algorithm", JAIR 2000):
-// goal B is ordered before goal A when, once A holds, B can no longer be
-// achieved without destroying A, approximated on the ground operators:
-//  - the false set F(A): facts deleted by every achiever of A (false whenever
-//    A has just been made true);
-//  - the operators unusable after A: those deleting A and those needing a fact
-//    of F(A);
-//  - B is ordered before A if no achiever of B is usable with every
-//    precondition achievable by a usable operator.
-// The transitive closure is grouped into entries by degree (goals ordered
-// before minus goals ordered after), unordered goals last; EHC then solves the
-// growing goal sets entry by entry, each from where the previous one ended.
-// Each conditional effect is one effect (its condition joins the operator's
-// precondition; the operator's unconditional deletes apply to it too).
-std::vector<int> goal_literals(const Goal& g) {
-  std::vector<int> lits(g.pos.begin(), g.pos.end());
-  for (FactId f : g.neg) lits.push_back(~f);
-  return lits;
-}
-
-// Goals are literals: f for a positive goal, ~f (negative) for (not f), whose
-// achievers are f's deleters and whose destroyers are f's adders (as FF's
-// agenda sees the NOT- facts it compiles negative goals into).
-constexpr int kMaxAgendaGoals = 4000;  // the orderings take n^2 / 64 words
-std::vector<std::vector<int>> compute_goal_agenda(const GroundTask& t, const std::uint64_t* init,
-                                                  const std::vector<int>& goals) {
-  const int n = static_cast<int>(goals.size());
-  if (n <= 1 || n > kMaxAgendaGoals) return {goals};
-  const int nf = t.num_facts();
-  struct Eff {
-    OpId op;
-    int cond;  // -1: the unconditional effect
-  };
-  std::vector<Eff> effs;
-  auto pre_of_eff = [&](const Eff& e, auto&& f) {
-    for (FactId p : t.op(e.op).pre_pos) f(p);
-    if (e.cond >= 0) {
-      for (FactId p : t.op(e.op).cond[static_cast<std::size_t>(e.cond)].pre_pos) f(p);
-    }
-  };
-  auto del_of_eff = [&](const Eff& e, auto&& f) {
-    for (FactId d : t.op(e.op).del) f(d);
-    if (e.cond >= 0) {
-      for (FactId d : t.op(e.op).cond[static_cast<std::size_t>(e.cond)].del) f(d);
-    }
-  };
-  auto add_of_eff = [&](const Eff& e) -> const std::vector<FactId>& {
-    return e.cond < 0 ? t.op(e.op).add : t.op(e.op).cond[static_cast<std::size_t>(e.cond)].add;
-  };
-  for (OpId o = 0; o < t.num_operators(); ++o) {
-    effs.push_back({o, -1});
-    for (int c = 0; c < static_cast<int>(t.op(o).cond.size()); ++c) effs.push_back({o, c});
-  }
-  // fact -> effects adding it, deleting it, needing it (CSR).
-  const int ne = static_cast<int>(effs.size());
-  std::vector<int> ach_b(static_cast<std::size_t>(nf) + 1, 0), del_b(ach_b), pre_b(ach_b);
-  for (const Eff& e : effs) {
-    for (FactId a : add_of_eff(e)) ++ach_b[a + 1];
-    del_of_eff(e, [&](FactId d) { ++del_b[d + 1]; });
-    pre_of_eff(e, [&](FactId p) { ++pre_b[p + 1]; });
-  }
-  for (int f = 0; f < nf; ++f) {
-    ach_b[f + 1] += ach_b[f];
-    del_b[f + 1] += del_b[f];
-    pre_b[f + 1] += pre_b[f];
-  }
-  std::vector<int> ach(static_cast<std::size_t>(ach_b[nf])), dels(static_cast<std::size_t>(del_b[nf])),
-      pres(static_cast<std::size_t>(pre_b[nf]));
-  {
-    std::vector<int> fa(ach_b.begin(), ach_b.end() - 1), fd(del_b.begin(), del_b.end() - 1),
-        fp(pre_b.begin(), pre_b.end() - 1);
-    for (int k = 0; k < ne; ++k) {
-      for (FactId a : add_of_eff(effs[k])) ach[fa[a]++] = k;
-      del_of_eff(effs[k], [&](FactId d) { dels[fd[d]++] = k; });
-      pre_of_eff(effs[k], [&](FactId p) { pres[fp[p]++] = k; });
-    }
-  }
-  auto in_init = [&](FactId f) { return (init[f >> 6] >> (f & 63)) & 1u; };
-  std::vector<char> unusable(static_cast<std::size_t>(ne), 0);
-  std::vector<int> touched, del_count(static_cast<std::size_t>(nf), 0), counted, last(static_cast<std::size_t>(nf), 0);
-  int stamp = 0;
-  // A fact is achievable after A if a usable effect adds it, or if it holds
-  // initially and nothing deletes it (a fluent only the start state sets).
-  auto fact_ok = [&](FactId p) {
-    if (ach_b[p] == ach_b[p + 1] && del_b[p] == del_b[p + 1]) return static_cast<bool>(in_init(p));
-    for (int i = ach_b[p]; i < ach_b[p + 1]; ++i) {
-      if (!unusable[static_cast<std::size_t>(ach[i])]) return true;
-    }
-    return false;
-  };
-  auto possibly_achievable = [&](FactId b) {
-    for (int i = ach_b[b]; i < ach_b[b + 1]; ++i) {
-      const int k = ach[i];
-      if (unusable[static_cast<std::size_t>(k)]) continue;
-      bool ok = true;
-      pre_of_eff(effs[k], [&](FactId p) { ok = ok && fact_ok(p); });
-      if (ok) return true;
-    }
-    return false;
-  };
-  auto achievers = [&](int lit, int& b, int& e) -> const std::vector<int>& {
-    const FactId f = lit >= 0 ? lit : ~lit;
-    b = lit >= 0 ? ach_b[f] : del_b[f];
-    e = lit >= 0 ? ach_b[f + 1] : del_b[f + 1];
-    return lit >= 0 ? ach : dels;
-  };
-  auto destroyers = [&](int lit, int& b, int& e) -> const std::vector<int>& { return achievers(~lit, b, e); };
-  auto possibly_achievable_lit = [&](int lit) {
-    if (lit >= 0) return possibly_achievable(lit);
-    int b = 0, e = 0;
-    const std::vector<int>& list = achievers(lit, b, e);
-    for (int i = b; i < e; ++i) {
-      const int k = list[i];
-      if (unusable[static_cast<std::size_t>(k)]) continue;
-      bool ok = true;
-      pre_of_eff(effs[k], [&](FactId p) { ok = ok && fact_ok(p); });
-      if (ok) return true;
-    }
-    return false;
-  };
-  const int words = (n + 63) / 64;
-  // before[j] bit i: goal j is ordered before goal i.
-  std::vector<std::uint64_t> before(static_cast<std::size_t>(n) * words, 0);
-  auto bit = [&](int j, int i) -> bool { return (before[static_cast<std::size_t>(j) * words + (i >> 6)] >> (i & 63)) & 1u; };
-  for (int i = 0; i < n; ++i) {
-    const int a = goals[i];
-    // The false set of A.
-    int ab = 0, ae = 0, db = 0, de = 0;
-    const std::vector<int>& a_ach = achievers(a, ab, ae);
-    const std::vector<int>& a_del = destroyers(a, db, de);
-    const int adders = ae - ab;
-    counted.clear();
-    for (int k = ab; k < ae; ++k) {
-      ++stamp;
-      del_of_eff(effs[a_ach[k]], [&](FactId d) {
-        if (last[d] == stamp) return;  // deleted twice by one effect: count it once
-        last[d] = stamp;
-        if (del_count[d]++ == 0) counted.push_back(d);
-      });
-    }
-    touched.clear();
-    auto mark = [&](int k) {
-      if (!unusable[static_cast<std::size_t>(k)]) unusable[static_cast<std::size_t>(k)] = 1, touched.push_back(k);
-    };
-    for (int k = db; k < de; ++k) mark(a_del[k]);
-    for (FactId d : counted) {
-      if (adders > 0 && del_count[d] == adders) {
-        for (int k = pre_b[d]; k < pre_b[d + 1]; ++k) mark(pres[k]);
-      }
-      del_count[d] = 0;
-    }
-    for (int j = 0; j < n; ++j) {
-      if (j != i && !possibly_achievable_lit(goals[j])) {
-        before[static_cast<std::size_t>(j) * words + (i >> 6)] |= std::uint64_t{1} << (i & 63);
-      }
-    }
-    for (int k : touched) unusable[static_cast<std::size_t>(k)] = 0;
-  }
-  // Transitive closure (Warshall on bit rows).
-  for (int k = 0; k < n; ++k) {
-    for (int i = 0; i < n; ++i) {
-      if (i != k && bit(i, k)) {
-        for (int w = 0; w < words; ++w) before[static_cast<std::size_t>(i) * words + w] |= before[static_cast<std::size_t>(k) * words + w];
-      }
-    }
-  }
-  std::vector<int> degree(static_cast<std::size_t>(n), 0), hits(static_cast<std::size_t>(n), 0);
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      if (i != j && bit(i, j)) --degree[i], ++degree[j], ++hits[i], ++hits[j];
-    }
-  }
-  std::vector<int> slot(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) slot[i] = i;
-  std::stable_sort(slot.begin(), slot.end(), [&](int a, int b) {
-    if ((hits[a] == 0) != (hits[b] == 0)) return hits[a] != 0;
-    return hits[a] != 0 && degree[a] < degree[b];
-  });
-  std::vector<std::vector<int>> agenda;
-  for (int k = 0; k < n; ++k) {
-    const int i = slot[k];
-    const bool same = k > 0 && (hits[slot[k - 1]] == 0) == (hits[i] == 0) &&
-                      (hits[i] == 0 || degree[slot[k - 1]] == degree[i]);
-    if (!same) agenda.emplace_back();
-    agenda.back().push_back(goals[i]);
-  }
-  return agenda;
-}
-
 // ------------------------------------------------------------ the engine
 
 struct Node {
@@ -578,6 +244,16 @@ class Searcher {
   // lm: also alternate with landmark-count queues (lazy search only), as lama-first.
   Outcome best_first(Heuristic& h, double wg, double wh, bool preferred, bool lazy, double bound,
                      std::vector<OpId>& plan, bool& pruned, Landmarks* lm = nullptr);
+  class BestFirst;  // one best_first call: its open lists and the steps of its loop
+  class Anytime;    // the anytime schedule (run with SearchAlgorithm::kAnytime)
+  // The result's statistics, and a solved plan without its artificial actions and with its cost.
+  SearchResult& finish(SearchResult& r) const;
+  // Landmarks for the greedy searches, built on first use (EHC often needs none); null when there are none.
+  Landmarks* landmarks() {
+    if (!opt_.landmarks) return nullptr;
+    if (!landmarks_) landmarks_ = std::make_unique<Landmarks>(task_, init_.words().data(), goal_);
+    return landmarks_->size() > 0 ? landmarks_.get() : nullptr;
+  }
   // EHC from `start` to `goal`; `end` receives the state reached.
   Outcome ehc(Heuristic& h, const State& start, const Goal& goal, std::vector<OpId>& plan, State& end);
   // The breadth-first search of one EHC step, its storage kept across steps.
@@ -646,14 +322,29 @@ class Searcher {
   std::size_t extra_bytes_ = 0;  // open lists and landmark bits of the running search
   // best_first stops with kBudget once stats_.evaluations reaches this (the anytime rounds).
   std::uint64_t round_budget_end_ = std::numeric_limits<std::uint64_t>::max();
+  std::chrono::steady_clock::time_point run_start_;
+  std::unique_ptr<Landmarks> landmarks_;
 };
 
-Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool preferred, bool lazy,
-                                       double bound, std::vector<OpId>& plan, bool& pruned, Landmarks* lm) {
-  reset_space();
-  if (!lazy) lm = nullptr;  // the landmark queues are a lazy-search feature (as in LAMA)
-  lm_bits_.clear();
-  const int lw = lm ? lm->words() : 0;
+class Searcher::BestFirst {
+ public:
+  BestFirst(Searcher& s, Heuristic& h, double wg, double wh, bool preferred, bool lazy, double bound, Landmarks* lm)
+      : s_(s), h_(h), wg_(wg), wh_(wh), preferred_(preferred), lazy_(lazy), bound_(bound), lm_(lm),
+        lw_(lm ? lm->words() : 0),
+        // Optimal settings test the goal on expansion; the others as early as possible.
+        goal_on_expand_(lazy || (wg > 0 && wh <= 1.0)) {
+    // Alternation order on equal priorities: preferred queues first (FD's alternation).
+    order_ = {0};
+    if (preferred) order_.insert(order_.begin(), 1);
+    if (lm) {
+      order_.push_back(2);
+      if (preferred) order_.insert(order_.begin() + 1, 3);
+    }
+  }
+
+  Outcome run(std::vector<OpId>& plan, bool& pruned);
+
+ private:
   // 24 bytes: lazy search pushes every successor into up to four queues, so
   // the open lists can outweigh the states. An entry whose node was expanded
   // since (closed) is skipped; one whose node was reached again more cheaply
@@ -673,170 +364,232 @@ Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool 
   struct Queue : std::priority_queue<Entry, std::vector<Entry>, Cmp> {
     std::size_t bytes() const { return c.capacity() * sizeof(Entry); }
   };
-  // 0: h, 1: h over preferred successors, 2: landmark count, 3: landmark count over preferred successors.
-  Queue open[4];
-  auto open_bytes = [&]() { return open[0].bytes() + open[1].bytes() + open[2].bytes() + open[3].bytes(); };
-  int priority[4] = {0, 0, 0, 0};
-  // Alternation order on equal priorities: preferred queues first (FD's alternation).
-  std::vector<int> order = {0};
-  if (preferred) order.insert(order.begin(), 1);
-  if (lm) {
-    order.push_back(2);
-    if (preferred) order.insert(order.begin() + 1, 3);
+
+  // The root into the open list; kFound when it is a goal, kExhausted when it is a dead end.
+  std::optional<Outcome> start(std::vector<OpId>& plan);
+  bool any_open() const {
+    for (int q : order_) {
+      if (!open_[q].empty()) return true;
+    }
+    return false;
   }
-  std::uint32_t tie = 0;
-  // Optimal settings test the goal on expansion; the others as early as possible.
-  const bool goal_on_expand = lazy || (wg > 0 && wh <= 1.0);
+  // The next entry, from the queue of lowest priority.
+  Entry pop() {
+    int q = -1;
+    for (int c : order_) {
+      if (!open_[c].empty() && (q < 0 || priority_[c] < priority_[q])) q = c;
+    }
+    const Entry e = open_[q].top();
+    open_[q].pop();
+    ++priority_[q];
+    return e;
+  }
+  bool evaluate_parent(int parent, double& parent_lm);
+  bool expand(int parent, double parent_lm, std::vector<OpId>& plan, bool& pruned);
+  bool generate(int parent, OpId o, double parent_lm, int& goal_id, bool& pruned);
+  std::uint64_t* bits_of(int id) {
+    return s_.lm_bits_.data() + static_cast<std::size_t>(id) * static_cast<std::size_t>(lw_);
+  }
+  void ensure_bits() {
+    if (lm_ && s_.lm_bits_.size() < s_.nodes_.size() * static_cast<std::size_t>(lw_)) {
+      s_.lm_bits_.resize(s_.nodes_.size() * static_cast<std::size_t>(lw_) * 2, 0);
+    }
+  }
+  std::size_t open_bytes() const { return open_[0].bytes() + open_[1].bytes() + open_[2].bytes() + open_[3].bytes(); }
+
+  Searcher& s_;
+  Heuristic& h_;
+  const double wg_, wh_;
+  const bool preferred_, lazy_;
+  const double bound_;
+  Landmarks* const lm_;
+  const int lw_;
+  const bool goal_on_expand_;
+  // 0: h, 1: h over preferred successors, 2: landmark count, 3: landmark count over preferred successors.
+  Queue open_[4];
+  int priority_[4] = {0, 0, 0, 0};
+  std::vector<int> order_;
+  std::uint32_t tie_ = 0;
+  int root_ = -1;
+  std::vector<OpId> root_helpful_;
+  double best_h_ = kInfinity, best_lm_ = kInfinity;
+  std::vector<OpId> ops_, helpful_;
+  std::vector<char> is_helpful_;
+  std::vector<std::uint64_t> parent_bits_;
+  // The expanded node's g and h.
+  double parent_g_ = 0.0, parent_h_ = 0.0;
+};
+
+Searcher::Outcome Searcher::best_first(Heuristic& h, double wg, double wh, bool preferred, bool lazy,
+                                       double bound, std::vector<OpId>& plan, bool& pruned, Landmarks* lm) {
+  reset_space();
+  if (!lazy) lm = nullptr;  // the landmark queues are a lazy-search feature (as in LAMA)
+  lm_bits_.clear();
+  return BestFirst(*this, h, wg, wh, preferred, lazy, bound, lm).run(plan, pruned);
+}
+
+Searcher::Outcome Searcher::BestFirst::run(std::vector<OpId>& plan, bool& pruned) {
+  if (const std::optional<Outcome> done = start(plan)) return *done;
+  while (any_open()) {
+    if (s_.limit(s_.why_)) return Outcome::kLimit;
+    if (s_.stats_.evaluations >= s_.round_budget_end_) return Outcome::kBudget;
+    const Entry e = pop();
+    if (s_.nodes_[e.id].closed) continue;  // stale entry
+    const int parent = e.id;
+    helpful_.clear();
+    double parent_lm = 0.0;
+    if (!evaluate_parent(parent, parent_lm)) continue;
+    if (goal_on_expand_ && s_.task_.satisfies(s_.reg_->get(parent), s_.goal_)) {
+      plan = s_.trace(parent);
+      return Outcome::kFound;
+    }
+    if (expand(parent, parent_lm, plan, pruned)) return Outcome::kFound;
+  }
+  return Outcome::kExhausted;
+}
+
+std::optional<Searcher::Outcome> Searcher::BestFirst::start(std::vector<OpId>& plan) {
   bool is_new = false;
-  const int root = intern(init_, is_new);
-  nodes_[root].h = evaluate(h, reg_->get(root));
-  std::vector<OpId> root_helpful = h.helpful();
-  if (nodes_[root].h == kInfinity) return Outcome::kExhausted;
-  if (task_.satisfies(reg_->get(root), goal_)) {
+  root_ = s_.intern(s_.init_, is_new);
+  Node& root = s_.nodes_[root_];
+  root.h = s_.evaluate(h_, s_.reg_->get(root_));
+  root_helpful_ = h_.helpful();
+  if (root.h == kInfinity) return Outcome::kExhausted;
+  if (s_.task_.satisfies(s_.reg_->get(root_), s_.goal_)) {
     plan.clear();
     return Outcome::kFound;
   }
-  auto bits_of = [&](int id) { return lm_bits_.data() + static_cast<std::size_t>(id) * static_cast<std::size_t>(lw); };
-  auto ensure_bits = [&]() {
-    if (lm && lm_bits_.size() < nodes_.size() * static_cast<std::size_t>(lw)) {
-      lm_bits_.resize(nodes_.size() * static_cast<std::size_t>(lw) * 2, 0);
-    }
-  };
-  double best_lm = kInfinity;
-  if (lm) {
+  if (lm_) {
     ensure_bits();
-    lm->initial(reg_->get(root), bits_of(root));
-    best_lm = lm->value(reg_->get(root), bits_of(root), lm_costs_);
+    lm_->initial(s_.reg_->get(root_), bits_of(root_));
+    best_lm_ = lm_->value(s_.reg_->get(root_), bits_of(root_), s_.lm_costs_);
   }
-  open[0].push({wh * nodes_[root].h, nodes_[root].h, tie++, root});
-  double best_h = nodes_[root].h;
-  std::vector<OpId> ops, helpful;
-  std::vector<char> is_helpful(static_cast<std::size_t>(task_.num_operators()), 0);
-  std::vector<std::uint64_t> parent_bits(static_cast<std::size_t>(lw));
-  auto any_open = [&]() {
-    for (int q : order) {
-      if (!open[q].empty()) return true;
+  open_[0].push({wh_ * root.h, root.h, tie_++, root_});
+  best_h_ = root.h;
+  is_helpful_.assign(static_cast<std::size_t>(s_.task_.num_operators()), 0);
+  parent_bits_.assign(static_cast<std::size_t>(lw_), 0);
+  return std::nullopt;
+}
+
+// The helpful actions of `parent` (into helpful_) and its landmark value;
+// false when lazy evaluation finds it a dead end (it is closed).
+bool Searcher::BestFirst::evaluate_parent(int parent, double& parent_lm) {
+  if (parent == root_) {
+    helpful_ = root_helpful_;
+    if (lm_) parent_lm = best_lm_;
+    return true;
+  }
+  if (!(lazy_ || preferred_)) return true;
+  // Lazy search evaluates on expansion; eager search re-evaluates only for
+  // the preferred operators (relaxation heuristics are cheap to redo).
+  const double hv = s_.evaluate(h_, s_.reg_->get(parent));
+  if (lazy_) {
+    s_.nodes_[parent].h = hv;
+    if (hv == kInfinity) {
+      s_.nodes_[parent].closed = true;
+      return false;
     }
+    bool progress = false;
+    if (hv < best_h_) {
+      best_h_ = hv;
+      progress = true;
+    }
+    if (lm_) {
+      parent_lm = lm_->value(s_.reg_->get(parent), bits_of(parent), s_.lm_costs_);
+      if (parent_lm < best_lm_) {
+        best_lm_ = parent_lm;
+        progress = true;
+      }
+    }
+    if (progress) {
+      // progress: favour the preferred queues (FD's boost)
+      priority_[1] -= 1000;
+      priority_[3] -= 1000;
+    }
+  }
+  helpful_ = h_.helpful();
+  return true;
+}
+
+// Expands `parent`; true when a successor is a goal (eager search tests on generation): `plan` reaches it.
+bool Searcher::BestFirst::expand(int parent, double parent_lm, std::vector<OpId>& plan, bool& pruned) {
+  s_.nodes_[parent].closed = true;
+  ++s_.stats_.expansions;
+  parent_g_ = s_.nodes_[parent].g;
+  parent_h_ = s_.nodes_[parent].h;
+  if (lm_) std::copy(bits_of(parent), bits_of(parent) + lw_, parent_bits_.begin());
+  if (preferred_) {
+    for (OpId o : helpful_) is_helpful_[o] = 1;
+  }
+  s_.gen_.applicable(s_.reg_->get(parent), s_.words_, ops_);
+  for (OpId o : ops_) {
+    int goal_id = -1;
+    if (generate(parent, o, parent_lm, goal_id, pruned)) {
+      plan = s_.trace(goal_id);
+      return true;
+    }
+  }
+  for (OpId o : helpful_) is_helpful_[o] = 0;
+  s_.extra_bytes_ = open_bytes() + s_.lm_bits_.capacity() * 8;
+  s_.peak_search_bytes_ = std::max(s_.peak_search_bytes_, s_.memory());
+  return false;
+}
+
+// The successor of `parent` by `o` into the open lists; true when it is a goal found on generation (`goal_id`).
+bool Searcher::BestFirst::generate(int parent, OpId o, double parent_lm, int& goal_id, bool& pruned) {
+  s_.successor(s_.reg_->get(parent), o);
+  ++s_.stats_.generated;
+  const double g = parent_g_ + s_.op_cost(o);
+  if (g >= bound_) {
+    pruned = true;
     return false;
-  };
-  while (any_open()) {
-    if (limit(why_)) return Outcome::kLimit;
-    if (stats_.evaluations >= round_budget_end_) return Outcome::kBudget;
-    int q = -1;
-    for (int c : order) {
-      if (!open[c].empty() && (q < 0 || priority[c] < priority[q])) q = c;
-    }
-    const Entry e = open[q].top();
-    open[q].pop();
-    ++priority[q];
-    if (nodes_[e.id].closed) continue;  // stale entry
-    const int parent = e.id;
-    helpful.clear();
-    double parent_lm = 0.0;
-    if (parent == root) {
-      helpful = root_helpful;
-      if (lm) parent_lm = best_lm;
-    } else if (lazy || preferred) {
-      // Lazy search evaluates on expansion; eager search re-evaluates only for
-      // the preferred operators (relaxation heuristics are cheap to redo).
-      const double hv = evaluate(h, reg_->get(parent));
-      if (lazy) {
-        nodes_[parent].h = hv;
-        if (hv == kInfinity) {
-          nodes_[parent].closed = true;
-          continue;
-        }
-        bool progress = false;
-        if (hv < best_h) {
-          best_h = hv;
-          progress = true;
-        }
-        if (lm) {
-          parent_lm = lm->value(reg_->get(parent), bits_of(parent), lm_costs_);
-          if (parent_lm < best_lm) {
-            best_lm = parent_lm;
-            progress = true;
-          }
-        }
-        if (progress) {
-          // progress: favour the preferred queues (FD's boost)
-          priority[1] -= 1000;
-          priority[3] -= 1000;
-        }
-      }
-      helpful = h.helpful();
-    }
-    if (goal_on_expand && task_.satisfies(reg_->get(parent), goal_)) {
-      plan = trace(parent);
-      return Outcome::kFound;
-    }
-    nodes_[parent].closed = true;
-    ++stats_.expansions;
-    const double parent_g = nodes_[parent].g;
-    const double parent_h = nodes_[parent].h;
-    if (lm) std::copy(bits_of(parent), bits_of(parent) + lw, parent_bits.begin());
-    if (preferred) {
-      for (OpId o : helpful) is_helpful[o] = 1;
-    }
-    gen_.applicable(reg_->get(parent), words_, ops);
-    for (OpId o : ops) {
-      successor(reg_->get(parent), o);
-      ++stats_.generated;
-      const double g = parent_g + op_cost(o);
-      if (g >= bound) {
-        pruned = true;
-        continue;
-      }
-      const int id = intern(child_, is_new);
-      Node& c = nodes_[id];
-      if (!is_new) {
-        if (g >= c.g) continue;
-        if (c.h == kInfinity) continue;
-        if (c.closed && wg == 0.0) continue;  // GBFS: no reopening
-        c.closed = false;
-      }
-      c.g = g;
-      c.parent = parent;
-      c.op = o;
-      bool reaches_landmark = false;
-      if (lm) {
-        ensure_bits();
-        lm->progress(parent_bits.data(), child_.words().data(), bits_of(id));
-        reaches_landmark = !std::equal(parent_bits.begin(), parent_bits.end(), bits_of(id));
-      }
-      double ch = parent_h;
-      if (!lazy) {
-        if (c.h < 0) {
-          c.h = evaluate(h, reg_->get(id));
-          if (c.h == kInfinity) continue;
-          if (!goal_on_expand && task_.satisfies(reg_->get(id), goal_)) {
-            plan = trace(id);
-            return Outcome::kFound;
-          }
-        }
-        ch = c.h;
-        if (ch < best_h) {
-          best_h = ch;
-          priority[1] -= 1000;
-        }
-      }
-      const double f = wg * g + wh * ch;
-      const bool pref = preferred && is_helpful[o];
-      open[0].push({f, ch, tie++, id});
-      if (pref) open[1].push({f, ch, tie++, id});
-      if (lm) {
-        const double fl = wg * g + wh * parent_lm;
-        open[2].push({fl, parent_lm, tie++, id});
-        // Preferred for the landmark queues: reaching a new landmark (LAMA's
-        // landmark preferred operators), else the helpful actions.
-        if (reaches_landmark || pref) open[3].push({fl, parent_lm, tie++, id});
-      }
-    }
-    for (OpId o : helpful) is_helpful[o] = 0;
-    extra_bytes_ = open_bytes() + lm_bits_.capacity() * 8;
-    peak_search_bytes_ = std::max(peak_search_bytes_, memory());
   }
-  return Outcome::kExhausted;
+  bool is_new = false;
+  const int id = s_.intern(s_.child_, is_new);
+  Node& c = s_.nodes_[id];
+  if (!is_new) {
+    if (g >= c.g) return false;
+    if (c.h == kInfinity) return false;
+    if (c.closed && wg_ == 0.0) return false;  // GBFS: no reopening
+    c.closed = false;
+  }
+  c.g = g;
+  c.parent = parent;
+  c.op = o;
+  bool reaches_landmark = false;
+  if (lm_) {
+    ensure_bits();
+    lm_->progress(parent_bits_.data(), s_.child_.words().data(), bits_of(id));
+    reaches_landmark = !std::equal(parent_bits_.begin(), parent_bits_.end(), bits_of(id));
+  }
+  double ch = parent_h_;
+  if (!lazy_) {
+    if (c.h < 0) {
+      c.h = s_.evaluate(h_, s_.reg_->get(id));
+      if (c.h == kInfinity) return false;
+      if (!goal_on_expand_ && s_.task_.satisfies(s_.reg_->get(id), s_.goal_)) {
+        goal_id = id;
+        return true;
+      }
+    }
+    ch = c.h;
+    if (ch < best_h_) {
+      best_h_ = ch;
+      priority_[1] -= 1000;
+    }
+  }
+  const double f = wg_ * g + wh_ * ch;
+  const bool pref = preferred_ && is_helpful_[o];
+  open_[0].push({f, ch, tie_++, id});
+  if (pref) open_[1].push({f, ch, tie_++, id});
+  if (lm_) {
+    const double fl = wg_ * g + wh_ * parent_lm;
+    open_[2].push({fl, parent_lm, tie_++, id});
+    // Preferred for the landmark queues: reaching a new landmark (LAMA's
+    // landmark preferred operators), else the helpful actions.
+    if (reaches_landmark || pref) open_[3].push({fl, parent_lm, tie_++, id});
+  }
+  return false;
 }
 
 constexpr std::size_t kMaxPlateauExpansions = 5000;
@@ -1068,24 +821,253 @@ double plan_cost(const GroundTask& t, const std::vector<OpId>& plan) {
   return c;
 }
 
-SearchResult Searcher::run() {
-  const auto t0 = std::chrono::steady_clock::now();
-  SearchResult res;
-  auto finish = [&](SearchResult& r) -> SearchResult& {
-    r.stats = stats_;
-    r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    r.stats.search_memory_bytes = std::max(peak_search_bytes_, reg_ ? memory() : 0);
-    r.stats.peak_rss_bytes = peak_rss();
-    if (r.status == SearchStatus::kSolved) {
-      std::vector<OpId> clean;
-      for (OpId o : r.plan) {
-        if (!task_.op(o).artificial) clean.push_back(o);
-      }
-      r.plan.swap(clean);
-      r.cost = plan_cost(task_, r.plan);
+SearchResult& Searcher::finish(SearchResult& r) const {
+  r.stats = stats_;
+  r.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start_).count();
+  r.stats.search_memory_bytes = std::max(peak_search_bytes_, reg_ ? memory() : 0);
+  r.stats.peak_rss_bytes = peak_rss();
+  if (r.status == SearchStatus::kSolved) {
+    std::vector<OpId> clean;
+    for (OpId o : r.plan) {
+      if (!task_.op(o).artificial) clean.push_back(o);
     }
-    return r;
+    r.plan.swap(clean);
+    r.cost = plan_cost(task_, r.plan);
+  }
+  return r;
+}
+
+// LAMA's schedule (seq-sat-lama-2011), each iteration a fresh search:
+//  1. a first plan from FF's mode with unit costs (as lama-first);
+//  2. lazy greedy best-first search with unit costs, with and without the
+//     landmark queues (the first is lama-first's search, whose plans are
+//     often cheaper than EHC's); then the same guided by cost-aware h (cost + 1, so
+//     that zero-cost actions are not free to the heuristic) and the
+//     cost-weighted landmark count, with preferred operators;
+//  3. lazy weighted A* with the same guidance, w = 5, 3, 2, 1 and then 1
+//     again for as long as plans keep improving;
+//  4. not LAMA's: on tasks with costs, eager weighted A* guided by h_add
+//     with the costs, w = 5, 3, 2, 1 (below);
+// 2, 3 and 4 take turns under evaluation budgets (below); 2 ends when its rounds are over.
+// g counts the search's costs; states with g >= the incumbent's cost are
+// pruned, so every plan found is strictly cheaper, and an exhausted
+// weighted-A* round (which reopens) proves the incumbent optimal.
+class Searcher::Anytime {
+ public:
+  Anytime(Searcher& s, Heuristic& h, HeuristicKind hk)
+      : s_(s),
+        h_unit_(make_heuristic(s.task_, hk, false, s.opt_.helpful_actions)),
+        h_plus_one_(s.use_costs_ ? make_heuristic_cost_offset(s.task_, hk, 1.0, s.opt_.helpful_actions) : nullptr),
+        h_round_(h_plus_one_ ? *h_plus_one_ : h) {}
+
+  // kFound with the cheapest plan found, else how the first search ended; `message` says why it stopped.
+  Outcome run(std::vector<OpId>& plan, bool& pruned, std::string& message) {
+    first_plan(pruned);
+    if (have_best_) improve();
+    if (!have_best_) return last_;
+    plan = best_;
+    if (last_ == Outcome::kLimit) message = std::string("anytime search stopped: ") + s_.why_;
+    return Outcome::kFound;
+  }
+
+ private:
+  struct GreedyRound {
+    bool unit, landmarks;
   };
+  static constexpr double kWeights[] = {0.0, 5.0, 3.0, 2.0, 1.0};  // 0: greedy (f = h)
+  static constexpr int kNumWeights = 5;
+
+  bool improved(std::vector<OpId>& p);
+  void first_plan(bool& pruned);
+  void improve();
+  void plan_greedy_rounds();
+  void next_greedy();
+  bool take_turn(int turn);
+  bool search_neighbourhood();
+
+  Searcher& s_;
+  std::unique_ptr<Heuristic> h_unit_, h_plus_one_, h_eager_;
+  Heuristic& h_round_;
+  std::vector<OpId> best_;
+  bool have_best_ = false;
+  double best_g_ = kInfinity;
+  Outcome last_ = Outcome::kExhausted;
+  std::vector<GreedyRound> greedy_rounds_;
+  std::vector<char> greedy_finished_;
+  std::size_t greedy_round_ = 0;
+  bool greedy_done_ = false;
+  int wi_ = 1;  // index into kWeights of the next lazy weighted A* round
+  int ei_ = 1;  // the same for the eager rounds
+  // Budgets count evaluations, which is where the time goes: an eager
+  // expansion evaluates every child, a lazy one only itself.
+  std::uint64_t budget_ = 2000;
+};
+
+// `p`, with its redundant actions eliminated, as the incumbent if it is cheaper (it is then taken from `p`).
+bool Searcher::Anytime::improved(std::vector<OpId>& p) {
+  s_.eliminate_actions(p);
+  const double g = s_.path_cost(p);
+  if (have_best_ && !(g < best_g_)) return false;
+  have_best_ = true;
+  best_g_ = g;
+  best_.swap(p);
+  ++s_.stats_.plans_found;
+  s_.stats_.improvements.push_back(
+      {std::chrono::duration<double>(std::chrono::steady_clock::now() - s_.run_start_).count(),
+       plan_cost(s_.task_, best_)});
+  return true;
+}
+
+// Step 1: FF's mode with unit costs.
+void Searcher::Anytime::first_plan(bool& pruned) {
+  const bool saved = s_.use_costs_;
+  s_.use_costs_ = false;
+  std::vector<OpId> p;
+  last_ = s_.ehc_agenda(*h_unit_, p);
+  if (last_ == Outcome::kExhausted) {
+    s_.stats_.ehc_failed = true;
+    last_ = s_.best_first(*h_unit_, 0.0, 1.0, s_.opt_.helpful_actions, true, kInfinity, p, pruned, s_.landmarks());
+  }
+  s_.use_costs_ = saved;
+  if (last_ == Outcome::kFound) improved(p);
+}
+
+// Sequences of rounds share the time: the greedy round, which
+// matters when the first plan is far from cheap (it finds a cheaper
+// plan quickly where weighted A* drowns in g), the lazy weighted A*
+// rounds, which matter when the first plan is already decent (greedy
+// search then wanders under the tight bound), and on tasks with costs
+// the eager ones (below). They take turns with evaluation budgets
+// doubling each cycle, a round cut off by its budget restarting under
+// the current bound in the next cycle. None can starve the others:
+// each gets an equal share of the evaluations (checked between
+// expansions, so an eager one may overrun by one expansion's
+// children), and the restarts cost a sequence at most as much again as
+// its last, successful try.
+void Searcher::Anytime::improve() {
+  plan_greedy_rounds();
+  // A third sequence on tasks with costs: eager weighted A* guided by
+  // h_add with the costs, w = 5, 3, 2, 1. Eager search ranks each child by
+  // its own h, where lazy search ranks it by its parent's; with costs that
+  // finds the cheaper machine or vehicle where the lazy rounds follow the
+  // unit-cost plan's shape (woodworking: 1290 against 1655 after 60 s).
+  if (s_.use_costs_) h_eager_ = make_heuristic(s_.task_, HeuristicKind::kAdd, true, s_.opt_.helpful_actions);
+  const int num_turns = h_eager_ ? 3 : 2;
+  while (!(best_g_ <= 0.0) && last_ != Outcome::kLimit) {
+    bool proven = false;
+    for (int turn = 0; turn < num_turns && !proven && last_ != Outcome::kLimit && !(best_g_ <= 0.0); ++turn) {
+      if (turn == 0 && greedy_done_) continue;
+      proven = take_turn(turn);
+    }
+    if (!proven) proven = search_neighbourhood();
+    if (proven) break;
+    budget_ *= 2;
+  }
+  s_.round_budget_end_ = std::numeric_limits<std::uint64_t>::max();
+  s_.lm_costs_ = false;
+}
+
+// Greedy rounds, each run once (as LAMA's): unit-cost search with the
+// landmark queues (lama-first's search; only after an EHC plan, else it
+// found the first plan) and without them (it wins on domains where the
+// landmark count misleads, elevators);
+// then cost + 1 guidance. A round cut by its budget hands the next cycle
+// to the next unfinished round, so that none starves the others.
+void Searcher::Anytime::plan_greedy_rounds() {
+  if (s_.use_costs_) {
+    if (!s_.stats_.ehc_failed) greedy_rounds_.push_back({true, true});
+    if (s_.landmarks()) greedy_rounds_.push_back({true, false});
+  }
+  greedy_rounds_.push_back({false, true});
+  greedy_finished_.assign(greedy_rounds_.size(), 0);
+}
+
+void Searcher::Anytime::next_greedy() {
+  for (std::size_t k = 1; k <= greedy_rounds_.size(); ++k) {
+    const std::size_t c = (greedy_round_ + k) % greedy_rounds_.size();
+    if (!greedy_finished_[c]) {
+      greedy_round_ = c;
+      return;
+    }
+  }
+  greedy_done_ = true;
+}
+
+// One turn of sequence `turn` (0: greedy, 1: lazy weighted A*, 2: eager
+// weighted A*): its rounds until the turn's budget is spent. A round that
+// finishes leaves the rest of its turn's budget to the next round of its
+// sequence. Every round has a budget, also a lone weighted A* sequence once
+// the greedy rounds are over: the neighbourhood search takes its turn after
+// each cycle (a restart costs at most as much again). True: the incumbent is
+// proven optimal.
+bool Searcher::Anytime::take_turn(int turn) {
+  const std::uint64_t turn_end = s_.stats_.evaluations + budget_;
+  while (!(best_g_ <= 0.0)) {
+    s_.round_budget_end_ = turn_end;
+    std::vector<OpId> p;
+    bool pr = false;
+    const GreedyRound gr = turn == 0 ? greedy_rounds_[greedy_round_] : GreedyRound{false, true};
+    s_.lm_costs_ = s_.use_costs_ && !gr.unit;
+    Heuristic& hr = turn == 2 ? *h_eager_ : gr.unit ? *h_unit_ : h_round_;
+    Landmarks* lmr = gr.landmarks ? s_.landmarks() : nullptr;
+    int& w = turn == 2 ? ei_ : wi_;
+    if (turn == 0) {
+      last_ = s_.best_first(hr, 0.0, 1.0, s_.opt_.helpful_actions, true, best_g_, p, pr, lmr);
+    } else {
+      last_ = s_.best_first(hr, 1.0, kWeights[w], s_.opt_.helpful_actions, turn == 1, best_g_, p, pr, lmr);
+    }
+    if (last_ == Outcome::kBudget && turn == 0) next_greedy();
+    if (last_ == Outcome::kLimit || last_ == Outcome::kBudget) return false;
+    if (last_ == Outcome::kFound && !improved(p)) return true;  // cannot happen under the bound; guards against looping
+    if (turn == 0) {
+      // Greedy rounds do not reopen, so their exhaustion proves nothing.
+      greedy_finished_[greedy_round_] = 1;
+      next_greedy();
+      if (greedy_done_ || s_.stats_.evaluations >= turn_end) return false;
+      continue;
+    }
+    if (last_ == Outcome::kExhausted) return true;  // exhausted with reopening: no cheaper plan exists
+    if (w + 1 < kNumWeights) ++w;
+    if (s_.stats_.evaluations >= turn_end) return false;
+  }
+  return false;
+}
+
+// Plan neighbourhood graph search around the incumbent, its state
+// limit growing with the budget; each plan it finds is searched
+// around again under the same limit (Nakhost & Mueller's schedule).
+// True: the incumbent is proven optimal.
+bool Searcher::Anytime::search_neighbourhood() {
+  // A breadth-first state costs a successor computation and a hash
+  // lookup, a small fraction of an evaluation of a relaxation heuristic.
+  constexpr std::size_t kNeighbourhoodStatesPerEvaluation = 4;
+  bool proven = false;
+  while (!proven && last_ != Outcome::kLimit && !(best_g_ <= 0.0)) {
+    std::vector<OpId> p;
+    bool complete = false;
+    // A quarter of the memory limit (vectors grow by doubling), so
+    // that the neighbourhood's own growth never ends the anytime
+    // search, as reaching the limit would.
+    std::size_t states = static_cast<std::size_t>(budget_) * kNeighbourhoodStatesPerEvaluation;
+    if (s_.opt_.max_memory_bytes) {
+      const std::size_t per_state = static_cast<std::size_t>(s_.words_) * 8 + sizeof(Node) + 8;
+      states = std::min(states, s_.opt_.max_memory_bytes / 4 / per_state);
+    }
+    const Outcome o = s_.neighbourhood(best_, states, best_g_, p, complete);
+    if (o == Outcome::kLimit) {
+      last_ = o;
+      break;
+    }
+    // The whole reachable space searched by Dijkstra: the cheapest plan is known.
+    if (complete) proven = true;
+    if (o != Outcome::kFound || !improved(p)) break;
+  }
+  return proven;
+}
+
+SearchResult Searcher::run() {
+  run_start_ = std::chrono::steady_clock::now();
+  SearchResult res;
   if (goal_.impossible) {
     res.status = SearchStatus::kUnsolvable;
     res.message = "the goal needs a fact that is false and static, or that no action can make true";
@@ -1113,24 +1095,17 @@ SearchResult Searcher::run() {
   std::vector<OpId> plan;
   bool pruned = false;
   Outcome out = Outcome::kExhausted;
-  // Landmarks for the greedy searches, built on first use (EHC often needs none).
-  std::unique_ptr<Landmarks> landmarks;
-  auto lm = [&]() -> Landmarks* {
-    if (!opt_.landmarks) return nullptr;
-    if (!landmarks) landmarks = std::make_unique<Landmarks>(task_, init_.words().data(), goal_);
-    return landmarks->size() > 0 ? landmarks.get() : nullptr;
-  };
   switch (opt_.algorithm) {
     case SearchAlgorithm::kFF: {
       out = ehc_agenda(*h, plan);
       if (out == Outcome::kExhausted) {
         stats_.ehc_failed = true;
-        out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, plan, pruned, lm());
+        out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, plan, pruned, landmarks());
       }
       break;
     }
     case SearchAlgorithm::kGBFS:
-      out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, plan, pruned, lm());
+      out = best_first(*h, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, plan, pruned, landmarks());
       break;
     case SearchAlgorithm::kWAStar:
       out = best_first(*h, 1.0, opt_.weight, opt_.helpful_actions, false, kInfinity, plan, pruned);
@@ -1142,195 +1117,9 @@ SearchResult Searcher::run() {
       }
       out = best_first(*h, 1.0, 1.0, false, false, kInfinity, plan, pruned);
       break;
-    case SearchAlgorithm::kAnytime: {
-      // LAMA's schedule (seq-sat-lama-2011), each iteration a fresh search:
-      //  1. a first plan from FF's mode with unit costs (as lama-first);
-      //  2. lazy greedy best-first search with unit costs, with and without the
-      //     landmark queues (the first is lama-first's search, whose plans are
-      //     often cheaper than EHC's); then the same guided by cost-aware h (cost + 1, so
-      //     that zero-cost actions are not free to the heuristic) and the
-      //     cost-weighted landmark count, with preferred operators;
-      //  3. lazy weighted A* with the same guidance, w = 5, 3, 2, 1 and then 1
-      //     again for as long as plans keep improving;
-      //  4. not LAMA's: on tasks with costs, eager weighted A* guided by h_add
-      //     with the costs, w = 5, 3, 2, 1 (below);
-      // 2, 3 and 4 take turns under evaluation budgets (below); 2 ends when its rounds are over.
-      // g counts the search's costs; states with g >= the incumbent's cost are
-      // pruned, so every plan found is strictly cheaper, and an exhausted
-      // weighted-A* round (which reopens) proves the incumbent optimal.
-      auto h_unit = make_heuristic(task_, hk, false, opt_.helpful_actions);
-      std::unique_ptr<Heuristic> h_plus_one;
-      if (use_costs_) h_plus_one = make_heuristic_cost_offset(task_, hk, 1.0, opt_.helpful_actions);
-      Heuristic& h_round = h_plus_one ? *h_plus_one : *h;
-      std::vector<OpId> best;
-      bool have_best = false;
-      double best_g = kInfinity;
-      const double weights[] = {0.0, 5.0, 3.0, 2.0, 1.0};  // 0: greedy (f = h)
-      constexpr int kNumWeights = 5;
-      Outcome last = Outcome::kExhausted;
-      auto improved = [&](std::vector<OpId>& p) {
-        eliminate_actions(p);
-        const double g = path_cost(p);
-        if (have_best && !(g < best_g)) return false;
-        have_best = true;
-        best_g = g;
-        best.swap(p);
-        ++stats_.plans_found;
-        stats_.improvements.push_back(
-            {std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), plan_cost(task_, best)});
-        return true;
-      };
-      {
-        const bool saved = use_costs_;
-        use_costs_ = false;
-        std::vector<OpId> p;
-        last = ehc_agenda(*h_unit, p);
-        if (last == Outcome::kExhausted) {
-          stats_.ehc_failed = true;
-          last = best_first(*h_unit, 0.0, 1.0, opt_.helpful_actions, true, kInfinity, p, pruned, lm());
-        }
-        use_costs_ = saved;
-        if (last == Outcome::kFound) improved(p);
-      }
-      if (have_best) {
-        // Sequences of rounds share the time: the greedy round, which
-        // matters when the first plan is far from cheap (it finds a cheaper
-        // plan quickly where weighted A* drowns in g), the lazy weighted A*
-        // rounds, which matter when the first plan is already decent (greedy
-        // search then wanders under the tight bound), and on tasks with costs
-        // the eager ones (below). They take turns with evaluation budgets
-        // doubling each cycle, a round cut off by its budget restarting under
-        // the current bound in the next cycle. None can starve the others:
-        // each gets an equal share of the evaluations (checked between
-        // expansions, so an eager one may overrun by one expansion's
-        // children), and the restarts cost a sequence at most as much again as
-        // its last, successful try.
-        // Greedy rounds, each run once (as LAMA's): unit-cost search with the
-        // landmark queues (lama-first's search; only after an EHC plan, else it
-        // found the first plan) and without them (it wins on domains where the
-        // landmark count misleads, elevators);
-        // then cost + 1 guidance. A round cut by its budget hands the next cycle
-        // to the next unfinished round, so that none starves the others.
-        struct GreedyRound {
-          bool unit, landmarks;
-        };
-        std::vector<GreedyRound> greedy_rounds;
-        if (use_costs_) {
-          if (!stats_.ehc_failed) greedy_rounds.push_back({true, true});
-          if (lm()) greedy_rounds.push_back({true, false});
-        }
-        greedy_rounds.push_back({false, true});
-        std::vector<char> greedy_finished(greedy_rounds.size(), 0);
-        std::size_t greedy_round = 0;
-        bool greedy_done = false;
-        auto next_greedy = [&]() {
-          for (std::size_t k = 1; k <= greedy_rounds.size(); ++k) {
-            const std::size_t c = (greedy_round + k) % greedy_rounds.size();
-            if (!greedy_finished[c]) {
-              greedy_round = c;
-              return;
-            }
-          }
-          greedy_done = true;
-        };
-        // A third sequence on tasks with costs: eager weighted A* guided by
-        // h_add with the costs, w = 5, 3, 2, 1. Eager search ranks each child by
-        // its own h, where lazy search ranks it by its parent's; with costs that
-        // finds the cheaper machine or vehicle where the lazy rounds follow the
-        // unit-cost plan's shape (woodworking: 1290 against 1655 after 60 s).
-        std::unique_ptr<Heuristic> h_eager;
-        if (use_costs_) h_eager = make_heuristic(task_, HeuristicKind::kAdd, true, opt_.helpful_actions);
-        const int num_turns = h_eager ? 3 : 2;
-        int wi = 1;  // index into weights of the next lazy weighted A* round
-        int ei = 1;  // the same for the eager rounds
-        // Budgets count evaluations, which is where the time goes: an eager
-        // expansion evaluates every child, a lazy one only itself.
-        std::uint64_t budget = 2000;
-        // A breadth-first state costs a successor computation and a hash
-        // lookup, a small fraction of an evaluation of a relaxation heuristic.
-        constexpr std::size_t kNeighbourhoodStatesPerEvaluation = 4;
-        while (!(best_g <= 0.0) && last != Outcome::kLimit) {
-          bool proven = false;
-          for (int turn = 0; turn < num_turns && !proven && last != Outcome::kLimit && !(best_g <= 0.0); ++turn) {
-            if (turn == 0 && greedy_done) continue;
-            // A round that finishes leaves the rest of its turn's budget to the next round of its sequence.
-            // Every round has a budget, also a lone weighted A* sequence once
-            // the greedy rounds are over: the neighbourhood search takes its
-            // turn after each cycle (a restart costs at most as much again).
-            const std::uint64_t turn_end = stats_.evaluations + budget;
-            while (!(best_g <= 0.0)) {
-              round_budget_end_ = turn_end;
-              std::vector<OpId> p;
-              bool pr = false;
-              const GreedyRound gr = turn == 0 ? greedy_rounds[greedy_round] : GreedyRound{false, true};
-              lm_costs_ = use_costs_ && !gr.unit;
-              Heuristic& hr = turn == 2 ? *h_eager : gr.unit ? *h_unit : h_round;
-              Landmarks* lmr = gr.landmarks ? lm() : nullptr;
-              int& w = turn == 2 ? ei : wi;
-              if (turn == 0) {
-                last = best_first(hr, 0.0, 1.0, opt_.helpful_actions, true, best_g, p, pr, lmr);
-              } else {
-                last = best_first(hr, 1.0, weights[w], opt_.helpful_actions, turn == 1, best_g, p, pr, lmr);
-              }
-              if (last == Outcome::kBudget && turn == 0) next_greedy();
-              if (last == Outcome::kLimit || last == Outcome::kBudget) break;
-              if (last == Outcome::kFound && !improved(p)) {
-                proven = true;  // cannot happen under the bound; guards against looping
-                break;
-              }
-              if (turn == 0) {
-                // Greedy rounds do not reopen, so their exhaustion proves nothing.
-                greedy_finished[greedy_round] = 1;
-                next_greedy();
-                if (greedy_done || stats_.evaluations >= turn_end) break;
-                continue;
-              }
-              if (last == Outcome::kExhausted) {
-                proven = true;  // exhausted with reopening: no cheaper plan exists
-                break;
-              }
-              if (w + 1 < kNumWeights) ++w;
-              if (stats_.evaluations >= turn_end) break;
-            }
-          }
-          // Plan neighbourhood graph search around the incumbent, its state
-          // limit growing with the budget; each plan it finds is searched
-          // around again under the same limit (Nakhost & Mueller's schedule).
-          while (!proven && last != Outcome::kLimit && !(best_g <= 0.0)) {
-            std::vector<OpId> p;
-            bool complete = false;
-            // A quarter of the memory limit (vectors grow by doubling), so
-            // that the neighbourhood's own growth never ends the anytime
-            // search, as reaching the limit would.
-            std::size_t states = static_cast<std::size_t>(budget) * kNeighbourhoodStatesPerEvaluation;
-            if (opt_.max_memory_bytes) {
-              const std::size_t per_state = static_cast<std::size_t>(words_) * 8 + sizeof(Node) + 8;
-              states = std::min(states, opt_.max_memory_bytes / 4 / per_state);
-            }
-            const Outcome o = neighbourhood(best, states, best_g, p, complete);
-            if (o == Outcome::kLimit) {
-              last = o;
-              break;
-            }
-            // The whole reachable space searched by Dijkstra: the cheapest plan is known.
-            if (complete) proven = true;
-            if (o != Outcome::kFound || !improved(p)) break;
-          }
-          if (proven) break;
-          budget *= 2;
-        }
-        round_budget_end_ = std::numeric_limits<std::uint64_t>::max();
-        lm_costs_ = false;
-      }
-      if (have_best) {
-        plan = best;
-        out = Outcome::kFound;
-        if (last == Outcome::kLimit) res.message = std::string("anytime search stopped: ") + why_;
-      } else {
-        out = last;
-      }
+    case SearchAlgorithm::kAnytime:
+      out = Anytime(*this, *h, hk).run(plan, pruned, res.message);
       break;
-    }
   }
   switch (out) {
     case Outcome::kFound:
