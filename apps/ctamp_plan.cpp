@@ -100,6 +100,10 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "seed of every random choice")->capture_default_str();
   app.add_option("--time-limit", time_limit, "wall-clock budget (s)")->capture_default_str();
   app.add_option("--max-attempts", max_attempts, "motion queries allowed")->capture_default_str();
+  int other_routes = 0;
+  app.add_option("--other-routes", other_routes,
+                 "routes a drive tries past other movables where moving what is in its way does not pay")
+      ->capture_default_str();
   app.add_option("--effort", effort, "time | energy")->capture_default_str();
   app.add_option("--out", out_dir, "write solution.json, plan.svg and plan.html (the 3-D viewer) here");
   app.add_option("--ktree", ktree_path, "write the KTree as Graphviz DOT here");
@@ -120,7 +124,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   if ((mode != "effort" && mode != "blocked-only") || (effort != "time" && effort != "energy") || time_limit <= 0 ||
-      max_attempts <= 0 || sensor_range < 0 || max_replans < 0 || (!faults_path.empty() && !execute)) {
+      max_attempts <= 0 || other_routes < 0 || sensor_range < 0 || max_replans < 0 || (!faults_path.empty() && !execute)) {
     std::cerr << "ctamp-plan: --mode must be effort or blocked-only, --effort time or energy, limits positive;"
                  " --faults needs --execute\n";
     return 2;
@@ -155,6 +159,7 @@ int main(int argc, char** argv) {
   }
   opt.time_limit = time_limit;
   opt.max_attempts = max_attempts;
+  opt.other_routes = other_routes;
   const ctamp::apps::StopOnSignal stop_on_signal(opt.stop);
   tamp::Solution sol;
   execution::ConditionalPlan conditional;

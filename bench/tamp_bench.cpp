@@ -84,6 +84,7 @@ struct Options {
   double time_limit = 60, query_time = 5;
   int max_attempts = 200;
   int root_alternatives = tamp::SolverOptions{}.root_alternatives;
+  int other_routes = tamp::SolverOptions{}.other_routes;
   std::string effort = "time";
 };
 
@@ -102,6 +103,7 @@ Run run_solver(const io::LoadedScene& ls, tamp::Mode mode, int max_rel, std::uin
   opt.time_limit = o.time_limit;
   opt.max_attempts = o.max_attempts;
   opt.root_alternatives = o.root_alternatives;
+  opt.other_routes = o.other_routes;
   opt.query_time = o.query_time;
   opt.max_relocations = max_rel;
   const auto t0 = std::chrono::steady_clock::now();
@@ -484,6 +486,8 @@ int main(int argc, char** argv) {
   app.add_option("--first-seed", first_seed, "first seed")->capture_default_str();
   app.add_option("--time-limit", o.time_limit, "wall-clock limit per solve (s)")->capture_default_str();
   app.add_option("--max-attempts", o.max_attempts, "motion queries per root-plan action")->capture_default_str();
+  app.add_option("--other-routes", o.other_routes, "routes a drive tries past other movables where moving what is in its way does not pay")
+      ->capture_default_str();
   app.add_option("--root-alternatives", o.root_alternatives, "refinements kept per pick and place of the root plan")
       ->capture_default_str();
   app.add_option("--query-time", o.query_time, "time per motion query (s)")->capture_default_str();

@@ -297,14 +297,20 @@ class Engine : public SkillContext {
   // refine_move's branches past the moves aside: each refined on to the target, the cheapest whole into `best`.
   void refine_after_moves(std::vector<Branch> moves, const Eigen::VectorXd& target, int depth, double cost_so_far,
                           const std::string& target_name, Branch& best);
-  // refine_move's branches that move an object of `lazy.blocking` aside, and
-  // those of other lazy routes with the objects tried taken as walls.
-  std::vector<Branch> moves_for(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
-                                int parent, double cost_so_far, int depth);
-  // The ways to move the first object of `lazy.blocking` (not in `tried`)
-  // that can be; every object looked at is added to `tried`.
+  // refine_move's branches that move an object of `lazy.blocking` aside, each
+  // refined on to the target into `best`; other lazy routes where none pays.
+  void refine_routes(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target, int parent,
+                     double cost_so_far, int depth, const std::string& target_name, Branch& best);
+  // The objects of a drive's routes: every one looked at, and those no skill can move at all.
+  struct RouteWalls {
+    std::vector<std::string> tried, stuck;
+  };
+  // The lazy route to `target` with `walls` fixed.
+  motion::RobotMotionResult walled_route(const State& s, const Eigen::VectorXd& target, const std::vector<std::string>& walls);
+  // The ways to move the first object of `lazy.blocking` (not tried before)
+  // that can be; every object looked at is added to `walls`.
   std::vector<Branch> blocker_moves(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
-                                    int parent, double cost_so_far, int depth, std::vector<std::string>& tried);
+                                    int parent, double cost_so_far, int depth, RouteWalls& walls);
   // False when no shipped skill can move `object` from where `s` has it: not
   // movable, no grasp fits and too heavy or not on the floor to slide (with a
   // user's skills registered: always true).

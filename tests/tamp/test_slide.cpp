@@ -17,9 +17,8 @@ namespace {
 io::Scene scene(const std::string& file) { return io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/namo/" + file); }
 
 tamp::Solution run(const io::Scene& sc, tamp::Mode mode, const std::string& effort = "time",
-                   std::vector<std::string>* trace = nullptr) {
+                   tamp::SolverOptions opt = {}, std::vector<std::string>* trace = nullptr) {
   const io::LoadedScene ls = io::build_scene(sc);
-  tamp::SolverOptions opt;
   if (trace) opt.trace = [trace](const std::string& line) { trace->push_back(line); };
   opt.mode = mode;
   opt.seed = 1;
@@ -69,7 +68,7 @@ TEST(Slide, TooHeavyForTheRobotsForceIsNotPushed) {
   io::Scene sc = scene("crate.yaml");
   sc.objects[0].mass = 100;  // 392 N of friction, the robot pushes with 250 N
   std::vector<std::string> trace;
-  const tamp::Solution s = run(sc, tamp::Mode::kEffort, "time", &trace);
+  const tamp::Solution s = run(sc, tamp::Mode::kEffort, "time", {}, &trace);
   ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
   EXPECT_EQ(find_action(s, "push"), nullptr);
   EXPECT_TRUE(s.moved_objects.empty());
@@ -81,7 +80,7 @@ TEST(Slide, AnObjectTheSceneLetsOnlyBeGraspedIsNotPushed) {
   sc.objects[0].pushable = false;
   sc.objects[0].graspable = true;
   std::vector<std::string> trace;
-  const tamp::Solution s = run(sc, tamp::Mode::kEffort, "time", &trace);
+  const tamp::Solution s = run(sc, tamp::Mode::kEffort, "time", {}, &trace);
   ASSERT_EQ(s.status, tamp::Status::kSolved) << s.message;
   EXPECT_TRUE(s.moved_objects.empty());
   EXPECT_TRUE(any_line_has(trace, "not moved aside: crate: no grasp fits the gripper"));
@@ -133,16 +132,22 @@ TEST(Slide, ABlockerOffTheDirectPathIsFoundPastOneNoSkillCanMove) {
 
 // The crate on the direct line can be slid, but barely (199.8 N of friction
 // against the robot's 200 N: any slide takes over 35 s); the light box in the
-// side door is off that line. Moving the crate is possible but dearer than the
-// detour, so the box's route is found by taking the crate as a wall all the same.
+// side door is off that line. Moving the crate is possible but no plan that
+// does beats the detour: with SolverOptions::other_routes the box's route is
+// found all the same, taking the crate as a wall; without, the detour stays.
 TEST(Slide, ABlockerOffTheDirectPathIsFoundPastOneMovedOnlyDearly) {
   io::Scene sc = scene("side_door.yaml");
   ASSERT_EQ(sc.objects[0].name, "crate");
   sc.objects[0].mass = 67.9;
   sc.objects[0].friction = 0.3;
-  const tamp::Solution effort = run(sc, tamp::Mode::kEffort);
+  tamp::SolverOptions one_more;
+  one_more.other_routes = 1;
+  const tamp::Solution effort = run(sc, tamp::Mode::kEffort, "time", one_more);
   ASSERT_EQ(effort.status, tamp::Status::kSolved) << effort.message;
   EXPECT_EQ(effort.moved_objects, std::vector<std::string>{"box"});
+  const tamp::Solution only_first = run(sc, tamp::Mode::kEffort);
+  ASSERT_EQ(only_first.status, tamp::Status::kSolved) << only_first.message;
+  EXPECT_GT(only_first.total_effort, effort.total_effort);
   const tamp::Solution base = run(sc, tamp::Mode::kBlockedOnly);
   ASSERT_EQ(base.status, tamp::Status::kSolved) << base.message;
   EXPECT_TRUE(base.moved_objects.empty());
@@ -150,7 +155,7 @@ TEST(Slide, ABlockerOffTheDirectPathIsFoundPastOneMovedOnlyDearly) {
   // With the side door walled up, the crate is the only thing worth moving, and
   // moving it does not beat the detour.
   sc.objects[1].movable = false;
-  const tamp::Solution walled = run(sc, tamp::Mode::kEffort);
+  const tamp::Solution walled = run(sc, tamp::Mode::kEffort, "time", one_more);
   ASSERT_EQ(walled.status, tamp::Status::kSolved) << walled.message;
   EXPECT_TRUE(walled.moved_objects.empty());
   EXPECT_NEAR(walled.total_effort, base.total_effort, 1e-6);

@@ -67,6 +67,17 @@ struct SolverOptions {
   bool slides = true;
   int placements_per_object = 3;     ///< placement samples tried per blocking object
   int max_relocations = 3;           ///< depth: objects moved on one branch
+  /// Other routes a drive tries where the objects in its lazy route's way can
+  /// be moved, but no move refined beats c* (moved only dearly, or its moves
+  /// lead nowhere): each the lazy query again with the objects tried as
+  /// walls, past other movables (a light box in a side door where the crate
+  /// on the direct line barely slides). Objects no skill can move at all are
+  /// taken as walls whatever this says (up to three routes). 0 by default:
+  /// with 2, tamp_bench's furniture and rooms found no cheaper plan on 5 seeds
+  /// and took 2-5 times as long (furniture n=10 0.29 -> 1.35 s, rooms n=20
+  /// 0.76 -> 2.29 s at the median; 2026-12-21), since every move aside on
+  /// another route is sampled and refined. Tried at a drive's first level only.
+  int other_routes = 0;
   std::string planner = "rrtconnect"; ///< motion planner for every query
   double query_time = 5.0;           ///< per motion query (s); exploratory queries get a fifth of it
   /// Validity checks per motion query (exploratory ones a fifth): the work

@@ -66,8 +66,7 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
     failures_.push_back("carrying " + s.held + " to " + target_name + ": no relocation of what is in the way with the hand full");
     return best;
   }
-  refine_after_moves(moves_for(s, lazy, target, parent, cost_so_far, depth), target, depth, cost_so_far, target_name,
-                     best);
+  refine_routes(s, lazy, target, parent, cost_so_far, depth, target_name, best);
   return best;
 }
 
@@ -102,46 +101,62 @@ void Engine::refine_after_moves(std::vector<Branch> moves, const Eigen::VectorXd
 }
 
 
-// The first object along the path that can be moved aside; each way found
-// is a branch, most promising first (its cost plus the straight line on to
-// the target). Then other routes, each the lazy query again with the objects
-// tried so far as walls, up to kRoutes in all: a route past another movable
-// may be the cheaper one where the first object can be moved only dearly, or
-// by no way at all (too heavy to slide, too wide to grasp), or only by ways
-// the incumbent prunes. A route past no other movable is the detour, planned
-// by the caller.
-std::vector<Branch> Engine::moves_for(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
-                                      int parent, double cost_so_far, int depth) {
-  std::vector<Branch> moves;
-  std::vector<std::string> walls;
+// The branches that move what is in the way: the first object along the
+// lazy route that can be moved aside, each way found a branch refined on to
+// the target. Where nothing could be moved, because some object in the way
+// can be moved by no way at all (too heavy to slide, too wide to grasp),
+// another route: the lazy query again with those objects as walls, up to
+// kRoutes in all. SolverOptions::other_routes more where moves were found but
+// none paid, with every object tried as a wall. A route past no other movable
+// is the detour, planned by the caller.
+void Engine::refine_routes(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
+                           int parent, double cost_so_far, int depth, const std::string& target_name, Branch& best) {
+  // Moving anything costs at least a grasp and a release, or making and breaking contact.
+  const double least_move = effort_->action(motion::DiscreteAction::kGrasp) + effort_->action(motion::DiscreteAction::kRelease);
+  RouteWalls walls;
   motion::RobotMotionResult route = lazy;
+  int others = depth == 0 ? opt_.other_routes : 0;
   for (int r = 0;; ++r) {
-    const std::size_t walls_before = walls.size();
-    std::vector<Branch> more = blocker_moves(s, route, target, parent, cost_so_far, depth, walls);
-    for (Branch& b : more) moves.push_back(std::move(b));
-    if (r + 1 >= kRoutes || walls.size() == walls_before) break;
-    auto m2 = motion_for(s);
-    for (const std::string& w : walls) {
-      const geometry::Shape shape = m2->world().shape(w);
-      const Isometry at = m2->world().pose(w);
-      m2->world().remove_object(w);
-      m2->world().add_object(w, shape, at, false);
+    const std::size_t stuck_before = walls.stuck.size(), tried_before = walls.tried.size();
+    const double before = best.cost;
+    std::vector<Branch> moves = blocker_moves(s, route, target, parent, cost_so_far, depth, walls);
+    const bool none = moves.empty();
+    refine_after_moves(std::move(moves), target, depth, cost_so_far, target_name, best);
+    if (best.cost < before) return;
+    const bool past_stuck = none && walls.stuck.size() > stuck_before && r + 1 < kRoutes;
+    const bool past_tried = others > 0 && walls.tried.size() > tried_before;
+    if (!past_stuck && !past_tried) return;
+    if (past_stuck) {
+      walls.tried = walls.stuck;  // what can be moved is looked at again on the new route
+    } else {
+      --others;
     }
-    route = query(*m2, motion::Group::kBase, s.q, target, CheckMode::kStaticOnly, carried_mass(s));
-    if (!route.exact() || route.blocking.empty()) break;
-    // Optimistic as it is, a route that cannot beat c* opens nothing.
-    if (cost_so_far + route.effort >= incumbent_) break;
+    route = walled_route(s, target, past_stuck ? walls.stuck : walls.tried);
+    if (!route.exact() || route.blocking.empty()) return;
+    // Optimistic as it is, a route that cannot beat c* with the least move opens nothing.
+    if (cost_so_far + route.effort + least_move >= incumbent_) return;
     trace("depth %d: another route, past %s (%zu objects in the way taken as walls)", depth,
-          route.blocking.front().object.c_str(), walls.size());
+          route.blocking.front().object.c_str(), (past_stuck ? walls.stuck : walls.tried).size());
   }
-  return moves;
+}
+
+motion::RobotMotionResult Engine::walled_route(const State& s, const Eigen::VectorXd& target,
+                                               const std::vector<std::string>& walls) {
+  auto m = motion_for(s);
+  for (const std::string& w : walls) {
+    const geometry::Shape shape = m->world().shape(w);
+    const Isometry at = m->world().pose(w);
+    m->world().remove_object(w);
+    m->world().add_object(w, shape, at, false);
+  }
+  return query(*m, motion::Group::kBase, s.q, target, CheckMode::kStaticOnly, carried_mass(s));
 }
 
 std::vector<Branch> Engine::blocker_moves(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
-                                          int parent, double cost_so_far, int depth, std::vector<std::string>& tried) {
+                                          int parent, double cost_so_far, int depth, RouteWalls& walls) {
   for (const auto& contact : lazy.blocking) {
-    if (std::find(tried.begin(), tried.end(), contact.object) != tried.end()) continue;
-    tried.push_back(contact.object);
+    if (std::find(walls.tried.begin(), walls.tried.end(), contact.object) != walls.tried.end()) continue;
+    walls.tried.push_back(contact.object);
     // Before sampling anything: moving it aside costs at least a grasp and a
     // release (or making and breaking contact), and a drive that passes
     // within reach of it (1.1 m) on the way; a slid object may be wider than
@@ -160,6 +175,7 @@ std::vector<Branch> Engine::blocker_moves(const State& s, const motion::RobotMot
     }
     std::vector<Branch> moves = move_aside(s, {contact.object, lazy.path, target}, parent, incumbent_ - cost_so_far);
     if (!moves.empty()) return moves;
+    if (!movable_at_all(s, contact.object)) walls.stuck.push_back(contact.object);
   }
   return {};
 }
