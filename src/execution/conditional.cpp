@@ -149,7 +149,11 @@ struct Planner {
   const io::LoadedScene& scene;
   tamp::SolverOptions options;
   int max_depth;
-  tamp::Session* session;  // the nominal plan's, or null
+  // The nominal plan's session, else one of the conditional plan's own: every
+  // branch is a solve of it, so that a contingency's branch (the world with one
+  // object more) takes the motion queries whose answers that object leaves
+  // standing, and the task planner's groundings.
+  tamp::Session* session;
   ConditionalPlan out;
 
   // Index of the arm motion that leaves the tucked pose towards the pick at
@@ -171,7 +175,7 @@ struct Planner {
     b.start = start;
     tamp::SolverOptions o = options;
     o.held_object = start.held;
-    b.plan = parent < 0 && session ? session->solve(rebase(scene, start), o) : tamp::solve(rebase(scene, start), o);
+    b.plan = session->solve(rebase(scene, start), o);
     out.branches.push_back(b);
     const int id = b.id;
     if (b.plan.status != tamp::Status::kSolved || depth >= max_depth) return id;
@@ -287,7 +291,8 @@ struct Planner {
 ConditionalPlan plan_conditional(const io::LoadedScene& scene, const WorldState& start,
                                  const tamp::SolverOptions& options, int max_depth, tamp::Session* session) {
   const auto t0 = std::chrono::steady_clock::now();
-  Planner p{scene, options, max_depth, session, {}};
+  tamp::Session own;
+  Planner p{scene, options, max_depth, session ? session : &own, {}};
   p.expand(start, -1, "", {}, 0);
   p.cost(0);
   p.out.planning_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

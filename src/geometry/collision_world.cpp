@@ -412,6 +412,11 @@ const Shape& CollisionWorld::shape(const std::string& name) const { return impl_
 bool CollisionWorld::is_movable(const std::string& name) const { return impl_->get(name).movable; }
 
 void CollisionWorld::fingerprint(Fingerprint& f) const {
+  for (std::uint64_t p : object_prints()) f.number(p);
+}
+
+std::vector<std::uint64_t> CollisionWorld::object_prints() const {
+  std::vector<std::uint64_t> out;
   for (const auto& o : impl_->objects) {
     if (!o) continue;
     if (o->shape_print == 0) {
@@ -419,13 +424,16 @@ void CollisionWorld::fingerprint(Fingerprint& f) const {
       print.shape(o->shape);
       o->shape_print = print.value();
     }
+    Fingerprint f;
     f.text(o->name);
     f.number(o->shape_print);
     f.number(o->movable ? 1 : 0);
     f.number(o->attached_link);
     f.pose(o->attached_link >= 0 ? o->attach_offset : o->pose);  // an attached object's pose is its link's
     for (int l : o->touch_links) f.number(l);
+    out.push_back(f.value());
   }
+  return out;
 }
 
 std::vector<std::string> CollisionWorld::object_names() const {

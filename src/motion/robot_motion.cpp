@@ -114,6 +114,11 @@ RobotMotion::RobotMotion(std::shared_ptr<const robot::RobotModel> model, robot::
 }
 
 void RobotMotion::fingerprint(geometry::Fingerprint& f) const {
+  layer_fingerprint(f);
+  world_.fingerprint(f);
+}
+
+void RobotMotion::layer_fingerprint(geometry::Fingerprint& f) const {
   // The model by address: the scenes a solve rebases share one model.
   f.number(static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(model_.get())));
   for (double v : {limits_.base_linear_velocity, limits_.base_linear_acceleration, limits_.base_angular_velocity,
@@ -121,7 +126,6 @@ void RobotMotion::fingerprint(geometry::Fingerprint& f) const {
                    grid_resolution_})
     f.number(v);
   for (double v : limits_.arm_velocity_override) f.number(v);
-  world_.fingerprint(f);
 }
 
 void RobotMotion::set_base_bounds(double x_min, double x_max, double y_min, double y_max) {

@@ -460,7 +460,11 @@ class Engine : public SkillContext {
   // options that shape an answer (planner, budgets, effort model).
   std::uint64_t query_key(const motion::RobotMotion& m, motion::Group g, const Eigen::VectorXd& from,
                           const Eigen::VectorXd& goal, CheckMode mode, double carried, double share,
-                          double max_effort) const;
+                          double max_effort, bool with_world = true) const;
+  // An answer kept for a world of which `m`'s has all the objects and more,
+  // that still holds in it (a path they leave clear, a proof), into `out`.
+  bool from_smaller_world(const motion::RobotMotion& m, std::uint64_t layer_key, const std::vector<std::uint64_t>& objects,
+                          CheckMode mode, motion::RobotMotionResult& out);
   int queries_ = 0;
   Solution sol_;
   double incumbent_ = kInf;  // c*: best complete plan of the edge being refined

@@ -6,9 +6,13 @@ namespace ctamp::tamp::detail {
 
 std::uint64_t Engine::query_key(const motion::RobotMotion& m, motion::Group g, const Eigen::VectorXd& from,
                                  const Eigen::VectorXd& goal, CheckMode mode, double carried, double share,
-                                 double max_effort) const {
+                                 double max_effort, bool with_world) const {
   geometry::Fingerprint f;
-  m.fingerprint(f);
+  if (with_world) {
+    m.fingerprint(f);
+  } else {
+    m.layer_fingerprint(f);
+  }
   f.number(static_cast<int>(g)), f.number(static_cast<int>(mode));
   f.vector(from), f.vector(goal);
   f.number(carried), f.number(share), f.number(max_effort);
@@ -44,10 +48,21 @@ motion::RobotMotionResult Engine::query(const motion::RobotMotion& m, motion::Gr
     const auto it = queries_cache_->results.find(key);
     if (it != queries_cache_->results.end()) known = &it->second;
   }
+  std::uint64_t layer_key = 0;
+  std::vector<std::uint64_t> objects;
+  motion::RobotMotionResult still;
+  if (queries_cache_) {
+    layer_key = query_key(m, g, from, goal, mode, carried, share, max_effort, false);
+    objects = m.world().object_prints();
+    std::sort(objects.begin(), objects.end());
+    if (!known && from_smaller_world(m, layer_key, objects, mode, still)) known = &still;
+  }
   const bool cached = known != nullptr;
   auto r = cached ? *known : m.plan(g, from, goal, mode, q, *effort_, {carried});
   // Not kept when a stop request may have cut it short.
-  if (queries_cache_ && !cached && !opt_.stop.stop_requested()) queries_cache_->results.emplace(key, r);
+  if (queries_cache_ && !opt_.stop.stop_requested() && queries_cache_->results.emplace(key, r).second && !cached) {
+    queries_cache_->by_layer[layer_key].push_back({objects, r});
+  }
   sol_.stats.cached_queries += cached ? 1 : 0;
   sol_.stats.motion_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
   trace("query %s %s: %s%s, effort %.2f, %.2f s%s%s", g == motion::Group::kBase ? "base" : g == motion::Group::kArm ? "arm" : "body",
@@ -61,6 +76,36 @@ motion::RobotMotionResult Engine::query(const motion::RobotMotion& m, motion::Gr
   // way, and 20 cups round a can spent an eighth of the attempts on them.
   if (r.status == motion::MotionStatus::kInvalidStart || r.status == motion::MotionStatus::kInvalidGoal) --queries_;
   return r;
+}
+
+bool Engine::from_smaller_world(const motion::RobotMotion& m, std::uint64_t layer_key,
+                                const std::vector<std::uint64_t>& objects, CheckMode mode, motion::RobotMotionResult& out) {
+  const auto it = queries_cache_->by_layer.find(layer_key);
+  if (it == queries_cache_->by_layer.end()) return false;
+  const int yaw = m.groups().base_joint >= 0 ? m.model().joints()[m.groups().base_joint].q_index + 2 : -1;
+  for (auto k = it->second.rbegin(); k != it->second.rend(); ++k) {
+    if (k->objects.size() >= objects.size() ||
+        !std::includes(objects.begin(), objects.end(), k->objects.begin(), k->objects.end())) {
+      continue;
+    }
+    const motion::RobotMotionResult& r = k->result;
+    // Fewer ways with more objects: a proof of none still holds.
+    if (r.status == motion::MotionStatus::kNoPath || r.status == motion::MotionStatus::kTooLong) {
+      out = r;
+      return true;
+    }
+    if (!r.exact()) continue;  // a search that gave up might not give up again
+    std::uint64_t checks = 0;
+    const bool clear = motion::polyline_valid(r.path, motion::MotionQuery{}.resolution, yaw,
+                                              [&](const Eigen::VectorXd& q) { return m.valid(q, mode); }, checks);
+    sol_.stats.collision_checks += checks;
+    if (!clear) continue;
+    out = r;
+    // The new objects may be in the way of a lazy path: it names them.
+    if (mode == CheckMode::kStaticOnly) out.blocking = m.movables_along(r.path);
+    return true;
+  }
+  return false;
 }
 
 }  // namespace ctamp::tamp::detail

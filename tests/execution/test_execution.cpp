@@ -12,6 +12,7 @@
 #include "ctamp/execution/executor.hpp"
 #include "ctamp/execution/simulated_world.hpp"
 #include "ctamp/io/events.hpp"
+#include "ctamp/tamp/plan_check.hpp"
 
 using namespace ctamp;
 using namespace ctamp::execution;
@@ -335,6 +336,26 @@ TEST(ConditionalPlan, BranchesAtThePickWithExpectedAndWorstEffort) {
   const std::string dot = cp.to_dot();
   EXPECT_NE(dot.find("gripper holds parcel"), std::string::npos);
   EXPECT_NE(dot.find("b0 -> b1"), std::string::npos);
+}
+
+// The occlusion's branch plans in the nominal world with the cup added: the
+// motions the cup leaves clear are taken from the nominal plan's answers
+// (the branches are solves of one session), and its plan still runs in that
+// world.
+TEST(ConditionalPlan, ABranchTakesTheAnswersItsObjectLeavesStanding) {
+  const io::LoadedScene ls = io::build_scene(io::load_scene(kExamples + "/replanning/open_table.yaml"));
+  const ConditionalPlan cp = plan_conditional(ls, initial_state(ls), test_support::scaled({}));
+  ASSERT_TRUE(cp.solved());
+  ASSERT_EQ(cp.branches.size(), 2u);
+  const PlanBranch& b = cp.branches[1];
+  ASSERT_EQ(b.plan.status, tamp::Status::kSolved) << b.plan.message;
+  EXPECT_GT(b.plan.stats.cached_queries, 0);
+  EXPECT_LT(b.plan.stats.cached_queries, b.plan.stats.motion_queries);  // the cup is in some of the way
+  const io::LoadedScene seen = rebase(ls, b.start);
+  motion::RobotMotion rm(seen.model, seen.groups, seen.world);
+  tamp::PlanCheck check;
+  check.end = b.plan.actions.size();
+  EXPECT_EQ(tamp::plan_conflict(seen, rm, b.start.held, b.start.q, b.plan.actions, check), "");
 }
 
 TEST(ConditionalPlan, StateAfterFollowsPicksAndPlaces) {

@@ -100,6 +100,10 @@ class CollisionWorld {
   /// Adds every object (name, shape, pose, movable, where it is attached) to
   /// `f`: equal worlds (the robot aside) give equal fingerprints.
   void fingerprint(Fingerprint& f) const;
+  /// One fingerprint per object (its name, shape, pose or attachment, touch
+  /// links), in the world's order: one world's objects a subset of another's
+  /// says that the other only has more in it.
+  std::vector<std::uint64_t> object_prints() const;
 
   // ---- queries (link_poses: world pose of every robot link, from forward kinematics) ----
   /// True if the robot (and what it carries) collides with the objects of `mode`.

@@ -63,6 +63,8 @@ class RobotMotion {
   /// Adds what a query's answer depends on besides the query itself (the
   /// model, the limits, the bounds, the grid, every object of the world) to `f`.
   void fingerprint(geometry::Fingerprint& f) const;
+  /// The same without the world's objects (CollisionWorld::object_prints).
+  void layer_fingerprint(geometry::Fingerprint& f) const;
   MotionSpace space(Group g) const;
   /// The group's coordinates of a full configuration, and back.
   Eigen::VectorXd extract(Group g, const Eigen::VectorXd& q) const;
