@@ -167,19 +167,11 @@ struct Planner {
     return d;
   }
 
-  int expand(const WorldState& start, int parent, const std::string& condition, std::vector<int> used, int depth) {
-    PlanBranch b;
-    b.id = static_cast<int>(out.branches.size());
-    b.parent = parent;
-    b.condition = condition;
-    b.start = start;
-    tamp::SolverOptions o = options;
-    o.held_object = start.held;
-    b.plan = session->solve(rebase(scene, start), o);
-    out.branches.push_back(b);
-    const int id = b.id;
-    if (b.plan.status != tamp::Status::kSolved || depth >= max_depth) return id;
-    const auto& acts = out.branches[static_cast<std::size_t>(id)].plan.actions;
+  // The contingencies that may happen along a branch's plan `acts` from
+  // `start` (not those already `used` on the way there), each where the
+  // executor checks it, in action order.
+  std::vector<Decision> decisions_of(const std::vector<tamp::SolvedAction>& acts, const WorldState& start,
+                                     const std::vector<int>& used) const {
     std::vector<Decision> decisions;
     // An occluder is seen when the robot is about to manipulate: checked
     // before the first pick, since clearing the others depends on it too.
@@ -209,6 +201,22 @@ struct Planner {
     // In action order: the executor meets them so, and the costs multiply so.
     std::stable_sort(decisions.begin(), decisions.end(),
                      [](const Decision& x, const Decision& y) { return x.action < y.action; });
+    return decisions;
+  }
+
+  int expand(const WorldState& start, int parent, const std::string& condition, std::vector<int> used, int depth) {
+    PlanBranch b;
+    b.id = static_cast<int>(out.branches.size());
+    b.parent = parent;
+    b.condition = condition;
+    b.start = start;
+    tamp::SolverOptions o = options;
+    o.held_object = start.held;
+    b.plan = session->solve(rebase(scene, start), o);
+    out.branches.push_back(b);
+    const int id = b.id;
+    if (b.plan.status != tamp::Status::kSolved || depth >= max_depth) return id;
+    std::vector<Decision> decisions = decisions_of(out.branches[static_cast<std::size_t>(id)].plan.actions, start, used);
     std::vector<Decision> kept;
     for (auto& dec : decisions) {
       if (options.stop.stop_requested()) {
