@@ -82,6 +82,7 @@ Engine::TaskView Engine::task_view(const pddl::Problem& p) {
   if (static_predicates_.empty()) static_predicates_ = static_predicates(domain_);
   task::GroundingOptions go;
   go.termination = deadline_.sub(5.0);
+  go.keep_cost_terms = true;
   const std::string key = domain_.file + "|" + domain_.name + "|" + grounding_key(p, static_predicates_);
   auto& groundings = queries_cache_ ? queries_cache_->groundings : groundings_;
   auto it = groundings.find(key);

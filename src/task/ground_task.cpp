@@ -3,15 +3,22 @@
 #include <cctype>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "ctamp/task/task.hpp"
 #include "ground_task_index.hpp"
 
 namespace ctamp::task {
 
-double GroundTask::recost(const Operator& op, const std::map<std::vector<int>, double>& table) const {
+const std::vector<CostTerm>& GroundTask::cost_terms(OpId o) const {
+  static const std::vector<CostTerm> none;
+  return kept_cost_terms_ && o >= 0 && o < num_operators() ? cost_terms_[static_cast<std::size_t>(o)] : none;
+}
+
+double GroundTask::recost(const Operator& op, const std::vector<CostTerm>& terms,
+                          const std::map<std::vector<int>, double>& table) const {
   double cost = 0.0;
-  for (const CostTerm& t : op.cost_terms) {
+  for (const CostTerm& t : terms) {
     if (t.function < 0) {
       cost += t.value;
       continue;
@@ -33,6 +40,9 @@ double GroundTask::recost(const Operator& op, const std::map<std::vector<int>, d
 }
 
 std::shared_ptr<const GroundTask> GroundTask::with_costs(const std::vector<pddl::FunctionValue>& values) const {
+  if (uses_costs_ && !kept_cost_terms_) {
+    throw std::logic_error("GroundTask::with_costs: the task was grounded without GroundingOptions::keep_cost_terms");
+  }
   std::map<std::vector<int>, double> table;
   for (const pddl::FunctionValue& v : values) {
     std::vector<int> k{v.function};
@@ -42,8 +52,9 @@ std::shared_ptr<const GroundTask> GroundTask::with_costs(const std::vector<pddl:
   auto out = std::shared_ptr<GroundTask>(new GroundTask(*this));
   out->problem_.init_functions = values;
   bool unit = true;
-  for (Operator& op : out->ops_) {
-    if (!op.artificial && !op.cost_terms.empty()) op.cost = recost(op, table);
+  for (std::size_t o = 0; o < out->ops_.size(); ++o) {
+    Operator& op = out->ops_[o];
+    if (!op.artificial && kept_cost_terms_ && !cost_terms_[o].empty()) op.cost = recost(op, cost_terms_[o], table);
     unit = unit && (op.artificial || op.cost == 1.0);
   }
   out->unit_cost_ = unit;

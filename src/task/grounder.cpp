@@ -223,6 +223,9 @@ class Grounder {
   std::vector<std::vector<std::pair<int, int>>> triggers_;
   std::unordered_set<std::vector<int>, VecHash> emitted_;
   std::vector<Operator> ops_;
+  // GroundingOptions::keep_cost_terms: what each operator's cost sums, by
+  // operator (the one being grounded last).
+  std::vector<std::vector<CostTerm>> op_terms_;
   std::unordered_map<std::vector<int>, double, VecHash> function_values_;
   std::vector<int> key_;
   int goal_pred_ = -1;
@@ -630,11 +633,13 @@ void Grounder::ground_effect(const Effect& e, std::vector<int>& binding, Operato
     case EK::kIncrease:
       if (p_.minimize_total_cost) {
         op.cost += eval_cost(e.cost, binding);
+        if (!opt_.keep_cost_terms) return;
+        if (op_terms_.size() <= ops_.size()) op_terms_.resize(ops_.size() + 1);
         CostTerm t;
         t.function = e.cost.kind == pddl::CostExpr::Kind::kFunction ? e.cost.function : -1;
         t.value = e.cost.value;
         for (const Term& a : e.cost.args) t.args.push_back(a.is_variable() ? binding[a.index] : a.index);
-        op.cost_terms.push_back(std::move(t));
+        op_terms_[ops_.size()].push_back(std::move(t));
       }
       return;
   }
@@ -865,7 +870,9 @@ std::shared_ptr<const GroundTask> Grounder::run() {
     v.swap(out);
   };
   bool unit = true, neg = false, cond = false;
-  for (Operator& op : ops_) {
+  if (opt_.keep_cost_terms) op_terms_.resize(ops_.size());
+  for (std::size_t oi = 0; oi < ops_.size(); ++oi) {
+    Operator& op = ops_[oi];
     bool reachable = true;
     for (int f : op.pre_pos) reachable = reachable && remap[f] >= 0;
     if (!reachable) continue;  // a residual precondition that never became reachable
@@ -913,6 +920,7 @@ std::shared_ptr<const GroundTask> Grounder::run() {
     cond = cond || !op.cond.empty();
     for (const auto& ce : op.cond) neg = neg || !ce.pre_neg.empty();
     task->ops_.push_back(std::move(op));
+    if (opt_.keep_cost_terms) task->cost_terms_.push_back(std::move(op_terms_[oi]));
   }
   auto idx = std::make_shared<GroundTask::Index>();
   idx->statics = std::move(index_->statics);
@@ -939,6 +947,7 @@ std::shared_ptr<const GroundTask> Grounder::run() {
   task->has_cond_ = cond;
   task->has_neg_ = neg || !task->goal_.neg.empty();
   task->uses_costs_ = p_.minimize_total_cost;
+  task->kept_cost_terms_ = opt_.keep_cost_terms;
   task->unit_cost_ = unit;
   task->domain_ = d_;
   task->problem_ = p_;

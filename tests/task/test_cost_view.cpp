@@ -32,6 +32,12 @@ const char* kLegsProblem = R"((define (problem legs1) (:domain legs)
   (:goal (at d))
   (:metric minimize (total-cost))))";
 
+GroundingOptions with_terms() {
+  GroundingOptions o;
+  o.keep_cost_terms = true;
+  return o;
+}
+
 std::vector<std::string> plan_of(const GroundTask& t) {
   SearchOptions so;
   so.algorithm = SearchAlgorithm::kAStar;
@@ -51,7 +57,7 @@ ctamp::pddl::FunctionValue leg(const GroundTask& t, const char* from, const char
 }  // namespace
 
 TEST(CostView, TheOptimumFollowsTheCostsOfTheView) {
-  const auto t = ground_text(kLegs, kLegsProblem);
+  const auto t = ground_text(kLegs, kLegsProblem, with_terms());
   EXPECT_EQ(plan_of(*t), (std::vector<std::string>{"(go a b)", "(go b d)"}));
   // The way by c made the cheaper one: the same grounding, another plan.
   const auto view = t->with_costs({leg(*t, "a", "b", 5), leg(*t, "b", "d", 5), leg(*t, "a", "c", 1), leg(*t, "c", "d", 1)});
@@ -71,7 +77,7 @@ TEST(CostView, TheOptimumFollowsTheCostsOfTheView) {
 }
 
 TEST(CostView, AValueMissingOrNegativeIsAnErrorNamingTheFunction) {
-  const auto t = ground_text(kLegs, kLegsProblem);
+  const auto t = ground_text(kLegs, kLegsProblem, with_terms());
   try {
     (void)t->with_costs({leg(*t, "a", "b", 1), leg(*t, "b", "d", 1), leg(*t, "a", "c", 1)});
     FAIL() << "a missing value was accepted";
@@ -80,4 +86,10 @@ TEST(CostView, AValueMissingOrNegativeIsAnErrorNamingTheFunction) {
   }
   EXPECT_THROW((void)t->with_costs({leg(*t, "a", "b", 1), leg(*t, "b", "d", -1), leg(*t, "a", "c", 1), leg(*t, "c", "d", 1)}),
                GroundingError);
+}
+
+TEST(CostView, NeedsTheCostTermsKeptWhenGrounding) {
+  const auto t = ground_text(kLegs, kLegsProblem);
+  for (int o = 0; o < t->num_operators(); ++o) EXPECT_TRUE(t->cost_terms(o).empty());
+  EXPECT_THROW((void)t->with_costs({}), std::logic_error);
 }

@@ -46,9 +46,6 @@ struct Operator {
   std::vector<FactId> add, del;  ///< unconditional effects
   std::vector<ConditionalEffect> cond;
   double cost = 1.0;      ///< action cost under the metric, 1 without one
-  /// What `cost` sums (empty without a metric): GroundTask::with_costs
-  /// evaluates them again under other function values.
-  std::vector<CostTerm> cost_terms;
   bool artificial = false;  ///< compiles a complex goal; never printed in plans
 };
 
@@ -95,6 +92,10 @@ struct GroundingOptions {
   /// initial states that the problem's own does not reach.
   bool prune_unreachable = true;
   GroundingLimits limits;
+  /// Keep what each operator's cost sums (GroundTask::cost_terms), so that
+  /// GroundTask::with_costs can evaluate it again; off, it is not stored
+  /// (about 7 % of the peak memory on the largest IPC instance).
+  bool keep_cost_terms = false;
   /// Wall-clock deadline and stop flag; checked every few thousand candidate
   /// bindings, so that a planner call's time limit also bounds its grounding.
   Termination termination;
@@ -132,8 +133,12 @@ class GroundTask {
   /// static facts stay (the TAMP engine's drive costs). Copies the operators;
   /// facts, index and grounding are shared in meaning, not regrounded. Throws
   /// GroundingError naming the function when a value an operator needs is
-  /// missing or negative.
+  /// missing or negative, std::logic_error for a task with action costs
+  /// grounded without GroundingOptions::keep_cost_terms.
   std::shared_ptr<const GroundTask> with_costs(const std::vector<pddl::FunctionValue>& values) const;
+  /// What operator `o`'s cost sums under the metric, when grounded with
+  /// GroundingOptions::keep_cost_terms (else, and without a metric, nothing).
+  const std::vector<CostTerm>& cost_terms(OpId o) const;
 
   /// The initial state of the problem.
   const State& initial_state() const { return init_; }
@@ -185,7 +190,8 @@ class GroundTask {
  private:
   friend class Grounder;
   GroundTask() = default;
-  double recost(const Operator& op, const std::map<std::vector<int>, double>& values) const;
+  double recost(const Operator& op, const std::vector<CostTerm>& terms,
+                const std::map<std::vector<int>, double>& values) const;
 
   pddl::Domain domain_;
   pddl::Problem problem_;
@@ -193,7 +199,8 @@ class GroundTask {
   std::vector<Operator> ops_;
   State init_;
   Goal goal_;
-  bool has_cond_ = false, has_neg_ = false, unit_cost_ = true, uses_costs_ = false;
+  bool has_cond_ = false, has_neg_ = false, unit_cost_ = true, uses_costs_ = false, kept_cost_terms_ = false;
+  std::vector<std::vector<CostTerm>> cost_terms_;  // by operator, with GroundingOptions::keep_cost_terms
   Stats stats_;
   struct Index;
   std::shared_ptr<const Index> index_;
