@@ -288,6 +288,12 @@ class Engine : public SkillContext {
     task::Goal goal;
   };
   TaskView task_view(const pddl::Problem& problem);
+  // The grounding of `problem`'s object set and static facts, grounded
+  // without pruning when first asked; null when it cannot be (a cost value
+  // an operator out of this state's reach needs is missing).
+  std::shared_ptr<const task::GroundTask> shared_grounding(const pddl::Problem& problem, task::GroundingOptions options);
+  // s: the wall clock one TP call's grounding, and each of its searches, may take.
+  static constexpr double kTaskCallSeconds = 5.0;
   std::map<std::string, std::shared_ptr<const task::GroundTask>> groundings_;  // without a session's cache
   std::vector<char> static_predicates_;  // of domain_, 1 where no action changes the predicate
   // TP: a plan of the problem; empty when none was found in budget.
@@ -464,7 +470,7 @@ class Engine : public SkillContext {
   // An answer kept for a world of which `m`'s has all the objects and more,
   // that still holds in it (a path they leave clear, a proof), into `out`.
   bool from_smaller_world(const motion::RobotMotion& m, std::uint64_t layer_key, const std::vector<std::uint64_t>& objects,
-                          CheckMode mode, motion::RobotMotionResult& out);
+                          CheckMode mode, double resolution, motion::RobotMotionResult& out);
   int queries_ = 0;
   Solution sol_;
   double incumbent_ = kInf;  // c*: best complete plan of the edge being refined

@@ -51,11 +51,15 @@ motion::RobotMotionResult Engine::query(const motion::RobotMotion& m, motion::Gr
   std::uint64_t layer_key = 0;
   std::vector<std::uint64_t> objects;
   motion::RobotMotionResult still;
+  bool smaller = false;  // answered in a world with fewer objects
   if (queries_cache_) {
     layer_key = query_key(m, g, from, goal, mode, carried, share, max_effort, false);
     objects = m.world().object_prints();
     std::sort(objects.begin(), objects.end());
-    if (!known && from_smaller_world(m, layer_key, objects, mode, still)) known = &still;
+    if (!known && from_smaller_world(m, layer_key, objects, mode, q.resolution, still)) {
+      known = &still;
+      smaller = true;
+    }
   }
   const bool cached = known != nullptr;
   auto r = cached ? *known : m.plan(g, from, goal, mode, q, *effort_, {carried});
@@ -69,7 +73,8 @@ motion::RobotMotionResult Engine::query(const motion::RobotMotion& m, motion::Gr
         mode == CheckMode::kAll ? "full" : "lazy", motion::to_string(r.status).c_str(),
         r.collision.empty() ? "" : (" (" + r.collision + ")").c_str(), r.effort,
         std::chrono::duration<double>(Clock::now() - t0).count(),
-        g == motion::Group::kBase ? (" (" + xy(from) + " to " + xy(goal) + ")").c_str() : "", cached ? " (answered before)" : "");
+        g == motion::Group::kBase ? (" (" + xy(from) + " to " + xy(goal) + ")").c_str() : "",
+        smaller ? " (answered before, in a world with fewer objects)" : cached ? " (answered before)" : "");
   if (!cached) sol_.stats.collision_checks += r.validity_checks;
   // Refused before any planning (a start or goal in collision, found by two
   // checks): not an attempt. In clutter most grasps are first tried this
@@ -79,7 +84,8 @@ motion::RobotMotionResult Engine::query(const motion::RobotMotion& m, motion::Gr
 }
 
 bool Engine::from_smaller_world(const motion::RobotMotion& m, std::uint64_t layer_key,
-                                const std::vector<std::uint64_t>& objects, CheckMode mode, motion::RobotMotionResult& out) {
+                                const std::vector<std::uint64_t>& objects, CheckMode mode, double resolution,
+                                motion::RobotMotionResult& out) {
   const auto it = queries_cache_->by_layer.find(layer_key);
   if (it == queries_cache_->by_layer.end()) return false;
   const int yaw = m.groups().base_joint >= 0 ? m.model().joints()[m.groups().base_joint].q_index + 2 : -1;
@@ -96,7 +102,7 @@ bool Engine::from_smaller_world(const motion::RobotMotion& m, std::uint64_t laye
     }
     if (!r.exact()) continue;  // a search that gave up might not give up again
     std::uint64_t checks = 0;
-    const bool clear = motion::polyline_valid(r.path, motion::MotionQuery{}.resolution, yaw,
+    const bool clear = motion::polyline_valid(r.path, resolution, yaw,
                                               [&](const Eigen::VectorXd& q) { return m.valid(q, mode); }, checks);
     sol_.stats.collision_checks += checks;
     if (!clear) continue;

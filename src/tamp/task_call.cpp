@@ -81,45 +81,63 @@ bool conjunction_of_atoms(const pddl::Formula& g, std::vector<pddl::GroundAtom>&
 Engine::TaskView Engine::task_view(const pddl::Problem& p) {
   if (static_predicates_.empty()) static_predicates_ = static_predicates(domain_);
   task::GroundingOptions go;
-  go.termination = deadline_.sub(5.0);
+  go.termination = deadline_.sub(kTaskCallSeconds);
   go.keep_cost_terms = true;
-  const std::string key = domain_.file + "|" + domain_.name + "|" + grounding_key(p, static_predicates_);
-  auto& groundings = queries_cache_ ? queries_cache_->groundings : groundings_;
-  auto it = groundings.find(key);
-  if (it == groundings.end()) {
-    go.prune_unreachable = false;
-    it = groundings.emplace(key, task::GroundTask::ground(domain_, p, go)).first;
-    ++sol_.stats.task_groundings;
-    trace("task planner: grounded a new object set (%d facts, %d operators)", it->second->num_facts(),
-          it->second->num_operators());
-  }
-  TaskView v;
-  std::vector<task::FactId> init, goal;
   std::vector<pddl::GroundAtom> goal_atoms;
-  const task::GroundTask& g = *it->second;
-  if (conjunction_of_atoms(p.goal, goal_atoms) && fluent_facts(g, p.init, static_predicates_, init) &&
-      fluent_facts(g, goal_atoms, static_predicates_, goal)) {
-    v.task = g.with_costs(p.init_functions);
-    v.init = g.make_state(init);
-    v.goal.pos = goal;
-    std::sort(v.goal.pos.begin(), v.goal.pos.end());
-    v.goal.pos.erase(std::unique(v.goal.pos.begin(), v.goal.pos.end()), v.goal.pos.end());
-    for (const pddl::GroundAtom& a : goal_atoms) {
-      // A static goal atom holds or never will.
-      if (static_predicates_[static_cast<std::size_t>(a.predicate)] && !g.static_holds(a.predicate, a.args)) {
-        v.goal.impossible = true;
+  if (conjunction_of_atoms(p.goal, goal_atoms)) {
+    if (const auto shared = shared_grounding(p, go)) {
+      TaskView v;
+      std::vector<task::FactId> init, goal;
+      if (fluent_facts(*shared, p.init, static_predicates_, init) &&
+          fluent_facts(*shared, goal_atoms, static_predicates_, goal)) {
+        v.task = shared->with_costs(p.init_functions);
+        v.init = shared->make_state(init);
+        v.goal.pos = goal;
+        std::sort(v.goal.pos.begin(), v.goal.pos.end());
+        v.goal.pos.erase(std::unique(v.goal.pos.begin(), v.goal.pos.end()), v.goal.pos.end());
+        for (const pddl::GroundAtom& a : goal_atoms) {
+          // A static goal atom holds or never will.
+          if (static_predicates_[static_cast<std::size_t>(a.predicate)] && !shared->static_holds(a.predicate, a.args)) {
+            v.goal.impossible = true;
+          }
+        }
+        return v;
       }
     }
-    return v;
   }
-  // A fact the shared grounding never met (no operator touches it): this
-  // problem grounded on its own, as it says.
+  // Not a conjunction of atoms, a fact the shared grounding never met (no
+  // operator touches it), or no shared grounding: this problem grounded on
+  // its own, as it says.
   go.prune_unreachable = true;
+  TaskView v;
   v.task = task::GroundTask::ground(domain_, p, go);
   ++sol_.stats.task_groundings;
   v.init = v.task->initial_state();
   v.goal = v.task->goal();
   return v;
+}
+
+std::shared_ptr<const task::GroundTask> Engine::shared_grounding(const pddl::Problem& p, task::GroundingOptions go) {
+  const std::string key = domain_.file + "|" + domain_.name + "|" + grounding_key(p, static_predicates_);
+  auto& groundings = queries_cache_ ? queries_cache_->groundings : groundings_;
+  const auto it = groundings.find(key);
+  if (it != groundings.end()) return it->second;
+  go.prune_unreachable = false;
+  std::shared_ptr<const task::GroundTask> g;
+  try {
+    g = task::GroundTask::ground(domain_, p, go);
+  } catch (const task::GroundingStopped&) {
+    throw;
+  } catch (const task::GroundingError& e) {
+    // Without pruning, operators this state cannot reach are grounded too,
+    // and one may need a cost value the problem does not give: not shared.
+    trace("task planner: no shared grounding (%s)", e.what());
+    return nullptr;
+  }
+  ++sol_.stats.task_groundings;
+  trace("task planner: grounded a new object set (%d facts, %d operators)", g->num_facts(), g->num_operators());
+  groundings.emplace(key, g);
+  return g;
 }
 
 std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(const pddl::Problem& p, bool optimal) {
@@ -147,14 +165,14 @@ std::vector<std::pair<std::string, std::vector<std::string>>> Engine::task_plan(
   task::SearchOptions so;
   so.algorithm = task::SearchAlgorithm::kAStar;
   so.heuristic = task::HeuristicKind::kLmCut;
-  so.termination = deadline_.sub(5.0);
+  so.termination = deadline_.sub(kTaskCallSeconds);
   so.termination.set_max_expansions(kOptimalExpansions);
   task::SearchResult r;
   if (optimal) r = task::search(*view.task, view.init, view.goal, so);
   if (!optimal || (r.status == task::SearchStatus::kLimitReached && !deadline_.should_stop())) {
     so.algorithm = task::SearchAlgorithm::kFF;
     so.heuristic = task::HeuristicKind::kFF;
-    so.termination = deadline_.sub(5.0);
+    so.termination = deadline_.sub(kTaskCallSeconds);
     so.termination.set_max_expansions(kGreedyExpansions);
     r = task::search(*view.task, view.init, view.goal, so);
     if (optimal) {

@@ -15,8 +15,12 @@ const std::vector<CostTerm>& GroundTask::cost_terms(OpId o) const {
   return kept_cost_terms_ && o >= 0 && o < num_operators() ? cost_terms_[static_cast<std::size_t>(o)] : none;
 }
 
-double GroundTask::recost(const Operator& op, const std::vector<CostTerm>& terms,
-                          const std::map<std::vector<int>, double>& table) const {
+namespace {
+
+// The sum of `terms` under `table` ([function, args...] -> value); names the
+// function whose value is missing or negative.
+double recost(const pddl::Domain& domain, const pddl::Problem& problem, const Operator& op,
+              const std::vector<CostTerm>& terms, const std::map<std::vector<int>, double>& table) {
   double cost = 0.0;
   for (const CostTerm& t : terms) {
     if (t.function < 0) {
@@ -30,14 +34,16 @@ double GroundTask::recost(const Operator& op, const std::vector<CostTerm>& terms
       cost += it->second;
       continue;
     }
-    std::string name = "(" + domain_.functions[static_cast<std::size_t>(t.function)].name;
-    for (int a : t.args) name += " " + problem_.objects[static_cast<std::size_t>(a)].name;
+    std::string name = "(" + domain.functions[static_cast<std::size_t>(t.function)].name;
+    for (int a : t.args) name += " " + problem.objects[static_cast<std::size_t>(a)].name;
     name += ")";
     if (it == table.end()) throw GroundingError("the cost view has no value of " + name + ", which " + op.name + " needs");
     throw GroundingError("the cost view gives " + name + " a negative value");
   }
   return cost;
 }
+
+}  // namespace
 
 std::shared_ptr<const GroundTask> GroundTask::with_costs(const std::vector<pddl::FunctionValue>& values) const {
   if (uses_costs_ && !kept_cost_terms_) {
@@ -54,7 +60,7 @@ std::shared_ptr<const GroundTask> GroundTask::with_costs(const std::vector<pddl:
   bool unit = true;
   for (std::size_t o = 0; o < out->ops_.size(); ++o) {
     Operator& op = out->ops_[o];
-    if (!op.artificial && kept_cost_terms_ && !cost_terms_[o].empty()) op.cost = recost(op, cost_terms_[o], table);
+    if (!op.artificial && kept_cost_terms_ && !cost_terms_[o].empty()) op.cost = recost(domain_, problem_, op, cost_terms_[o], table);
     unit = unit && (op.artificial || op.cost == 1.0);
   }
   out->unit_cost_ = unit;

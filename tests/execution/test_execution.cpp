@@ -344,12 +344,17 @@ TEST(ConditionalPlan, BranchesAtThePickWithExpectedAndWorstEffort) {
 // world.
 TEST(ConditionalPlan, ABranchTakesTheAnswersItsObjectLeavesStanding) {
   const io::LoadedScene ls = io::build_scene(io::load_scene(kExamples + "/replanning/open_table.yaml"));
-  const ConditionalPlan cp = plan_conditional(ls, initial_state(ls), test_support::scaled({}));
+  tamp::SolverOptions opt = test_support::scaled({});
+  int from_fewer = 0;  // answers kept from a world with fewer objects: only the branch's world has more
+  opt.trace = [&](const std::string& line) {
+    from_fewer += line.find("in a world with fewer objects") != std::string::npos ? 1 : 0;
+  };
+  const ConditionalPlan cp = plan_conditional(ls, initial_state(ls), opt);
   ASSERT_TRUE(cp.solved());
   ASSERT_EQ(cp.branches.size(), 2u);
   const PlanBranch& b = cp.branches[1];
   ASSERT_EQ(b.plan.status, tamp::Status::kSolved) << b.plan.message;
-  EXPECT_GT(b.plan.stats.cached_queries, 0);
+  EXPECT_GT(from_fewer, 0);
   EXPECT_LT(b.plan.stats.cached_queries, b.plan.stats.motion_queries);  // the cup is in some of the way
   const io::LoadedScene seen = rebase(ls, b.start);
   motion::RobotMotion rm(seen.model, seen.groups, seen.world);

@@ -154,6 +154,7 @@ TEST(Slide, ABlockerOffTheDirectPathIsFoundPastOneMovedOnlyDearly) {
   EXPECT_LT(effort.total_effort, 0.7 * base.total_effort);
   // With the side door walled up, the crate is the only thing worth moving, and
   // moving it does not beat the detour.
+  ASSERT_EQ(sc.objects[1].name, "box");
   sc.objects[1].movable = false;
   const tamp::Solution walled = run(sc, tamp::Mode::kEffort, "time", one_more);
   ASSERT_EQ(walled.status, tamp::Status::kSolved) << walled.message;

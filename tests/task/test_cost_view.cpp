@@ -64,11 +64,14 @@ TEST(CostView, TheOptimumFollowsTheCostsOfTheView) {
   EXPECT_EQ(view->num_operators(), t->num_operators());
   EXPECT_EQ(view->num_facts(), t->num_facts());
   EXPECT_EQ(plan_of(*view), (std::vector<std::string>{"(go a c)", "(go c d)"}));
+  int seen = 0;
   for (int o = 0; o < view->num_operators(); ++o) {
     if (view->op(o).name == "(go a c)") {
+      ++seen;
       EXPECT_DOUBLE_EQ(view->op(o).cost, 1.0);
     }
   }
+  EXPECT_EQ(seen, 1);
   // The grounding itself keeps its own costs.
   EXPECT_EQ(plan_of(*t), (std::vector<std::string>{"(go a b)", "(go b d)"}));
   EXPECT_FALSE(t->unit_cost());

@@ -69,9 +69,12 @@ struct ConditionalPlan {
 /// the scene at every point where it applies, down to `max_depth` levels (a
 /// contingency is not expanded again below a branch that already met it).
 /// Contingencies whose object is already known in `start` are not events any more.
-/// `session` (if given) plans the nominal plan: a replan after an unexpected
-/// event then reuses the edges of the session's earlier solves that still
-/// hold (tamp/session.hpp); the contingency branches are fresh solves.
+/// Every branch is a solve of `session` (if given, else of one made here): a
+/// replan after an unexpected event then reuses the edges of the session's
+/// earlier solves that still hold (tamp/session.hpp), and a contingency's
+/// branch the nominal plan's motion answers that its object leaves standing.
+/// The session then holds the branches' KTrees too (their edges are checked
+/// against the world before any is reused).
 ConditionalPlan plan_conditional(const io::LoadedScene& scene, const WorldState& start,
                                  const tamp::SolverOptions& options, int max_depth = 2,
                                  tamp::Session* session = nullptr);

@@ -4,7 +4,6 @@
 /// the TAMP engine calls the planner from arbitrary states to arbitrary goals.
 
 #include <cstdint>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -190,8 +189,6 @@ class GroundTask {
  private:
   friend class Grounder;
   GroundTask() = default;
-  double recost(const Operator& op, const std::vector<CostTerm>& terms,
-                const std::map<std::vector<int>, double>& values) const;
 
   pddl::Domain domain_;
   pddl::Problem problem_;

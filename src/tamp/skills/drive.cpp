@@ -133,8 +133,14 @@ void Engine::refine_routes(const State& s, const motion::RobotMotionResult& lazy
     }
     route = walled_route(s, target, past_stuck ? walls.stuck : walls.tried);
     if (!route.exact() || route.blocking.empty()) return;
-    // Optimistic as it is, a route that cannot beat c* with the least move opens nothing.
-    if (cost_so_far + route.effort + least_move >= incumbent_) return;
+    // Another route past what can be moved: one whose lazy path cannot beat c*
+    // with the least move is not worth sampling moves on.
+    if (!past_stuck && cost_so_far + route.effort + least_move >= incumbent_) {
+      trace("depth %d: prune another route (%.2f + lazy %.2f + %.2f >= c* %.2f)", depth, cost_so_far, route.effort,
+            least_move, incumbent_);
+      ++sol_.stats.branches_pruned;
+      return;
+    }
     trace("depth %d: another route, past %s (%zu objects in the way taken as walls)", depth,
           route.blocking.front().object.c_str(), (past_stuck ? walls.stuck : walls.tried).size());
   }
