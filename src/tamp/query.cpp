@@ -52,11 +52,11 @@ motion::RobotMotionResult Engine::query(const motion::RobotMotion& m, motion::Gr
   std::vector<std::uint64_t> objects;
   motion::RobotMotionResult still;
   bool smaller = false;  // answered in a world with fewer objects
-  if (queries_cache_) {
+  if (queries_cache_ && !known) {
     layer_key = query_key(m, g, from, goal, mode, carried, share, max_effort, false);
     objects = m.world().object_prints();
     std::sort(objects.begin(), objects.end());
-    if (!known && from_smaller_world(m, layer_key, objects, mode, q.resolution, still)) {
+    if (from_smaller_world(m, layer_key, objects, mode, q.resolution, still)) {
       known = &still;
       smaller = true;
     }
@@ -65,7 +65,7 @@ motion::RobotMotionResult Engine::query(const motion::RobotMotion& m, motion::Gr
   auto r = cached ? *known : m.plan(g, from, goal, mode, q, *effort_, {carried});
   // Not kept when a stop request may have cut it short.
   if (queries_cache_ && !opt_.stop.stop_requested() && queries_cache_->results.emplace(key, r).second && !cached) {
-    queries_cache_->by_layer[layer_key].push_back({objects, r});
+    queries_cache_->by_layer[layer_key].push_back({std::move(objects), key});
   }
   sol_.stats.cached_queries += cached ? 1 : 0;
   sol_.stats.motion_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
@@ -94,7 +94,7 @@ bool Engine::from_smaller_world(const motion::RobotMotion& m, std::uint64_t laye
         !std::includes(objects.begin(), objects.end(), k->objects.begin(), k->objects.end())) {
       continue;
     }
-    const motion::RobotMotionResult& r = k->result;
+    const motion::RobotMotionResult& r = queries_cache_->results.at(k->key);
     // Fewer ways with more objects: a proof of none still holds.
     if (r.status == motion::MotionStatus::kNoPath || r.status == motion::MotionStatus::kTooLong) {
       out = r;

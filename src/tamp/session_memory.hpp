@@ -25,13 +25,14 @@ namespace ctamp::tamp::detail {
 // before.
 struct QueryCache {
   std::unordered_map<std::uint64_t, motion::RobotMotionResult> results;
-  // The answers again, by the query and motion layer without the world's
-  // objects, with those objects (sorted prints): a world that only has more
-  // objects (a new obstacle seen, a contingency's object) keeps an answer
-  // whose path they leave clear, and every proof that no path exists.
+  // The answers again (their keys in `results`), by the query and motion
+  // layer without the world's objects, with those objects (sorted prints): a
+  // world that only has more objects (a new obstacle seen, a contingency's
+  // object) takes an answer whose path they leave clear, and every proof
+  // that no path exists.
   struct Kept {
     std::vector<std::uint64_t> objects;
-    motion::RobotMotionResult result;
+    std::uint64_t key;
   };
   std::unordered_map<std::uint64_t, std::vector<Kept>> by_layer;
   std::map<std::string, std::shared_ptr<const task::GroundTask>> groundings;
