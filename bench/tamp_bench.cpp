@@ -472,6 +472,19 @@ void write_svg(const std::string& file, const std::vector<Group>& groups) {
 
 }  // namespace
 
+// Makes the folders the scenes go to, so that a scene is never silently not
+// written; false (having said why) when one cannot be made.
+bool make_folders(const std::vector<std::string>& dirs) {
+  for (const std::string& dir : dirs) {
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::create_directories(dir, ec) && ec) {
+      std::fprintf(stderr, "tamp_bench: cannot make the folder %s: %s\n", dir.c_str(), ec.message().c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
 int main(int argc, char** argv) {
   CLI::App app{"tamp_bench: effort mode vs the blocked-only baseline on generated NAMO scenes"};
   int seeds = 20;
@@ -506,14 +519,7 @@ int main(int argc, char** argv) {
   app.add_option("--scenes", scenes_dir, "folder to write every generated scene to (YAML, base_dir = examples)");
   app.add_option("--dump", dump_dir, "folder for the YAML scenes where the engine looked wrong");
   CLI11_PARSE(app, argc, argv);
-  // The folders the scenes go to: made here, so that a scene is never silently not written.
-  for (const std::string& dir : {scenes_dir, dump_dir}) {
-    std::error_code ec;
-    if (!dir.empty() && !std::filesystem::create_directories(dir, ec) && ec) {
-      std::fprintf(stderr, "tamp_bench: cannot make the folder %s: %s\n", dir.c_str(), ec.message().c_str());
-      return 2;
-    }
-  }
+  if (!make_folders({scenes_dir, dump_dir})) return 2;
   const bool do_corridor = families.find("corridor") != std::string::npos;
   const bool do_rooms = families.find("rooms") != std::string::npos;
   const bool do_furniture = families.find("furniture") != std::string::npos;
