@@ -68,6 +68,7 @@ void bind_solution(py::module_& m) {
         d["reused_edges"] = s.stats.reused_edges;
         d["cached_queries"] = s.stats.cached_queries;
         d["task_groundings"] = s.stats.task_groundings;
+        d["refinements"] = s.stats.refinements;
         d["total_seconds"] = s.stats.total_seconds;
         return d;
       })

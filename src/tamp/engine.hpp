@@ -71,12 +71,12 @@ class Engine : public SkillContext {
 
   // The shipped domain's skills (skills/builtin.cpp) call these.
   // `alternatives` (if given) receives every branch refined, the best among them.
-  // `alternatives` (if given) receives every branch refined, the best among them.
   Branch fetch(const State& s, const std::string& target, int parent, std::vector<Branch>* alternatives = nullptr);
   Branch stow(const State& s, int parent);
   Branch place_on(const State& s, const std::string& surface, int parent, std::vector<Branch>* alternatives = nullptr);
-  // `budget`: no refinement dearer than it is wanted (c* less the cost so far).
-  Branch drive_to(const State& s, const std::string& location, int parent, double budget = kInf);
+  // The root plan's drive to a location: drive_step from `depth` relocations
+  // on the branch, none of its parts dearer than `budget` (c* less the cost so far).
+  Branch drive_to(const State& s, const std::string& location, int depth, double budget, std::vector<Branch>& moves);
   // The base pose (x, y, yaw) of a scene location with one.
   Eigen::VectorXd location_pose(const std::string& location) const;
   double grasp_effort() const { return effort_->action(motion::DiscreteAction::kGrasp); }
@@ -90,6 +90,9 @@ class Engine : public SkillContext {
   // The exported KTree node the skill being refined has reached (its calls to
   // drive and move_arm chain from it).
   int context_node = -1;
+  // The objects moved out of the way so far of the root drive being refined
+  // (State::relocations; SolverOptions::max_relocations bounds it).
+  int root_relocations = 0;
 
  private:
   // Traverse from `s` over the root plan TP(s, goal), each action refined by its skill.
@@ -230,15 +233,36 @@ class Engine : public SkillContext {
   std::vector<char> static_predicates_;  // of domain_, 1 where no action changes the predicate
   // TP: a plan of the problem; empty when none was found in budget.
   std::vector<std::pair<std::string, std::vector<std::string>>> task_plan(const pddl::Problem& problem, bool optimal = true);
+  // A drive inside a skill: the detour or moves aside, each refined on to the
+  // target, whichever is cheapest (depth: objects moved so far on the way).
   Branch refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,
                      const std::string& target_name);
+  // A drive that is a step of the root plan: the clear path or the detour
+  // (returned), and the moves aside of what is in the way into `moves`, each
+  // a KTree edge after which the root search plans on (depth: relocations on
+  // the root branch so far).
+  Branch drive_step(const State& s, const Eigen::VectorXd& target, int depth, const std::string& target_name,
+                    std::vector<Branch>& moves);
+  // Both drives' direct part: the clear path or the detour into `best`; the
+  // lazy query's answer when moving what is in its way may pay, else nullopt.
+  std::optional<motion::RobotMotionResult> direct_drive(const State& s, const Eigen::VectorXd& target, int depth,
+                                                        double cost_so_far, int parent, const std::string& target_name,
+                                                        Branch& best);
+  // `path` as the drive's branch into `best`, a node under `parent`, and c* lowered to it.
+  void take_drive(const motion::RobotMotionResult& path, const State& s, double cost_so_far, int parent,
+                  const std::string& label, const std::string& target_name, Branch& best);
+  // False (traced, counted as pruned) when a move aside and the least drive on
+  // from where it ends cannot beat c*.
+  bool worth_going_on(const Branch& moved, const Eigen::VectorXd& target, int depth, double cost_so_far);
   // refine_move's branches past the moves aside: each refined on to the target, the cheapest whole into `best`.
   void refine_after_moves(std::vector<Branch> moves, const Eigen::VectorXd& target, int depth, double cost_so_far,
                           const std::string& target_name, Branch& best);
   // refine_move's branches that move an object of `lazy.blocking` aside, each
   // refined on to the target into `best`; other lazy routes where none pays.
+  // With `steps`: the moves are handed back there instead (drive_step).
   void refine_routes(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target, int parent,
-                     double cost_so_far, int depth, const std::string& target_name, Branch& best);
+                     double cost_so_far, int depth, const std::string& target_name, Branch& best,
+                     std::vector<Branch>* steps);
   // The objects of a drive's routes: every one looked at, and those no skill can move at all.
   struct RouteWalls {
     std::vector<std::string> tried, stuck;

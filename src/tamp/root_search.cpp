@@ -28,7 +28,9 @@ std::string state_key(const State& s) {
 
 class RootRefiner : public Refiner<State> {
  public:
-  RootRefiner(Engine& e, std::vector<Branch>& done) : done(done), e_(e), first_of_this_solve_(done.size()) {}
+  RootRefiner(Engine& e, Memory& mem)
+      : done(mem.done), e_(e), first_of_this_solve_(done.size()), step_queries_(mem.step_queries),
+        first_step_(step_queries_.size()) {}
 
   std::vector<Branch>& done;  // Refinement::tag -> the skill's branch (its actions)
   int reused_from_earlier = 0;  // edges of earlier solves taken again
@@ -100,10 +102,18 @@ class RootRefiner : public Refiner<State> {
 
   std::vector<Refinement<State>> refine(const State& s, const TreeAction& a, double budget, std::string& why,
                                         FailureReason& reason) override {
-    e_.queries_ = 0;  // SolverOptions::max_attempts is per refinement of a root-plan action
+    // SolverOptions::max_attempts is per root-plan action: a drive continued
+    // after a move aside spends what its start left.
+    // A step an earlier solve left half done starts afresh.
+    const bool going_on = s.step >= 0 && static_cast<std::size_t>(s.step) >= first_step_;
+    const int step = going_on ? s.step : static_cast<int>(step_queries_.size());
+    if (!going_on) step_queries_.push_back(0);
+    e_.queries_ = step_queries_[static_cast<std::size_t>(step)];
     e_.protect_placed(s);
     e_.context_node = s.export_node;
+    e_.root_relocations = s.relocations;
     SkillResult r = e_.skills_.find(a.name)->refine(e_, s, a, budget);
+    step_queries_[static_cast<std::size_t>(step)] = e_.queries_;
     e_.trace("root plan: %s %s", a.text().c_str(), r.outcomes.empty() ? "not refined" : "refined");
     if (r.outcomes.empty()) {
       why = "no refinement of " + a.text() + (r.why.empty() ? "" : ": " + r.why);
@@ -111,12 +121,15 @@ class RootRefiner : public Refiner<State> {
       reason = e_.out_of_budget(budget_why) ? FailureReason::kBudget : r.reason;
       return {};
     }
-    // All of them: Traverse keeps the root_alternatives best by cost plus the bound of what follows.
+    // All of them: Traverse keeps the root_alternatives best by cost plus the
+    // bound of what follows, and every one that replans (a move aside).
     std::vector<Refinement<State>> out;
     for (SkillOutcome& o : r.outcomes) {
       const int node = o.ktree_node >= 0 ? o.ktree_node : e_.add_node(a.text(), o.effort, e_.context_node, a.name);
       State end(std::move(o.end), node);
-      Refinement<State> ref{end, state_key(end), o.effort, false, static_cast<int>(done.size())};
+      end.relocations = o.replan ? s.relocations + 1 : 0;
+      end.step = o.replan ? step : -1;
+      Refinement<State> ref{end, state_key(end), o.effort, o.replan, static_cast<int>(done.size())};
       done.push_back({o.effort, std::move(o.actions), std::move(end), std::move(o.moved), node});
       out.push_back(std::move(ref));
     }
@@ -126,6 +139,8 @@ class RootRefiner : public Refiner<State> {
  private:
   Engine& e_;
   std::size_t first_of_this_solve_;  // done[i] for i below it were refined by earlier solves
+  std::vector<int>& step_queries_;   // State::step -> the motion queries its refinements made
+  std::size_t first_step_;           // the steps below it are earlier solves'
 };
 
 void Engine::record_failures(const KTree<State>& tree, int first_edge) {
@@ -161,7 +176,7 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
   s0.export_node = known >= 0 ? tree.node(known).state.export_node
                               : add_node(tree.num_nodes() == 0 ? "start" : "observed", 0.0, -1, "");
   const int root = tree.add_root(s0, state_key(s0));
-  RootRefiner refiner(*this, mem.done);
+  RootRefiner refiner(*this, mem);
   TraverseOptions to;
   to.max_attempts = opt_.max_refinements;
   to.max_children = opt_.root_alternatives;
@@ -169,6 +184,7 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
   const int first_edge = tree.num_edges();  // the edges of earlier solves were reported by them
   const TraverseResult r = traverse(tree, root, refiner, to, root_incumbent_);
   sol_.stats.reused_edges = refiner.reused_from_earlier;
+  sol_.stats.refinements = r.attempts;
   record_failures(tree, first_edge);
   mem.exported = sol_.ktree;
   if (!r.solved) {

@@ -48,6 +48,7 @@ void add_stats(SolverStats& to, const SolverStats& from) {
   to.reused_edges += from.reused_edges;
   to.cached_queries += from.cached_queries;
   to.task_groundings += from.task_groundings;
+  to.refinements += from.refinements;
   to.task_seconds += from.task_seconds;
   to.motion_seconds += from.motion_seconds;
 }

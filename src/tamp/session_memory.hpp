@@ -45,6 +45,8 @@ struct Memory {
   KTree<State> tree;
   std::vector<Branch> done;
   std::vector<KTreeNode> exported;
+  // The motion queries of each root-plan step left half done (State::step).
+  std::vector<int> step_queries;
 };
 
 }  // namespace ctamp::tamp::detail

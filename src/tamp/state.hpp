@@ -27,6 +27,12 @@ struct State : WorldState {
   State() = default;
   State(WorldState w, int node) : WorldState(std::move(w)), export_node(node) {}
   int export_node = -1;  // the exported KTree node (Solution::ktree) that reached it
+  // A root-plan step left half done (a drive whose way a move aside was
+  // cleared in, each move a KTree edge): the objects moved so far on the
+  // branch, and which step it is (the root search's count of its motion
+  // queries). Not part of the key: equal states are one node however reached.
+  int relocations = 0;
+  int step = -1;  // -1: none in progress
 };
 
 // The goal's view of a state.

@@ -49,6 +49,10 @@ TEST(Namo, LongDetourEffortModeMovesTheBoardAndBeatsTheBaseline) {
   EXPECT_GT(place, pick);
   EXPECT_GT(effort.stats.task_planner_calls, 1);
   EXPECT_GT(effort.stats.lazy_queries, 0);
+  // The move aside is a root edge of its own: the drive is refined, then
+  // refined on from where the board was put down. The baseline's detour is one.
+  EXPECT_GE(effort.stats.refinements, 2);
+  EXPECT_EQ(base.stats.refinements, 1);
 }
 
 TEST(Namo, ShortDetourNobodyMovesAnything) {

@@ -157,6 +157,31 @@ TEST(Traverse, ABranchCheaperOnlyAfterARelocationWins) {
   EXPECT_DOUBLE_EQ(traverse(t2, t2.add_root("s0", "s0"), s, TraverseOptions{}).cost, 30.0);
 }
 
+TEST(Traverse, EveryRelocationIsABranchWhateverMaxChildrenKeeps) {
+  Scripted s;
+  // The drive: two detours (only the cheaper kept with max_children 1) and
+  // two moves aside, both kept; the dearer move (9) is the one after which the
+  // drive is short (2): 11 beats the cheap move's 4 + 10 and the detour's 20.
+  // Node ids are in the order the branches were taken.
+  s.plans = {{"s0", {act("drive")}}, {"moved-a", {act("drive")}}, {"moved-b", {act("drive")}}};
+  s.outcomes["s0|(drive)"] = {{"detour", 20}, {"long-detour", 25}, {"moved-a", 4, true}, {"moved-b", 9, true}};
+  s.outcomes["moved-a|(drive)"] = {{"at-goal-a", 10}};
+  s.outcomes["moved-b|(drive)"] = {{"at-goal-b", 2}};
+  KTree<std::string> t;
+  TraverseOptions o;
+  o.max_children = 1;
+  const TraverseResult r = traverse(t, t.add_root("s0", "s0"), s, o);
+  ASSERT_TRUE(r.solved) << r.why;
+  EXPECT_DOUBLE_EQ(r.cost, 11.0);
+  EXPECT_EQ(through(t, r), (std::vector<std::string>{"moved-b", "at-goal-b"}));
+  EXPECT_EQ(r.attempts, 3);  // the drive, then the drive on from each move
+  // The detour ends the plan: taken first (its cost is exact, c* 20 before
+  // any move is refined on); the dearer detour is no branch at all.
+  EXPECT_GE(t.find("detour"), 0);
+  EXPECT_LT(t.find("long-detour"), 0);
+  EXPECT_LT(t.find("detour"), t.find("moved-a"));
+}
+
 TEST(Traverse, AnActionThatChangesNothingLeadsOnFromTheSameNode) {
   Scripted s;
   s.plans = {{"s0", {act("noop"), act("a")}}};

@@ -49,6 +49,10 @@ struct SkillOutcome {
   std::vector<std::string> moved;  ///< objects moved out of the way on the way
   /// The exported KTree node (Solution::ktree) where it ends; -1: the engine adds one.
   int ktree_node = -1;
+  /// True when the outcome does something else than the step and ends short
+  /// of it (an object in the way moved aside): a KTree edge of its own, after
+  /// which the plan on, the step again among it, is asked for anew from `end`.
+  bool replan = false;
 };
 
 /// A skill's answer for one step: its outcomes, or why there is none.

@@ -141,6 +141,11 @@ struct SolverStats {
   /// earlier one) searches that grounding from its own state, goal and
   /// costs instead, so this is at most task_planner_calls.
   int task_groundings = 0;
+  /// Root-plan actions Traverse refined (SolverOptions::max_refinements
+  /// bounds them): a pick, a place, a drive to a location; a move aside of
+  /// what is in a drive's way is the drive's refinement, and the drive on
+  /// from where it ends one more.
+  int refinements = 0;
   double task_seconds = 0, motion_seconds = 0, total_seconds = 0;
 };
 

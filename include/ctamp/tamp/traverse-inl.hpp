@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <tuple>
+#include <utility>
 #include <unordered_map>
 
 #include "ctamp/tamp/traverse.hpp"
@@ -62,8 +63,7 @@ class Search {
       }
       next.push_back({i, std::move(*p), o.cost + refiner_.bound(o.state, *p)});
     }
-    std::stable_sort(next.begin(), next.end(), [](const Next& x, const Next& y) { return x.estimate < y.estimate; });
-    next.resize(std::min(next.size(), static_cast<std::size_t>(std::max(1, opt_.max_children))));
+    keep_cheapest(outs, next);
     for (Next& n : next) {
       Outcome& o = outs[n.index];
       if (g + n.estimate >= result_.cost) {
@@ -105,6 +105,23 @@ class Search {
     double estimate;  // the refinement's cost plus the bound of what follows it
   };
 
+  // The max_children cheapest refinements that do the action, and every one
+  // that replans: each of those opens a branch of its own (Algorithm 2's
+  // effect states), in order of estimate; those that end the plan first, since
+  // their cost is exact and lowers c* before any other branch is refined.
+  void keep_cheapest(const std::vector<Outcome>& outs, std::vector<Next>& next) const {
+    std::stable_sort(next.begin(), next.end(), [](const Next& x, const Next& y) {
+      return std::make_pair(!x.plan.empty(), x.estimate) < std::make_pair(!y.plan.empty(), y.estimate);
+    });
+    const std::size_t keep = static_cast<std::size_t>(std::max(1, opt_.max_children));
+    std::vector<Next> kept;
+    std::size_t doing = 0;
+    for (Next& n : next) {
+      const bool replans = outs[n.index].refinement.replan;
+      if (replans || doing++ < keep) kept.push_back(std::move(n));
+    }
+    next = std::move(kept);
+  }
   void prune(int v, const TreeAction& a, double b) {
     tree_.add_dead_edge(v, a, b, EdgeStatus::kPruned, "cost so far plus bound reaches c*");
     ++result_.pruned;

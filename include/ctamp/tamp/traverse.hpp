@@ -72,7 +72,9 @@ struct TraverseOptions {
   /// loaded machine explores the same tree. On exhaustion the best plan so far
   /// is returned (or a failure with reason kBudget).
   int max_attempts = 1000;
-  /// Alternatives kept per refine call: the cheapest ones (>= 1).
+  /// Alternatives kept per refine call among the refinements that do the
+  /// action: the cheapest ones (>= 1). Those that replan (an object moved out
+  /// of the way first) are all kept, each a branch of its own.
   int max_children = 3;
   /// The outer wall-clock limit and the caller's stop flag.
   Termination stop;

@@ -162,10 +162,18 @@ class DriveSkill : public BuiltinSkill {
     const Eigen::Vector2d p = e_.location_pose(a.args[0]).head<2>();
     return {0.0, StandArea{p, p, 0.0}};
   }
+  // The detour (or the clear path) ends the step; each move aside of what is
+  // in the way is an outcome of its own that ends short of the location, and
+  // the root search plans on from it.
   SkillResult refine(SkillContext&, const WorldState& s, const TreeAction& a, double budget) override {
-    Branch drive = e_.drive_to(State(s, e_.context_node), a.args[0], e_.context_node, budget);
+    std::vector<Branch> moves;
+    Branch drive = e_.drive_to(State(s, e_.context_node), a.args[0], e_.root_relocations, budget, moves);
     const FailureReason failure = drive.failure;
     SkillResult r = outcomes_of(std::move(drive), {});
+    for (Branch& m : moves) {
+      r.outcomes.push_back({m.cost, std::move(m.actions), std::move(m.end), std::move(m.moved), m.node});
+      r.outcomes.back().replan = true;
+    }
     if (r.outcomes.empty()) r.reason = failure;
     return r;
   }

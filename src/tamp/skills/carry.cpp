@@ -63,9 +63,9 @@ Eigen::VectorXd Engine::location_pose(const std::string& location) const {
   return target;
 }
 
-Branch Engine::drive_to(const State& s, const std::string& location, int parent, double budget) {
+Branch Engine::drive_to(const State& s, const std::string& location, int depth, double budget, std::vector<Branch>& moves) {
   incumbent_ = budget;
-  return refine_move(s, location_pose(location), 0, 0.0, parent, location);
+  return drive_step(s, location_pose(location), depth, location, moves);
 }
 
 }  // namespace ctamp::tamp::detail

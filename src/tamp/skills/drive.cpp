@@ -1,6 +1,9 @@
-// The move-base skill as Traverse refines it: the lazy query bounds the
-// edge and names the movables in its way; the full query is the detour;
-// each blocker opens relocation branches, each refined again from its state.
+// The move-base skill: the lazy query bounds the edge and names the movables
+// in its way; the full query is the detour; each blocker opens relocation
+// branches. A drive of the root plan (drive_step) hands them to Traverse as
+// KTree edges of their own, each refined on from its state by the root search
+// (Castaman et al., Algorithm 2: TP(v, s), TP(s, goal)); a drive inside a
+// skill (to a stance, SkillContext::drive) refines them on itself (refine_move).
 #include "../engine.hpp"
 
 namespace ctamp::tamp::detail {
@@ -8,10 +11,26 @@ namespace ctamp::tamp::detail {
 Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int depth, double cost_so_far, int parent,
                            const std::string& target_name) {
   Branch best;
+  const std::optional<motion::RobotMotionResult> lazy = direct_drive(s, target, depth, cost_so_far, parent, target_name, best);
+  if (lazy) refine_routes(s, *lazy, target, parent, cost_so_far, depth, target_name, best, nullptr);
+  return best;
+}
+
+Branch Engine::drive_step(const State& s, const Eigen::VectorXd& target, int depth, const std::string& target_name,
+                          std::vector<Branch>& moves) {
+  Branch best;
+  const std::optional<motion::RobotMotionResult> lazy = direct_drive(s, target, depth, 0.0, s.export_node, target_name, best);
+  if (lazy) refine_routes(s, *lazy, target, s.export_node, 0.0, depth, target_name, best, &moves);
+  return best;
+}
+
+std::optional<motion::RobotMotionResult> Engine::direct_drive(const State& s, const Eigen::VectorXd& target, int depth,
+                                                              double cost_so_far, int parent, const std::string& target_name,
+                                                              Branch& best) {
   std::string why;
   if (out_of_budget(why)) {
     failures_.push_back(why);
-    return best;
+    return std::nullopt;
   }
   auto m = motion_for(s);
   const double carried = carried_mass(s);
@@ -19,38 +38,27 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
   if (!lazy.exact()) {
     // Among the fixed objects alone, with nothing carried, no way exists: no
     // object moved can open one, so the step has none.
-    if (depth == 0 && lazy.status == motion::MotionStatus::kNoPath && s.held.empty()) best.failure = FailureReason::kProven;
+    if (lazy.status == motion::MotionStatus::kNoPath && s.held.empty()) best.failure = FailureReason::kProven;
     failures_.push_back("no path to " + target_name + " even ignoring movable objects (" + motion::to_string(lazy.status) + ")");
-    return best;
+    return std::nullopt;
   }
   // Prune: even the optimistic path cannot beat the incumbent.
   if (cost_so_far + lazy.effort >= incumbent_) {
     trace("depth %d: prune edge (%.2f + lazy %.2f >= c* %.2f)", depth, cost_so_far, lazy.effort, incumbent_);
     ++sol_.stats.branches_pruned;
-    return best;
+    return std::nullopt;
   }
-  const bool blocked_by_movables = !lazy.blocking.empty();
-  if (!blocked_by_movables) {
+  if (lazy.blocking.empty()) {
     // The lazy path touches no movable object: it is the real path.
-    best.cost = lazy.effort;
-    SolvedAction a{"move-base", {"current", target_name}, lazy.trajectory.duration(), lazy.effort, lazy.path, lazy.trajectory, {}, Isometry::Identity()};
-    best.actions.push_back(std::move(a));
-    best.end = moved_to(s, lazy.path.back());
-    best.node = add_node("at " + target_name, cost_so_far + best.cost, parent, "move-base");
-    incumbent_ = std::min(incumbent_, cost_so_far + best.cost);
-    return best;
+    take_drive(lazy, s, cost_so_far, parent, "at " + target_name, target_name, best);
+    return std::nullopt;
   }
   // The detour, with full collision checking. In effort mode one that cannot
   // beat c* is not wanted (the baseline needs to know whether one exists).
   auto full = query(*m, motion::Group::kBase, s.q, target, CheckMode::kAll, carried, -1.0,
                     opt_.mode == Mode::kBlockedOnly ? kInf : incumbent_ - cost_so_far);
   if (full.exact()) {
-    best.cost = full.effort;
-    SolvedAction a{"move-base", {"current", target_name}, full.trajectory.duration(), full.effort, full.path, full.trajectory, {}, Isometry::Identity()};
-    best.actions.push_back(std::move(a));
-    best.end = moved_to(s, full.path.back());
-    best.node = add_node("at " + target_name + " (detour)", cost_so_far + best.cost, parent, "move-base");
-    incumbent_ = std::min(incumbent_, cost_so_far + best.cost);
+    take_drive(full, s, cost_so_far, parent, "at " + target_name + " (detour)", target_name, best);
   } else if (full.status == motion::MotionStatus::kTooLong) {
     trace("depth %d: prune the detour (every path is too long to beat c* %.2f)", depth, incumbent_);
     ++sol_.stats.branches_pruned;
@@ -59,15 +67,32 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
   }
   // Manipulation branches: in effort mode always (the paper's point), in the
   // baseline only when the detour failed.
-  if (opt_.mode == Mode::kBlockedOnly && full.exact()) return best;
-  if (depth >= opt_.max_relocations) return best;
+  if (opt_.mode == Mode::kBlockedOnly && full.exact()) return std::nullopt;
+  if (depth >= opt_.max_relocations) return std::nullopt;
   if (!s.held.empty()) {
     // The hand is full: nothing in the way can be picked up.
     failures_.push_back("carrying " + s.held + " to " + target_name + ": no relocation of what is in the way with the hand full");
-    return best;
+    return std::nullopt;
   }
-  refine_routes(s, lazy, target, parent, cost_so_far, depth, target_name, best);
-  return best;
+  return lazy;
+}
+
+void Engine::take_drive(const motion::RobotMotionResult& path, const State& s, double cost_so_far, int parent,
+                        const std::string& label, const std::string& target_name, Branch& best) {
+  best.cost = path.effort;
+  best.actions.push_back({"move-base", {"current", target_name}, path.trajectory.duration(), path.effort, path.path,
+                          path.trajectory, {}, Isometry::Identity()});
+  best.end = moved_to(s, path.path.back());
+  best.node = add_node(label, cost_so_far + best.cost, parent, "move-base");
+  incumbent_ = std::min(incumbent_, cost_so_far + best.cost);
+}
+
+bool Engine::worth_going_on(const Branch& moved, const Eigen::VectorXd& target, int depth, double cost_so_far) {
+  const double bound = effort_bound(moved.end.q, target);
+  if (cost_so_far + moved.cost + bound < incumbent_) return true;
+  trace("depth %d: prune moving aside (%.2f + %.2f + bound %.2f >= c* %.2f)", depth, cost_so_far, moved.cost, bound, incumbent_);
+  ++sol_.stats.branches_pruned;
+  return false;
 }
 
 void Engine::refine_after_moves(std::vector<Branch> moves, const Eigen::VectorXd& target, int depth, double cost_so_far,
@@ -76,12 +101,7 @@ void Engine::refine_after_moves(std::vector<Branch> moves, const Eigen::VectorXd
     return a.cost + base_bound(a.end.q, target) < b.cost + base_bound(b.end.q, target);
   });
   for (Branch& moved : moves) {
-    if (cost_so_far + moved.cost + effort_bound(moved.end.q, target) >= incumbent_) {
-      trace("depth %d: prune moving aside (%.2f + %.2f + bound %.2f >= c* %.2f)", depth, cost_so_far, moved.cost,
-            effort_bound(moved.end.q, target), incumbent_);
-      ++sol_.stats.branches_pruned;
-      continue;
-    }
+    if (!worth_going_on(moved, target, depth, cost_so_far)) continue;
     Branch rest = refine_move(moved.end, target, depth + 1, cost_so_far + moved.cost, moved.node, target_name);
     trace("depth %d: moved aside for %.2f, then the rest %.2f (c* %.2f)", depth, moved.cost, rest.cost, incumbent_);
     if (rest.cost == kInf) continue;
@@ -108,9 +128,13 @@ void Engine::refine_after_moves(std::vector<Branch> moves, const Eigen::VectorXd
 // another route: the lazy query again with those objects as walls, up to
 // kRoutes in all. SolverOptions::other_routes more where moves were found but
 // none paid, with every object tried as a wall. A route past no other movable
-// is the detour, planned by the caller.
+// is the detour, planned by the caller. With `steps` (a drive that is a step
+// of the root plan) the moves are not refined on here but handed back, each
+// a KTree edge of its own; whether they pay is then Traverse's to find, so
+// the other routes are tried whenever asked for.
 void Engine::refine_routes(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
-                           int parent, double cost_so_far, int depth, const std::string& target_name, Branch& best) {
+                           int parent, double cost_so_far, int depth, const std::string& target_name, Branch& best,
+                           std::vector<Branch>* steps) {
   // Moving anything costs at least a grasp and a release, or making and breaking contact.
   const double least_move = effort_->action(motion::DiscreteAction::kGrasp) + effort_->action(motion::DiscreteAction::kRelease);
   RouteWalls walls;
@@ -121,7 +145,13 @@ void Engine::refine_routes(const State& s, const motion::RobotMotionResult& lazy
     const double before = best.cost;
     std::vector<Branch> moves = blocker_moves(s, route, target, parent, cost_so_far, depth, walls);
     const bool none = moves.empty();
-    refine_after_moves(std::move(moves), target, depth, cost_so_far, target_name, best);
+    if (steps) {
+      // Each move a step of its own: the root search refines the drive on from where it ends.
+      for (Branch& m : moves)
+        if (worth_going_on(m, target, depth, cost_so_far)) steps->push_back(std::move(m));
+    } else {
+      refine_after_moves(std::move(moves), target, depth, cost_so_far, target_name, best);
+    }
     if (best.cost < before) return;
     const bool past_stuck = none && walls.stuck.size() > stuck_before && r + 1 < kRoutes;
     const bool past_tried = others > 0 && walls.tried.size() > tried_before;
