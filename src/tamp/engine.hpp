@@ -70,10 +70,14 @@ class Engine : public SkillContext {
   }
 
   // The shipped domain's skills (skills/builtin.cpp) call these.
-  // `alternatives` (if given) receives every branch refined, the best among them.
-  Branch fetch(const State& s, const std::string& target, int parent, std::vector<Branch>* alternatives = nullptr);
+  // `alternatives` (if given) receives every branch refined, the best among
+  // them; `budget`: none dearer than it is wanted (Traverse's c* less the
+  // cost so far), so the drives and stances inside are pruned against it.
+  Branch fetch(const State& s, const std::string& target, int parent, std::vector<Branch>* alternatives = nullptr,
+               double budget = kInf);
   Branch stow(const State& s, int parent);
-  Branch place_on(const State& s, const std::string& surface, int parent, std::vector<Branch>* alternatives = nullptr);
+  Branch place_on(const State& s, const std::string& surface, int parent, std::vector<Branch>* alternatives = nullptr,
+                  double budget = kInf);
   // The root plan's drive to a location: drive_step from `depth` relocations
   // on the branch, none of its parts dearer than `budget` (c* less the cost so far).
   Branch drive_to(const State& s, const std::string& location, int depth, double budget, std::vector<Branch>& moves);
@@ -119,7 +123,7 @@ class Engine : public SkillContext {
   Solution run_after(const Branch& prefix, double incumbent, Clock::time_point t0);
   // `only`: every place on that surface; else on any surface or the floor.
   Branch carry_and_put_down(const State& s, const Isometry& obj_in_tool, const io::Surface* only = nullptr,
-                            std::vector<Branch>* alternatives = nullptr);
+                            std::vector<Branch>* alternatives = nullptr, double budget = kInf);
   // put_down's steps (alternatives/put_down.cpp).
   // The replaced plan's release postures swung round the first arm joint: (object pose, configuration) pairs.
   std::vector<std::pair<Isometry, Eigen::VectorXd>> release_postures(const State& s, const Isometry& obj_in_tool,

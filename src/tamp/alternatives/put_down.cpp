@@ -181,7 +181,7 @@ struct Engine::CarryStance {
 // holds it in the same grasp; the robot drives there carrying it, places it
 // and tucks. The nearest stances are refined; the cheapest plan wins.
 Branch Engine::carry_and_put_down(const State& s, const Isometry& obj_in_tool, const io::Surface* only,
-                                  std::vector<Branch>* alternatives) {
+                                  std::vector<Branch>* alternatives, double budget) {
   Branch best;
   const std::string obj = s.held;
   const io::SceneObject* so = sc_.scene.find_object(obj);
@@ -192,13 +192,16 @@ Branch Engine::carry_and_put_down(const State& s, const Isometry& obj_in_tool, c
   });
   int refined = 0;
   std::string last;
+  // A put-down costs at least its release: the drive there must beat c* by that.
+  const double cap = budget - release_effort();
   for (const CarryStance& st : stances) {
-    if (refined >= 3 || (best.cost < kInf && effort_bound(s.q, st.base.q) >= best.cost)) break;
+    const double beat = std::min(best.cost, cap);
+    if (refined >= 3 || (beat < kInf && effort_bound(s.q, st.base.q) >= beat)) break;
     std::string why;
     if (out_of_budget(why)) break;
     ++refined;
     auto rm = motion_for(s);
-    auto drive = query(*rm, motion::Group::kBase, s.q, st.base.q.head<3>(), CheckMode::kAll, so->mass);
+    auto drive = query(*rm, motion::Group::kBase, s.q, st.base.q.head<3>(), CheckMode::kAll, so->mass, -1.0, cap);
     if (!drive.exact()) {
       last = "no drive there carrying it (" + motion::to_string(drive.status) + ")";
       continue;

@@ -64,9 +64,9 @@ class PickSkill : public BuiltinSkill {
     const Eigen::Vector2d p = s.poses.at(a.args[0]).translation().head<2>();
     return {e_.grasp_effort(), first ? StandArea{p, p, kPickRadius} : workspace()};
   }
-  SkillResult refine(SkillContext&, const WorldState& s, const TreeAction& a, double) override {
+  SkillResult refine(SkillContext&, const WorldState& s, const TreeAction& a, double budget) override {
     return with_alternatives([&](std::vector<Branch>* alts) {
-      return e_.fetch(State(s, e_.context_node), a.args[0], e_.context_node, alts);
+      return e_.fetch(State(s, e_.context_node), a.args[0], e_.context_node, alts, budget);
     });
   }
   // An object in the way is picked up, carried to a free placement and put down.
@@ -119,10 +119,10 @@ class PlaceSkill : public BuiltinSkill {
     }
     return {e_.release_effort(), workspace()};
   }
-  SkillResult refine(SkillContext& c, const WorldState& s, const TreeAction& a, double) override {
+  SkillResult refine(SkillContext& c, const WorldState& s, const TreeAction& a, double budget) override {
     if (std::string why = too_small(c, a.args[0], a.args[1]); !why.empty()) return {{}, FailureReason::kProven, why};
     return with_alternatives([&](std::vector<Branch>* alts) {
-      return e_.place_on(State(s, e_.context_node), a.args[1], e_.context_node, alts);
+      return e_.place_on(State(s, e_.context_node), a.args[1], e_.context_node, alts, budget);
     });
   }
 

@@ -35,14 +35,15 @@ Branch Engine::stow(const State& s, int parent) {
   return b;
 }
 
-Branch Engine::place_on(const State& s, const std::string& surface, int parent, std::vector<Branch>* alternatives) {
+Branch Engine::place_on(const State& s, const std::string& surface, int parent, std::vector<Branch>* alternatives,
+                        double budget) {
   const io::Surface* sf = nullptr;
   for (const io::Surface& x : sc_.scene.surfaces) sf = x.name == surface ? &x : sf;
   robot::KinematicsData data = sc_.model->make_data();
   robot::forward_kinematics(*sc_.model, s.q, data);
   const Isometry obj_in_tool = data.link_poses[sc_.groups.tool_link].inverse() * s.poses.at(s.held);
   const std::string obj = s.held;
-  Branch b = carry_and_put_down(s, obj_in_tool, sf, alternatives);
+  Branch b = carry_and_put_down(s, obj_in_tool, sf, alternatives, budget);
   if (b.cost == kInf) return b;
   if (!alternatives) {
     b.node = add_node(obj + " on " + surface, b.cost, parent, "place(" + obj + ")");

@@ -92,7 +92,8 @@ bool Engine::grasp_from(const std::string& target, const robot::BaseSample& cand
 // pose from which a grasp of the target is reachable (Traverse over the base
 // motion), clear what occludes the arm's lazy path to the grasp, then grasp.
 // The branch ends holding the target with the arm at the grasp.
-Branch Engine::fetch(const State& s, const std::string& target, int parent, std::vector<Branch>* alternatives) {
+Branch Engine::fetch(const State& s, const std::string& target, int parent, std::vector<Branch>* alternatives,
+                     double budget) {
   Branch best;
   const io::SceneObject* to = sc_.scene.find_object(target);
   if (!to || !to->graspable) {
@@ -121,6 +122,7 @@ Branch Engine::fetch(const State& s, const std::string& target, int parent, std:
   // and a budget left unused proves nothing.
   constexpr int kFetchRounds = 4;
   bool any_sampled = false;
+  int pruned = 0;  // base poses too far to beat the best fetch or c*
   for (int round = 0; round < kFetchRounds && best.cost == kInf; ++round) {
     std::string why;
     if (out_of_budget(why)) break;
@@ -137,11 +139,14 @@ Branch Engine::fetch(const State& s, const std::string& target, int parent, std:
     });
     for (const auto& cand : bases) {
       if (out_of_budget(why)) break;
-      if (best.cost < kInf && effort_bound(s.q, cand.q) >= best.cost) {
+      // A grasp follows the drive: it must beat the best fetch, and c* by a grasp.
+      const double beat = std::min(best.cost, budget - grasp_effort());
+      if (beat < kInf && effort_bound(s.q, cand.q) >= beat) {
         ++sol_.stats.branches_pruned;
+        ++pruned;
         continue;
       }
-      incumbent_ = best.cost;
+      incumbent_ = beat;
       Branch drive = refine_move(s, cand.q.head<3>(), 0, 0.0, parent, "grasp pose of " + target);
       if (drive.cost == kInf) continue;
       if (!grasp_from(target, cand, drive)) continue;
@@ -154,7 +159,8 @@ Branch Engine::fetch(const State& s, const std::string& target, int parent, std:
     failures_.push_back("no base pose reaches a grasp of " + target + " (none sampled in " + std::to_string(kFetchRounds) +
                         " rounds)");
   } else if (best.cost == kInf) {
-    failures_.push_back("no way to grasp " + target);
+    failures_.push_back("no way to grasp " + target +
+                        (pruned > 0 ? " (" + std::to_string(pruned) + " base poses too far to beat c*)" : ""));
   }
   return best;
 }
