@@ -81,6 +81,7 @@ nlohmann::json solution_json(const io::LoadedScene& scene, const tamp::Solution&
                 {"ktree_nodes", s.ktree_nodes},           {"branches_pruned", s.branches_pruned},
                 {"reused_edges", s.reused_edges},         {"cached_queries", s.cached_queries},
                 {"task_groundings", s.task_groundings},   {"refinements", s.refinements},
+                {"reswept_motions", s.reswept_motions},
                 {"task_seconds", s.task_seconds},         {"motion_seconds", s.motion_seconds},
                 {"total_seconds", s.total_seconds}};
   return j;

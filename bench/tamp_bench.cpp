@@ -75,6 +75,7 @@ struct Run {
   bool exception = false;
   double seconds = 0, effort = kInf, path_len = 0;
   int n_moved = 0, motion_queries = 0;
+  int reswept = 0;  // motions of the plan the swept check found grazing, planned again
   std::string moved, message;
   std::vector<std::string> anomalies;  // what looked wrong in this solve
   bool solved() const { return !exception && status == tamp::Status::kSolved; }
@@ -114,6 +115,7 @@ Run run_solver(const io::LoadedScene& ls, tamp::Mode mode, int max_rel, std::uin
     r.n_moved = static_cast<int>(s.moved_objects.size());
     for (const auto& m : s.moved_objects) r.moved += (r.moved.empty() ? "" : " ") + m;
     r.motion_queries = s.stats.motion_queries;
+    r.reswept = s.stats.reswept_motions;
     r.message = s.message;
     for (const auto& a : s.actions) {
       if (a.name != "move-base") continue;
@@ -323,7 +325,7 @@ Run solve_isolated(const io::LoadedScene& ls, const Instance& in, tamp::Mode mod
     out.precision(17);
     out << "status\t" << static_cast<int>(r.status) << "\nexception\t" << r.exception << "\nseconds\t" << r.seconds
         << "\neffort\t" << (std::isfinite(r.effort) ? r.effort : -1.0) << "\npath_len\t" << r.path_len << "\nn_moved\t"
-        << r.n_moved << "\nqueries\t" << r.motion_queries << "\nmoved\t" << esc(r.moved) << "\nmessage\t" << esc(r.message)
+        << r.n_moved << "\nqueries\t" << r.motion_queries << "\nreswept\t" << r.reswept << "\nmoved\t" << esc(r.moved) << "\nmessage\t" << esc(r.message)
         << "\n";
     for (const auto& a : r.anomalies) out << "anomaly\t" << esc(a) << "\n";
     const std::string text = out.str();
@@ -357,6 +359,7 @@ Run solve_isolated(const io::LoadedScene& ls, const Instance& in, tamp::Mode mod
     if (k == "path_len") r.path_len = std::stod(v);
     if (k == "n_moved") r.n_moved = std::stoi(v);
     if (k == "queries") r.motion_queries = std::stoi(v);
+    if (k == "reswept") r.reswept = std::stoi(v);
     if (k == "moved") r.moved = unesc(v);
     if (k == "message") r.message = unesc(v);
     if (k == "anomaly") r.anomalies.push_back(unesc(v));
@@ -572,6 +575,7 @@ int main(int argc, char** argv) {
            "message\n";
   }
   std::vector<Anomaly> anomalies;
+  int reswept = 0, reswept_solves = 0;  // the swept check's grazes, planned again
   std::vector<std::string> notes;
   auto dump = [&](const Instance& in, const std::vector<Box>& boxes, const std::string& tag) {
     if (dump_dir.empty()) return std::string();
@@ -648,6 +652,8 @@ int main(int argc, char** argv) {
     }
     std::fprintf(stderr, "\n");
     for (const auto& r : runs) {
+      reswept += r.reswept;
+      reswept_solves += r.reswept > 0 ? 1 : 0;
       for (const auto& a : r.anomalies) {
         anomalies.push_back({where + " " + r.label, a, dump(in, r.label == "exh:closed" ? in.closed_boxes : in.boxes,
                                                           r.label == "exh:closed" ? "_closed" : "")});
@@ -708,6 +714,8 @@ int main(int argc, char** argv) {
                 cell(median(g.moved_e), 1).c_str(), cell(median(g.moved_b), 1).c_str());
   }
   std::printf("# total %.0f s\n", total);
+  std::printf("# motions of plans found grazing something between waypoints (swept check), planned again: %d in %d solves\n",
+              reswept, reswept_solves);
   if (!notes.empty()) {
     std::printf("# notes:\n");
     for (const auto& n : notes) std::printf("#   %s\n", n.c_str());

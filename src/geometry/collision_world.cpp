@@ -510,6 +510,11 @@ void CollisionWorld::detach(const std::string& name, const std::vector<Isometry>
   impl_->add_to_manager(o);
 }
 
+std::pair<int, Isometry> CollisionWorld::attachment(const std::string& name) const {
+  const Impl::Object& o = impl_->get(name);
+  return {o.attached_link, o.attach_offset};
+}
+
 std::vector<std::string> CollisionWorld::attached() const {
   std::vector<std::string> out;
   for (const auto& o : impl_->objects) {
@@ -647,6 +652,25 @@ std::vector<std::string> CollisionWorld::touching_movables(const std::vector<Iso
 
 double CollisionWorld::clearance(const std::vector<Isometry>& link_poses, CheckMode mode) const {
   if (robot_in_collision(link_poses, mode)) return 0.0;
+  return distance_to(link_poses, mode);
+}
+
+void CollisionWorld::part_distances(const std::vector<Isometry>& link_poses, CheckMode mode,
+                                    std::vector<std::pair<int, double>>& out) const {
+  impl_->pose_robot(link_poses);
+  out.clear();
+  auto measure = [&](fcl::CollisionObjectd* part, int link) {
+    double best = std::numeric_limits<double>::infinity();
+    impl_->static_mgr.distance(part, &best, &Impl::distance_cb);
+    if (mode == CheckMode::kAll && best > 0.0) impl_->movable_mgr.distance(part, &best, &Impl::distance_cb);
+    out.emplace_back(link, best);
+  };
+  for (const auto& b : impl_->bodies) measure(b.fcl.get(), b.spec.link);
+  for (int slot : impl_->attached_slots) measure(impl_->objects[slot]->fcl.get(), impl_->objects[slot]->attached_link);
+}
+
+double CollisionWorld::distance_to(const std::vector<Isometry>& link_poses, CheckMode mode) const {
+  impl_->pose_robot(link_poses);
   double best = std::numeric_limits<double>::infinity();
   impl_->any_part([&](fcl::CollisionObjectd* part) {
     impl_->static_mgr.distance(part, &best, &Impl::distance_cb);

@@ -410,11 +410,19 @@ RobotMotionResult RobotMotion::plan(Group group, const Eigen::VectorXd& q_start,
   if (mr.status == MotionStatus::kInvalidStart) r.collision = collision_at(q_start, mode);
   if (mr.status == MotionStatus::kInvalidGoal) r.collision = collision_at(insert(group, q.goal, q_start), mode);
   if (!mr.exact()) return r;
-  for (const Eigen::VectorXd& s : mr.path) r.path.push_back(insert(group, s, q_start));
-  r.trajectory = time_parameterize(mr.path, timing(group));
+  take_path(r, group, mr.path, q_start, mode, effort, context, contact_step);
+  sweep(r, group, q_start, mode, q, fn, effort, context, contact_step);
+  return r;
+}
+
+void RobotMotion::take_path(RobotMotionResult& r, Group group, const std::vector<Eigen::VectorXd>& path,
+                            const Eigen::VectorXd& q_start, geometry::CheckMode mode, const EffortModel& effort,
+                            const MotionContext& context, double contact_step) const {
+  r.path.clear();
+  for (const Eigen::VectorXd& s : path) r.path.push_back(insert(group, s, q_start));
+  r.trajectory = time_parameterize(path, timing(group));
   r.effort = effort.motion(r.trajectory, context);
   if (mode == geometry::CheckMode::kStaticOnly) r.blocking = movables_along(r.path, contact_step);
-  return r;
 }
 
 std::string RobotMotion::collision_at(const Eigen::VectorXd& q, geometry::CheckMode mode) const {

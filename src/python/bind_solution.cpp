@@ -69,6 +69,7 @@ void bind_solution(py::module_& m) {
         d["cached_queries"] = s.stats.cached_queries;
         d["task_groundings"] = s.stats.task_groundings;
         d["refinements"] = s.stats.refinements;
+        d["reswept_motions"] = s.stats.reswept_motions;
         d["total_seconds"] = s.stats.total_seconds;
         return d;
       })

@@ -64,6 +64,26 @@ std::vector<Eigen::VectorXd> densify(const Eigen::VectorXd& a, const Eigen::Vect
 std::string plan_conflict(const io::LoadedScene& ls, motion::RobotMotion& rm, std::string held, Eigen::VectorXd q,
                           const std::vector<SolvedAction>& a, const PlanCheck& check) {
   robot::KinematicsData data = ls.model->make_data();
+  return replay_plan(ls, rm, std::move(held), std::move(q), a, check,
+                     [&](std::size_t i, const motion::RobotMotion& m, Eigen::VectorXd& at) -> std::string {
+                       const SolvedAction& act = a[i];
+                       for (std::size_t k = i == check.begin ? check.next_waypoint : 1; k < act.path.size(); ++k) {
+                         for (const auto& p : densify(at, act.path[k], check.step)) {
+                           if (m.valid(p, geometry::CheckMode::kAll, false)) continue;
+                           robot::forward_kinematics(*ls.model, p, data);
+                           const auto hit = m.world().touching_movables(data.link_poses);
+                           const std::string who = hit.empty() ? "a static obstacle" : hit.front();
+                           return "action " + std::to_string(i) + " (" + act.name + ") would collide with " + who;
+                         }
+                         at = act.path[k];
+                       }
+                       return "";
+                     });
+}
+
+std::string replay_plan(const io::LoadedScene& ls, motion::RobotMotion& rm, std::string held, Eigen::VectorXd q,
+                        const std::vector<SolvedAction>& a, const PlanCheck& check, const MotionVisit& visit) {
+  robot::KinematicsData data = ls.model->make_data();
   auto fk = [&](const Eigen::VectorXd& c) -> const std::vector<geometry::Isometry>& {
     robot::forward_kinematics(*ls.model, c, data);
     return data.link_poses;
@@ -82,16 +102,7 @@ std::string plan_conflict(const io::LoadedScene& ls, motion::RobotMotion& rm, st
         if (without->world().has_object(name)) without->world().remove_object(name);
       }
       if (without) m = without.get();
-      for (std::size_t k = i == check.begin ? check.next_waypoint : 1; k < act.path.size(); ++k) {
-        for (const auto& p : densify(q, act.path[k], check.step)) {
-          if (!m->valid(p, geometry::CheckMode::kAll, false)) {
-            const auto hit = m->world().touching_movables(fk(p));
-            const std::string who = hit.empty() ? "a static obstacle" : hit.front();
-            return "action " + std::to_string(i) + " (" + act.name + ") would collide with " + who;
-          }
-        }
-        q = act.path[k];
-      }
+      if (std::string why = visit(i, *m, q); !why.empty()) return why;
       if (act.slide && rm.world().has_object(act.object)) rm.world().set_pose(act.object, act.object_pose);
     } else if (act.name == "pick") {
       if (!held.empty()) return "the gripper holds " + held + " at the pick of " + act.object;

@@ -21,19 +21,24 @@ std::uint64_t Engine::query_key(const motion::RobotMotion& m, motion::Group g, c
   return f.value();
 }
 
+motion::MotionQuery Engine::query_options(double share) const {
+  motion::MotionQuery q;
+  q.planner = opt_.planner;
+  q.termination = deadline_.sub(share);
+  // The work budget binds first on an idle machine; the clock is the outer limit.
+  const double work = static_cast<double>(opt_.query_checks) * (opt_.query_time > 0 ? share / opt_.query_time : 1.0);
+  q.termination.set_max_expansions(opt_.query_checks ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(work)) : 0);
+  return q;
+}
+
 motion::RobotMotionResult Engine::query(const motion::RobotMotion& m, motion::Group g, const Eigen::VectorXd& from,
                                         const Eigen::VectorXd& goal, CheckMode mode, double carried, double seconds,
                                         double max_effort) {
   ++queries_;
   ++sol_.stats.motion_queries;
   if (mode == CheckMode::kStaticOnly) ++sol_.stats.lazy_queries;
-  motion::MotionQuery q;
-  q.planner = opt_.planner;
   const double share = seconds > 0 ? std::min(seconds, opt_.query_time) : opt_.query_time;
-  q.termination = deadline_.sub(share);
-  // The work budget binds first on an idle machine; the clock is the outer limit.
-  const double work = static_cast<double>(opt_.query_checks) * (opt_.query_time > 0 ? share / opt_.query_time : 1.0);
-  q.termination.set_max_expansions(opt_.query_checks ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(work)) : 0);
+  motion::MotionQuery q = query_options(share);
   // A base motion of length L lasts at least L over the top speed, and costs
   // at least the effort of that long in place (EffortModel::dwell): one longer
   // than `max_effort` allows is not wanted, and the grid may prove every path so.

@@ -214,6 +214,10 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
     }
   }
   sol_.ktree[s0.export_node].on_solution = true;
+  double swept_change = 0.0;
+  if (std::string why = sweep_plan(start, sol_.actions, swept_change); !why.empty()) {
+    return finish(Status::kLimitReached, "the plan found cannot be kept: " + why, t0);
+  }
   const State& end = tree.node(r.goal_node).state;
   sol_.final_state = final_state_of(end);
   const auto missed = unmet(goal_, sc_.scene, check_state(end));
@@ -223,7 +227,7 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
     for (const auto& x : missed) m += (m.empty() ? "" : "; ") + x;
     return finish(Status::kUnsolvable, "the refined plan misses the goal: " + m, t0);
   }
-  sol_.total_effort = r.cost;
+  sol_.total_effort = r.cost + swept_change;
   return finish(Status::kSolved, r.edges.empty() ? "the goal holds at the start" : "", t0);
 }
 

@@ -49,6 +49,7 @@ void add_stats(SolverStats& to, const SolverStats& from) {
   to.cached_queries += from.cached_queries;
   to.task_groundings += from.task_groundings;
   to.refinements += from.refinements;
+  to.reswept_motions += from.reswept_motions;
   to.task_seconds += from.task_seconds;
   to.motion_seconds += from.motion_seconds;
 }
@@ -73,8 +74,9 @@ Solution Session::solve(const io::LoadedScene& scene, const SolverOptions& optio
   SolverOptions rest = options;
   if (limited) rest.time_limit = left;
   Solution best = run_engine(scene, rest, have ? base.total_effort : detail::kInf, memory(Mode::kEffort), trees_->queries);
-  // Nothing cheaper than the baseline's plan: that plan is the answer.
-  if (best.status != Status::kSolved && have) std::swap(best, base);
+  // Nothing cheaper than the baseline's plan: that plan is the answer (also
+  // when the effort plan's motions, swept after it was found, came to more).
+  if (have && (best.status != Status::kSolved || best.total_effort > base.total_effort)) std::swap(best, base);
   add_stats(best.stats, base.stats);
   best.stats.total_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return best;

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "ctamp/motion/robot_motion.hpp"
@@ -36,6 +37,9 @@ struct QueryCache {
   };
   std::unordered_map<std::uint64_t, std::vector<Kept>> by_layer;
   std::map<std::string, std::shared_ptr<const task::GroundTask>> groundings;
+  // Motions the swept check found clear, by their path and world: the effort
+  // search's plan shares most of its motions with the baseline's.
+  std::unordered_set<std::uint64_t> swept_clear;
 };
 
 // The root search's KTree, the branch refined on each of its edges (by

@@ -97,6 +97,8 @@ class CollisionWorld {
   void detach(const std::string& object, const std::vector<Isometry>& link_poses);
   /// The attached objects' names.
   std::vector<std::string> attached() const;
+  /// The link `name` is attached to (-1: none) and its pose in that link's frame.
+  std::pair<int, Isometry> attachment(const std::string& name) const;
   /// Adds every object (name, shape, pose, movable, where it is attached) to
   /// `f`: equal worlds (the robot aside) give equal fingerprints.
   void fingerprint(Fingerprint& f) const;
@@ -124,6 +126,14 @@ class CollisionWorld {
   std::vector<std::string> touching_movables(const std::vector<Isometry>& link_poses) const;
   /// Smallest distance between the robot and the objects of `mode` (m); negative or 0 when in contact.
   double clearance(const std::vector<Isometry>& link_poses, CheckMode mode) const;
+  /// The same without the collision test first: 0 both where the robot
+  /// touches and where it penetrates (cheaper where it is usually clear).
+  double distance_to(const std::vector<Isometry>& link_poses, CheckMode mode) const;
+  /// Per part of the robot (each body, then each carried object): the link it
+  /// moves with and its smallest distance to the objects of `mode` (m; 0 where
+  /// it touches or penetrates one), into `out`.
+  void part_distances(const std::vector<Isometry>& link_poses, CheckMode mode,
+                      std::vector<std::pair<int, double>>& out) const;
 
   /// Walks a path s in [0, 1] at `steps + 1` evenly spaced samples (poses from `at(s, out)`)
   /// and returns the movable objects hit, in the order the path meets them,

@@ -59,6 +59,17 @@ struct MotionQuery {
   /// bound (a time budget times the top speed) saves the search for detours
   /// that could not pay.
   double max_length = std::numeric_limits<double>::infinity();
+  /// RobotMotion queries: the swept check of an exact path (swept_check.hpp)
+  /// lets no penetration deeper than this through between its waypoints (m);
+  /// 0: off, the samples at `resolution` alone. Off by default: it costs a
+  /// clearance query per step (about 170 per arm motion beside a table, which
+  /// made tamp_bench's table and transport solves 3-4 times as long when every
+  /// query had it), so the engine sweeps the motions of the plan it found
+  /// (tamp::sweep_plan) rather than every answer.
+  double swept_contact = 0.0;
+  /// Clearance queries the swept check may make per path before it takes
+  /// the samples' word for the rest (the work budget).
+  std::uint64_t swept_distances = 20000;
 };
 
 struct MotionResult {

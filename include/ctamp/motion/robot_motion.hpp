@@ -15,6 +15,7 @@
 #include "ctamp/geometry/collision_world.hpp"
 #include "ctamp/motion/effort.hpp"
 #include "ctamp/motion/planner.hpp"
+#include "ctamp/motion/swept_check.hpp"
 #include "ctamp/motion/trajectory.hpp"
 #include "ctamp/robot/robot_model.hpp"
 
@@ -43,7 +44,11 @@ struct RobotMotionResult {
   /// table, arm_link_2 and arm_link_4" (link and object, or two links).
   std::string collision;
   double planning_seconds = 0.0;
-  std::uint64_t validity_checks = 0;
+  std::uint64_t validity_checks = 0;  ///< including the swept check's clearance queries
+  /// The swept check: its clearance queries, and whether it ran out of them
+  /// before covering the path (the samples at the query's resolution stand there).
+  std::uint64_t swept_distances = 0;
+  bool swept_partial = false;
   bool exact() const { return status == MotionStatus::kExact; }
 };
 
@@ -98,6 +103,11 @@ class RobotMotion {
                          geometry::CheckMode mode, const MotionQuery& options, const EffortModel& effort,
                          const MotionContext& context = {}, double contact_step = 0.02) const;
 
+  /// The swept check (swept_check.hpp) of `path` (full configurations) against
+  /// the objects of `mode`, with what the world has attached to the robot.
+  SweptCheck swept(const std::vector<Eigen::VectorXd>& path, geometry::CheckMode mode, double contact,
+                   std::uint64_t max_distances) const;
+
   /// The timing model of a group.
   TimingModel timing(Group g) const;
   /// Straight-line lower bound of a base motion (s).
@@ -110,6 +120,17 @@ class RobotMotion {
   // or the shortest grid path, validated (base_grid.hpp).
   void base_grid_plan(const Eigen::VectorXd& q_start, const MotionQuery& q, geometry::CheckMode mode,
                       const ValidityFn& fn, MotionResult& mr) const;
+  // An exact path (group coordinates) as plan's answer: full configurations,
+  // trajectory, effort and, for a lazy query, what it crosses.
+  void take_path(RobotMotionResult& r, Group group, const std::vector<Eigen::VectorXd>& path,
+                 const Eigen::VectorXd& q_start, geometry::CheckMode mode, const EffortModel& effort,
+                 const MotionContext& context, double contact_step) const;
+  // plan's swept check of r.path: a path that grazes an object of `mode` is
+  // planned again at a finer resolution once, else fails naming what it
+  // grazes; a lazy path that grazes a movable has it among its blockers.
+  void sweep(RobotMotionResult& r, Group group, const Eigen::VectorXd& q_start, geometry::CheckMode mode,
+             const MotionQuery& q, const ValidityFn& fn, const EffortModel& effort, const MotionContext& context,
+             double contact_step) const;
   std::shared_ptr<const robot::RobotModel> model_;
   robot::PlanningGroups groups_;
   geometry::CollisionWorld world_;

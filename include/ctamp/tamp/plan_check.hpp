@@ -5,6 +5,7 @@
 /// earlier solve still valid?) ask the same question, here.
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -44,5 +45,17 @@ struct PlanCheck {
 /// the plan (picks attach, places detach, slides move their object).
 std::string plan_conflict(const io::LoadedScene& scene, motion::RobotMotion& rm, std::string held, Eigen::VectorXd q,
                           const std::vector<SolvedAction>& actions, const PlanCheck& check);
+
+/// Called for each motion of a replayed plan: its index, the motion layer in
+/// the world as the plan has it there (the contacts the planner allowed
+/// removed), and the robot's configuration, which it leaves where the motion
+/// ends. A non-empty answer stops the replay and is its answer.
+using MotionVisit = std::function<std::string(std::size_t, const motion::RobotMotion&, Eigen::VectorXd&)>;
+
+/// The walk of plan_conflict with `visit` at each motion: picks attach, places
+/// detach, slides move their object, each pick checked to find its object
+/// under the tool. `actions` may be changed by `visit` at the index it is given.
+std::string replay_plan(const io::LoadedScene& scene, motion::RobotMotion& rm, std::string held, Eigen::VectorXd q,
+                        const std::vector<SolvedAction>& actions, const PlanCheck& check, const MotionVisit& visit);
 
 }  // namespace ctamp::tamp

@@ -146,6 +146,9 @@ struct SolverStats {
   /// what is in a drive's way is the drive's refinement, and the drive on
   /// from where it ends one more.
   int refinements = 0;
+  /// Motions of the plan found that grazed something between their waypoints
+  /// (the swept check) and were planned again clear of it.
+  int reswept_motions = 0;
   double task_seconds = 0, motion_seconds = 0, total_seconds = 0;
 };
 
