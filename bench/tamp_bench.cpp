@@ -488,8 +488,8 @@ bool make_folders(const std::vector<std::string>& dirs) {
   return true;
 }
 
-int main(int argc, char** argv) {
-  CLI::App app{"tamp_bench: effort mode vs the blocked-only baseline on generated NAMO scenes"};
+// The command line: the solver's options, the families and their sizes, the outputs.
+struct Args {
   int seeds = 20;
   std::uint64_t first_seed = 1;
   Options o;
@@ -498,8 +498,15 @@ int main(int argc, char** argv) {
   std::vector<int> corridor_k{1, 2, 3}, room_n{1, 5, 10, 20, 50}, table_n{1, 5, 10, 20}, furniture_n{1, 5, 10, 20},
       transport_n{0, 10, 20, 40}, rearrange_n{1, 2, 4, 8};
   std::vector<double> ratios{1.0, 1.5, 2.0, 3.0};
-  app.add_option("--seeds", seeds, "seeds per family and size")->capture_default_str();
-  app.add_option("--first-seed", first_seed, "first seed")->capture_default_str();
+  bool has(const char* family) const { return families.find(family) != std::string::npos; }
+};
+
+// -1 when the arguments are read, else the exit code (help, or an error said).
+int parse_args(int argc, char** argv, Args& a) {
+  CLI::App app{"tamp_bench: effort mode vs the blocked-only baseline on generated NAMO scenes"};
+  Options& o = a.o;
+  app.add_option("--seeds", a.seeds, "seeds per family and size")->capture_default_str();
+  app.add_option("--first-seed", a.first_seed, "first seed")->capture_default_str();
   app.add_option("--time-limit", o.time_limit, "wall-clock limit per solve (s)")->capture_default_str();
   app.add_option("--max-attempts", o.max_attempts, "motion queries per root-plan action")->capture_default_str();
   app.add_option("--other-routes", o.other_routes, "routes a drive tries past other movables where moving what is in its way does not pay")
@@ -508,55 +515,47 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--query-time", o.query_time, "time per motion query (s)")->capture_default_str();
   app.add_option("--effort", o.effort, "effort model: time or energy")->capture_default_str();
-  app.add_option("--families", families, "comma-separated: corridor, rooms, table, transport, rearrange, furniture")->capture_default_str();
-  app.add_option("--corridor-k", corridor_k, "boards in the corridor")->delimiter(',')->capture_default_str();
-  app.add_option("--ratios", ratios, "target detour/direct length ratios")->delimiter(',')->capture_default_str();
-  app.add_option("--room-n", room_n, "boards in the random rooms")->delimiter(',')->capture_default_str();
-  app.add_option("--furniture-n", furniture_n, "pieces of furniture in the divided rooms")->delimiter(',')->capture_default_str();
-  app.add_option("--table-n", table_n, "cups around the can on the table")->delimiter(',')->capture_default_str();
-  app.add_option("--transport-n", transport_n, "distractors in the transport scenes")->delimiter(',')->capture_default_str();
-  app.add_option("--rearrange-n", rearrange_n, "objects to rearrange")->delimiter(',')->capture_default_str();
-  app.add_flag("!--no-exhaustive", exhaustive, "skip the exhaustive runs on the corridor instances");
-  app.add_option("--csv", csv_file, "per-solve rows as CSV");
-  app.add_option("--svg", svg_file, "plot of effort ratios and planning times");
-  app.add_option("--scenes", scenes_dir, "folder to write every generated scene to (YAML, base_dir = examples)");
-  app.add_option("--dump", dump_dir, "folder for the YAML scenes where the engine looked wrong");
-  CLI11_PARSE(app, argc, argv);
-  if (!make_folders({scenes_dir, dump_dir})) return 2;
-  const bool do_corridor = families.find("corridor") != std::string::npos;
-  const bool do_rooms = families.find("rooms") != std::string::npos;
-  const bool do_furniture = families.find("furniture") != std::string::npos;
-  const bool do_table = families.find("table") != std::string::npos;
-  const bool do_transport = families.find("transport") != std::string::npos;
-  const bool do_rearrange = families.find("rearrange") != std::string::npos;
-  const std::string base_dir = CTAMP_EXAMPLES_DIR;
+  app.add_option("--families", a.families, "comma-separated: corridor, rooms, table, transport, rearrange, furniture")->capture_default_str();
+  app.add_option("--corridor-k", a.corridor_k, "boards in the corridor")->delimiter(',')->capture_default_str();
+  app.add_option("--ratios", a.ratios, "target detour/direct length ratios")->delimiter(',')->capture_default_str();
+  app.add_option("--room-n", a.room_n, "boards in the random rooms")->delimiter(',')->capture_default_str();
+  app.add_option("--furniture-n", a.furniture_n, "pieces of furniture in the divided rooms")->delimiter(',')->capture_default_str();
+  app.add_option("--table-n", a.table_n, "cups around the can on the table")->delimiter(',')->capture_default_str();
+  app.add_option("--transport-n", a.transport_n, "distractors in the transport scenes")->delimiter(',')->capture_default_str();
+  app.add_option("--rearrange-n", a.rearrange_n, "objects to rearrange")->delimiter(',')->capture_default_str();
+  app.add_flag("!--no-exhaustive", a.exhaustive, "skip the exhaustive runs on the corridor instances");
+  app.add_option("--csv", a.csv_file, "per-solve rows as CSV");
+  app.add_option("--svg", a.svg_file, "plot of effort ratios and planning times");
+  app.add_option("--scenes", a.scenes_dir, "folder to write every generated scene to (YAML, base_dir = examples)");
+  app.add_option("--dump", a.dump_dir, "folder for the YAML scenes where the engine looked wrong");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return -1;
+}
 
-  std::vector<Instance> instances;
-  for (std::uint64_t s = first_seed; s < first_seed + static_cast<std::uint64_t>(seeds); ++s) {
-    if (do_corridor) {
-      for (int k : corridor_k) {
-        for (double r : ratios) instances.push_back(make_corridor(k, r, s));
+std::vector<Instance> make_instances(const Args& a) {
+  std::vector<Instance> out;
+  for (std::uint64_t s = a.first_seed; s < a.first_seed + static_cast<std::uint64_t>(a.seeds); ++s) {
+    if (a.has("corridor")) {
+      for (int k : a.corridor_k) {
+        for (double r : a.ratios) out.push_back(make_corridor(k, r, s));
       }
     }
-    if (do_rooms) {
-      for (int n : room_n) instances.push_back(make_room(n, s));
-    }
-    if (do_furniture) {
-      for (int n : furniture_n) instances.push_back(make_furniture(n, s));
-    }
-    if (do_table) {
-      for (int n : table_n) instances.push_back(make_table(n, s));
-    }
-    if (do_transport) {
-      for (int n : transport_n) instances.push_back(make_transport(n, s));
-    }
-    if (do_rearrange) {
-      for (int n : rearrange_n) instances.push_back(make_rearrange(n, s));
-    }
+    if (a.has("rooms")) for (int n : a.room_n) out.push_back(make_room(n, s));
+    if (a.has("furniture")) for (int n : a.furniture_n) out.push_back(make_furniture(n, s));
+    if (a.has("table")) for (int n : a.table_n) out.push_back(make_table(n, s));
+    if (a.has("transport")) for (int n : a.transport_n) out.push_back(make_transport(n, s));
+    if (a.has("rearrange")) for (int n : a.rearrange_n) out.push_back(make_rearrange(n, s));
   }
-  // Group order: the generation order of the first seed.
+  return out;
+}
+
+// One group per family and size, in the generation order of the first seed.
+std::vector<Group> make_groups(const std::vector<Instance>& instances, std::map<std::string, std::size_t>& group_of) {
   std::vector<Group> groups;
-  std::map<std::string, std::size_t> group_of;
   for (const auto& in : instances) {
     if (group_of.count(in.key())) continue;
     group_of[in.key()] = groups.size();
@@ -567,135 +566,155 @@ int main(int argc, char** argv) {
     g.ratio_target = in.ratio_target;
     groups.push_back(g);
   }
+  return groups;
+}
 
-  std::ofstream csv;
-  if (!csv_file.empty()) {
-    csv.open(csv_file);
-    csv << "family,size,ratio_target,ratio_geom,seed,run,status,seconds,effort,n_moved,moved,path_len,motion_queries,"
-           "message\n";
-  }
+// What the runs of every instance leave besides the groups' figures.
+struct Tally {
   std::vector<Anomaly> anomalies;
-  int reswept = 0, reswept_solves = 0;  // the swept check's grazes, planned again
   std::vector<std::string> notes;
-  auto dump = [&](const Instance& in, const std::vector<Box>& boxes, const std::string& tag) {
-    if (dump_dir.empty()) return std::string();
-    std::ostringstream f;
-    f << dump_dir << "/" << in.family << "_" << in.size;
-    if (in.family == "corridor") f << "_r" << in.ratio_target;
-    f << "_seed" << in.seed << tag << ".yaml";
-    std::ofstream(f.str()) << to_yaml(in, boxes);
-    return f.str();
-  };
+  int reswept = 0, reswept_solves = 0;  // the swept check's grazes, planned again
+};
 
-  const auto t_all = std::chrono::steady_clock::now();
-  for (std::size_t i = 0; i < instances.size(); ++i) {
-    const Instance& in = instances[i];
-    Group& g = groups[group_of[in.key()]];
-    std::fprintf(stderr, "[%zu/%zu] %s seed %llu:", i + 1, instances.size(), in.key().c_str(),
-                 static_cast<unsigned long long>(in.seed));
-    if (!scenes_dir.empty()) {
-      std::ostringstream f;
-      f << scenes_dir << "/" << in.family << "_" << in.size;
-      if (in.family == "corridor") f << "_r" << in.ratio_target;
-      f << "_seed" << in.seed;
-      std::ofstream(f.str() + ".yaml") << to_yaml(in, in.boxes);
-      if (in.family == "corridor") std::ofstream(f.str() + "_closed.yaml") << to_yaml(in, in.closed_boxes);
-    }
-    io::LoadedScene ls;
-    try {
-      ls = io::build_scene(io::load_scene_string(to_yaml(in, in.boxes), base_dir, in.key()));
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, " scene rejected: %s\n", e.what());
-      notes.push_back(in.key() + " seed " + std::to_string(in.seed) + ": generated scene rejected: " + e.what());
-      continue;
-    }
-    ++g.n;
-    if (in.family == "corridor") g.ratio_geom.push_back(in.ratio_geom);
-    std::vector<Run> runs;
-    const int max_rel = tamp::SolverOptions{}.max_relocations;  // 3, enough for every corridor
-    runs.push_back(solve_isolated(ls, in, tamp::Mode::kEffort, max_rel, o, "effort"));
-    runs.push_back(solve_isolated(ls, in, tamp::Mode::kBlockedOnly, max_rel, o, "baseline"));
-    const Run re = runs[0];  // copies: runs grows below
-    const Run rb = runs[1];
-    std::fprintf(stderr, " effort %s %s (%.1f s, moved %d) | baseline %s %s (%.1f s, moved %d)",
-                 re.exception ? "FAILED" : tamp::to_string(re.status).c_str(), cell(re.effort).c_str(), re.seconds,
-                 re.n_moved, rb.exception ? "FAILED" : tamp::to_string(rb.status).c_str(), cell(rb.effort).c_str(),
-                 rb.seconds, rb.n_moved);
-    const std::string where = in.key() + " seed " + std::to_string(in.seed);
-    if (re.solved() && rb.solved() && re.effort > rb.effort * (1 + 1e-6)) {
-      // Same seed, same first two queries (lazy, then the detour): the effort
-      // mode starts from the baseline's detour as its incumbent and can only improve it.
-      anomalies.push_back({where + " effort", "effort mode " + num(re.effort) + " (moved [" + re.moved +
+// The scene's file name in `dir` without the extension.
+std::string scene_stem(const std::string& dir, const Instance& in) {
+  std::ostringstream f;
+  f << dir << "/" << in.family << "_" << in.size;
+  if (in.family == "corridor") f << "_r" << in.ratio_target;
+  f << "_seed" << in.seed;
+  return f.str();
+}
+
+// The exhaustive (approximate) optimum on a corridor: effort-mode runs with
+// fewer relocations allowed and one with the detour walled up, into `runs`.
+double exhaustive_optimum(const io::LoadedScene& ls, const Instance& in, const Options& o, std::vector<Run>& runs,
+                          Tally& t) {
+  for (int j = 0; j < in.size; ++j) {
+    runs.push_back(solve_isolated(ls, in, tamp::Mode::kEffort, j, o, "exh:maxrel=" + std::to_string(j)));
+  }
+  try {
+    const io::LoadedScene closed =
+        io::build_scene(io::load_scene_string(to_yaml(in, in.closed_boxes), CTAMP_EXAMPLES_DIR, in.key() + " closed"));
+    Instance cin = in;
+    cin.detour_exists = false;
+    runs.push_back(solve_isolated(closed, cin, tamp::Mode::kEffort, in.size, o, "exh:closed"));
+  } catch (const std::exception& e) {
+    t.notes.push_back(in.key() + " closed variant rejected: " + e.what());
+  }
+  double best = kInf;
+  for (std::size_t r = 2; r < runs.size(); ++r) {
+    if (runs[r].solved()) best = std::min(best, runs[r].effort);
+  }
+  return best;
+}
+
+// The effort and baseline runs' figures into the instance's group.
+void aggregate(const Instance& in, const Run& re, const Run& rb, double best, Group& g) {
+  if (re.solved()) {
+    ++g.solved_e;
+    g.eff_e.push_back(re.effort);
+    g.moved_e.push_back(re.n_moved);
+  }
+  if (rb.solved()) {
+    ++g.solved_b;
+    g.eff_b.push_back(rb.effort);
+    g.moved_b.push_back(rb.n_moved);
+    if (rb.n_moved == 0 && in.family == "corridor") g.meas_ratio.push_back(rb.path_len / (in.gx - in.sx));
+  }
+  g.time_e.push_back(re.seconds);
+  g.time_b.push_back(rb.seconds);
+  if (re.solved() && rb.solved()) g.e_over_b.push_back(re.effort / rb.effort);
+  if (re.solved() && std::isfinite(best)) g.e_over_x.push_back(re.effort / best);
+}
+
+void write_rows(std::ofstream& csv, const Instance& in, const std::vector<Run>& runs) {
+  if (!csv.is_open()) return;
+  for (const auto& r : runs) {
+    csv << in.family << "," << in.size << "," << (in.family == "corridor" ? num(in.ratio_target, 2) : "") << ","
+        << (in.family == "corridor" ? num(in.ratio_geom, 3) : "") << "," << in.seed << "," << r.label << ","
+        << (r.exception ? "exception" : tamp::to_string(r.status)) << "," << num(r.seconds) << "," << num(r.effort)
+        << "," << r.n_moved << "," << r.moved << "," << num(r.path_len) << "," << r.motion_queries << ","
+        << csv_quote(r.solved() ? "" : r.message) << "\n";
+  }
+  csv.flush();
+}
+
+// What looked wrong in the runs of one instance, with the scene dumped for each.
+void note_anomalies(const Args& a, const Instance& in, const std::vector<Run>& runs, Tally& t) {
+  auto dump = [&](const std::vector<Box>& boxes, const std::string& tag) {
+    if (a.dump_dir.empty()) return std::string();
+    const std::string file = scene_stem(a.dump_dir, in) + tag + ".yaml";
+    std::ofstream(file) << to_yaml(in, boxes);
+    return file;
+  };
+  const std::string where = in.key() + " seed " + std::to_string(in.seed);
+  const Run& re = runs[0];
+  const Run& rb = runs[1];
+  if (re.solved() && rb.solved() && re.effort > rb.effort * (1 + 1e-6)) {
+    // Same seed, same first two queries (lazy, then the detour): the effort
+    // mode starts from the baseline's detour as its incumbent and can only improve it.
+    t.anomalies.push_back({where + " effort", "effort mode " + num(re.effort) + " (moved [" + re.moved +
                                                   "]) is worse than the baseline " + num(rb.effort) + " (moved [" +
                                                   rb.moved + "]) with the same seed",
-                           dump(in, in.boxes, "")});
-    }
-    // Exhaustive (approximate) optimum on the corridor.
-    double best = kInf;
-    if (in.family == "corridor" && exhaustive && in.size <= 3) {
-      for (int j = 0; j < in.size; ++j) {
-        runs.push_back(solve_isolated(ls, in, tamp::Mode::kEffort, j, o, "exh:maxrel=" + std::to_string(j)));
-      }
-      try {
-        const io::LoadedScene closed =
-            io::build_scene(io::load_scene_string(to_yaml(in, in.closed_boxes), base_dir, in.key() + " closed"));
-        Instance cin = in;
-        cin.detour_exists = false;
-        runs.push_back(solve_isolated(closed, cin, tamp::Mode::kEffort, in.size, o, "exh:closed"));
-      } catch (const std::exception& e) {
-        notes.push_back(in.key() + " closed variant rejected: " + e.what());
-      }
-      for (std::size_t r = 2; r < runs.size(); ++r) {
-        if (runs[r].solved()) best = std::min(best, runs[r].effort);
-      }
-      std::fprintf(stderr, " | exhaustive %s", cell(best).c_str());
-    }
-    std::fprintf(stderr, "\n");
-    for (const auto& r : runs) {
-      reswept += r.reswept;
-      reswept_solves += r.reswept > 0 ? 1 : 0;
-      for (const auto& a : r.anomalies) {
-        anomalies.push_back({where + " " + r.label, a, dump(in, r.label == "exh:closed" ? in.closed_boxes : in.boxes,
-                                                          r.label == "exh:closed" ? "_closed" : "")});
-      }
-    }
-    // Aggregate.
-    if (re.solved()) {
-      ++g.solved_e;
-      g.eff_e.push_back(re.effort);
-      g.moved_e.push_back(re.n_moved);
-    }
-    if (rb.solved()) {
-      ++g.solved_b;
-      g.eff_b.push_back(rb.effort);
-      g.moved_b.push_back(rb.n_moved);
-      if (rb.n_moved == 0 && in.family == "corridor") g.meas_ratio.push_back(rb.path_len / (in.gx - in.sx));
-    }
-    g.time_e.push_back(re.seconds);
-    g.time_b.push_back(rb.seconds);
-    if (re.solved() && rb.solved()) g.e_over_b.push_back(re.effort / rb.effort);
-    if (re.solved() && std::isfinite(best)) g.e_over_x.push_back(re.effort / best);
-    if (csv.is_open()) {
-      for (const auto& r : runs) {
-        csv << in.family << "," << in.size << "," << (in.family == "corridor" ? num(in.ratio_target, 2) : "") << ","
-            << (in.family == "corridor" ? num(in.ratio_geom, 3) : "") << "," << in.seed << "," << r.label << ","
-            << (r.exception ? "exception" : tamp::to_string(r.status)) << "," << num(r.seconds) << "," << num(r.effort)
-            << "," << r.n_moved << "," << r.moved << "," << num(r.path_len) << "," << r.motion_queries << ","
-            << csv_quote(r.solved() ? "" : r.message) << "\n";
-      }
-      csv.flush();
+                           dump(in.boxes, "")});
+  }
+  for (const auto& r : runs) {
+    t.reswept += r.reswept;
+    t.reswept_solves += r.reswept > 0 ? 1 : 0;
+    for (const auto& x : r.anomalies) {
+      const bool closed = r.label == "exh:closed";
+      t.anomalies.push_back({where + " " + r.label, x, dump(closed ? in.closed_boxes : in.boxes, closed ? "_closed" : "")});
     }
   }
-  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
+}
 
-  // Summary.
+// Every run of one instance: effort, baseline and, on a corridor, the exhaustive ones.
+void bench_instance(const Args& a, const Instance& in, Group& g, std::ofstream& csv, Tally& t) {
+  if (!a.scenes_dir.empty()) {
+    const std::string stem = scene_stem(a.scenes_dir, in);
+    std::ofstream(stem + ".yaml") << to_yaml(in, in.boxes);
+    if (in.family == "corridor") std::ofstream(stem + "_closed.yaml") << to_yaml(in, in.closed_boxes);
+  }
+  io::LoadedScene ls;
+  try {
+    ls = io::build_scene(io::load_scene_string(to_yaml(in, in.boxes), CTAMP_EXAMPLES_DIR, in.key()));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, " scene rejected: %s\n", e.what());
+    t.notes.push_back(in.key() + " seed " + std::to_string(in.seed) + ": generated scene rejected: " + e.what());
+    return;
+  }
+  ++g.n;
+  if (in.family == "corridor") g.ratio_geom.push_back(in.ratio_geom);
+  std::vector<Run> runs;
+  const int max_rel = tamp::SolverOptions{}.max_relocations;  // 3, enough for every corridor
+  runs.push_back(solve_isolated(ls, in, tamp::Mode::kEffort, max_rel, a.o, "effort"));
+  runs.push_back(solve_isolated(ls, in, tamp::Mode::kBlockedOnly, max_rel, a.o, "baseline"));
+  const Run re = runs[0];  // copies: runs grows below
+  const Run rb = runs[1];
+  std::fprintf(stderr, " effort %s %s (%.1f s, moved %d) | baseline %s %s (%.1f s, moved %d)",
+               re.exception ? "FAILED" : tamp::to_string(re.status).c_str(), cell(re.effort).c_str(), re.seconds,
+               re.n_moved, rb.exception ? "FAILED" : tamp::to_string(rb.status).c_str(), cell(rb.effort).c_str(),
+               rb.seconds, rb.n_moved);
+  double best = kInf;
+  if (in.family == "corridor" && a.exhaustive && in.size <= 3) {
+    best = exhaustive_optimum(ls, in, a.o, runs, t);
+    std::fprintf(stderr, " | exhaustive %s", cell(best).c_str());
+  }
+  std::fprintf(stderr, "\n");
+  note_anomalies(a, in, runs, t);
+  aggregate(in, re, rb, best, g);
+  write_rows(csv, in, runs);
+}
+
+void print_summary(const Args& a, const std::vector<Group>& groups, double total, const Tally& t) {
+  const Options& o = a.o;
   std::printf("# tamp_bench: %d seed(s) from %llu, time limit %.0f s per solve, max_attempts %d, root alternatives %d, query time %.1f s, effort = %s\n",
-              seeds, static_cast<unsigned long long>(first_seed), o.time_limit, o.max_attempts, o.root_alternatives, o.query_time,
-              o.effort.c_str());
+              a.seeds, static_cast<unsigned long long>(a.first_seed), o.time_limit, o.max_attempts, o.root_alternatives,
+              o.query_time, o.effort.c_str());
   std::printf("# succ = solved runs / instances; times are wall clock per solve; effort medians over solved runs;\n"
               "# E/B = median over seeds both modes solved of effort/baseline; r_geom = detour/direct length of the\n"
               "# polyline through the second opening, r_meas = baseline path length / direct when it drove around.\n");
-  if (do_corridor && exhaustive) {
+  if (a.has("corridor") && a.exhaustive) {
     std::printf("# E/X: the engine API cannot relocate a chosen subset in a chosen order, so the exhaustive optimum is\n"
                 "# APPROXIMATED by min over solve() runs in effort mode with max_relocations = 0..k-1 (0 = detour only)\n"
                 "# and one with the detour opening walled up (all k boards must be moved, in the engine's order along\n"
@@ -715,15 +734,40 @@ int main(int argc, char** argv) {
   }
   std::printf("# total %.0f s\n", total);
   std::printf("# motions of plans found grazing something between waypoints (swept check), planned again: %d in %d solves\n",
-              reswept, reswept_solves);
-  if (!notes.empty()) {
+              t.reswept, t.reswept_solves);
+  if (!t.notes.empty()) {
     std::printf("# notes:\n");
-    for (const auto& n : notes) std::printf("#   %s\n", n.c_str());
+    for (const auto& n : t.notes) std::printf("#   %s\n", n.c_str());
   }
-  std::printf("# engine anomalies: %zu\n", anomalies.size());
-  for (const auto& a : anomalies) {
-    std::printf("#   %s: %s%s\n", a.where.c_str(), a.what.c_str(), a.file.empty() ? "" : (" [" + a.file + "]").c_str());
+  std::printf("# engine anomalies: %zu\n", t.anomalies.size());
+  for (const auto& x : t.anomalies) {
+    std::printf("#   %s: %s%s\n", x.where.c_str(), x.what.c_str(), x.file.empty() ? "" : (" [" + x.file + "]").c_str());
   }
-  if (!svg_file.empty()) write_svg(svg_file, groups);
+}
+
+int main(int argc, char** argv) {
+  Args a;
+  if (const int code = parse_args(argc, argv, a); code >= 0) return code;
+  if (!make_folders({a.scenes_dir, a.dump_dir})) return 2;
+  const std::vector<Instance> instances = make_instances(a);
+  std::map<std::string, std::size_t> group_of;
+  std::vector<Group> groups = make_groups(instances, group_of);
+  std::ofstream csv;
+  if (!a.csv_file.empty()) {
+    csv.open(a.csv_file);
+    csv << "family,size,ratio_target,ratio_geom,seed,run,status,seconds,effort,n_moved,moved,path_len,motion_queries,"
+           "message\n";
+  }
+  Tally tally;
+  const auto t_all = std::chrono::steady_clock::now();
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    const Instance& in = instances[i];
+    std::fprintf(stderr, "[%zu/%zu] %s seed %llu:", i + 1, instances.size(), in.key().c_str(),
+                 static_cast<unsigned long long>(in.seed));
+    bench_instance(a, in, groups[group_of[in.key()]], csv, tally);
+  }
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
+  print_summary(a, groups, total, tally);
+  if (!a.svg_file.empty()) write_svg(a.svg_file, groups);
   return 0;
 }
