@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace ctamp::motion {
 
@@ -17,6 +18,9 @@ using robot::Joint;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double wrapped(double a) { return std::remainder(a, 2.0 * M_PI); }
+
+// A lever times a change; an infinite lever counts only where its coordinate moves.
+double moved(double lever, double delta) { return delta == 0.0 ? 0.0 : lever * std::abs(delta); }
 
 // How far the joint's own motion can take its child frame from its origin.
 double travel(const Joint& j) {
@@ -80,8 +84,10 @@ Levers motion_levers(const robot::RobotModel& model, const std::vector<double>& 
   Levers out(model.links().size(), std::vector<double>(static_cast<std::size_t>(model.nq()), 0.0));
   for (std::size_t l = 0; l < model.links().size(); ++l) {
     // Up the chain: the link's points lie within `reach` of each joint's frame.
+    // Past a joint of unbounded travel (a planar or floating one mid-chain)
+    // the reach is infinite: the levers above it are too.
     double reach = radius[l];
-    for (int j = model.links()[l].parent_joint; j >= 0 && reach < kInf;) {
+    for (int j = model.links()[l].parent_joint; j >= 0;) {
       const Joint& joint = model.joints()[static_cast<std::size_t>(j)];
       add_levers(model, joint, reach, out[l]);
       reach += joint.origin.translation().norm() + travel(joint);
@@ -99,12 +105,12 @@ double swept_bound(const robot::RobotModel& model, const std::vector<double>& le
     const int q = j.q_index;
     const auto lq = static_cast<std::size_t>(q);
     if (j.type == Joint::Type::kPlanar) {
-      bound += (b.segment<2>(q) - a.segment<2>(q)).norm() + levers[lq + 2] * std::abs(wrapped(b[q + 2] - a[q + 2]));
+      bound += (b.segment<2>(q) - a.segment<2>(q)).norm() + moved(levers[lq + 2], wrapped(b[q + 2] - a[q + 2]));
     } else if (j.type == Joint::Type::kFloating) {
       bound += (b.segment<3>(q) - a.segment<3>(q)).norm();
-      for (int k = 3; k < 6; ++k) bound += levers[lq + static_cast<std::size_t>(k)] * std::abs(b[q + k] - a[q + k]);
+      for (int k = 3; k < 6; ++k) bound += moved(levers[lq + static_cast<std::size_t>(k)], b[q + k] - a[q + k]);
     } else {
-      bound += levers[lq] * std::abs(b[q] - a[q]);
+      bound += moved(levers[lq], b[q] - a[q]);
     }
   }
   return bound;
@@ -112,6 +118,7 @@ double swept_bound(const robot::RobotModel& model, const std::vector<double>& le
 
 SweptCheck swept_check(const robot::RobotModel& model, const Levers& levers, const std::vector<Eigen::VectorXd>& path,
                        const ClearanceFn& clearance, double contact, std::uint64_t max_distances) {
+  if (!(contact > 0.0)) throw std::invalid_argument("swept_check: the contact depth must be positive (m)");
   SweptCheck out;
   std::vector<std::pair<int, double>> parts;
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
@@ -134,6 +141,10 @@ SweptCheck swept_check(const robot::RobotModel& model, const Levers& levers, con
       double fraction = 1.0;  // of the rest of the segment that is clear
       for (const auto& [link, d] : parts) {
         const double rest = swept_bound(model, levers[static_cast<std::size_t>(link)], q, b);
+        if (!std::isfinite(rest)) {  // no bound on how far the part moves: the samples' word stands
+          out.clear = false, out.gave_up = true, out.segment = static_cast<int>(i), out.at = t, out.where = q;
+          return out;
+        }
         if (rest > 0.0) fraction = std::min(fraction, std::max(d, contact) / rest);
       }
       if (fraction >= 1.0) break;

@@ -168,9 +168,6 @@ class Engine : public SkillContext {
     return m;
   }
 
-  // A motion query of this solve: counted against its budgets (a query
-  // refused at its start or goal is not an attempt), bounded by validity
-  // checks and time, answered from the session's cache when asked before.
   // A query's planner, clock share (s) and work budget.
   motion::MotionQuery query_options(double share) const;
   // The swept check of the plan's motions (plan_sweep.cpp), in the world as
@@ -178,12 +175,18 @@ class Engine : public SkillContext {
   // is planned again between its ends with the check on (resweep), and its
   // effort's change added to `effort_change`. "" or why the plan cannot be kept.
   std::string sweep_plan(const State& start, std::vector<SolvedAction>& actions, double& effort_change);
+  // `key`: the motion's in the session's cache of sweeps (0: none).
   std::string resweep(std::size_t i, const motion::RobotMotion& m, SolvedAction& act, const motion::SweptCheck& c,
-                      double& effort_change);
+                      std::uint64_t key, double& effort_change);
+  // `act` takes the clear path `r` in place of its grazing one.
+  void mend(SolvedAction& act, const motion::RobotMotionResult& r, double& effort_change);
   // The swept check lets no penetration deeper than this through (m), and
   // takes the samples' word past this many clearance queries per motion.
   static constexpr double kSweptContact = 1e-4;
   static constexpr std::uint64_t kSweptDistances = 20000;
+  // A motion query of this solve: counted against its budgets (a query
+  // refused at its start or goal is not an attempt), bounded by validity
+  // checks and time, answered from the session's cache when asked before.
   motion::RobotMotionResult query(const motion::RobotMotion& m, motion::Group g, const Eigen::VectorXd& from,
                                   const Eigen::VectorXd& goal, CheckMode mode, double carried = 0.0,
                                   double seconds = -1.0, double max_effort = kInf);

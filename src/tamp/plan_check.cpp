@@ -98,7 +98,8 @@ std::string replay_plan(const io::LoadedScene& ls, motion::RobotMotion& rm, std:
       const motion::RobotMotion* m = &rm;
       for (const auto& name : ignore) {
         if (!rm.world().has_object(name) || name == held) continue;
-        if (!without) without = std::make_unique<motion::RobotMotion>(ls.model, ls.groups, rm.world());
+        // A copy: the scene's limits and bounds stay (the sweep plans and times in it).
+        if (!without) without = std::make_unique<motion::RobotMotion>(rm);
         if (without->world().has_object(name)) without->world().remove_object(name);
       }
       if (without) m = without.get();

@@ -27,6 +27,10 @@ std::string Engine::sweep_plan(const State& start, std::vector<SolvedAction>& ac
                          for (const Eigen::VectorXd& p : act.path) f.vector(p);
                          key = f.value();
                          if (queries_cache_->swept_clear.count(key)) return "";
+                         if (const auto it = queries_cache_->reswept.find(key); it != queries_cache_->reswept.end()) {
+                           mend(act, it->second, effort_change);
+                           return "";
+                         }
                        }
                        const motion::SweptCheck c = m.swept(act.path, CheckMode::kAll, kSweptContact, kSweptDistances);
                        sol_.stats.collision_checks += c.distances;
@@ -34,12 +38,12 @@ std::string Engine::sweep_plan(const State& start, std::vector<SolvedAction>& ac
                          if (queries_cache_) queries_cache_->swept_clear.insert(key);
                          return "";
                        }
-                       return resweep(i, m, act, c, effort_change);
+                       return resweep(i, m, act, c, key, effort_change);
                      });
 }
 
 std::string Engine::resweep(std::size_t i, const motion::RobotMotion& m, SolvedAction& act, const motion::SweptCheck& c,
-                            double& effort_change) {
+                            std::uint64_t key, double& effort_change) {
   const std::string what = "action " + std::to_string(i) + " (" + act.name + ")";
   const std::string grazed = m.collision_at(c.where, CheckMode::kAll);
   trace("%s grazes %s between waypoints %d and %d: planned again with the swept check", what.c_str(), grazed.c_str(),
@@ -49,7 +53,10 @@ std::string Engine::resweep(std::size_t i, const motion::RobotMotion& m, SolvedA
   for (const std::string& name : m.world().attached()) {
     if (const io::SceneObject* o = sc_.scene.find_object(name)) carried += o->mass;
   }
+  // A clock of its own (the search may have spent the solve's): the plan found
+  // is not thrown away for want of time to mend one motion.
   motion::MotionQuery q = query_options(opt_.query_time);
+  q.termination.set_time_limit(opt_.query_time);
   q.swept_contact = kSweptContact;
   q.swept_distances = kSweptDistances;
   ++sol_.stats.motion_queries;
@@ -61,13 +68,18 @@ std::string Engine::resweep(std::size_t i, const motion::RobotMotion& m, SolvedA
            std::to_string(c.segment + 1) + ", and no path clear of it was found (" + motion::to_string(r.status) +
            (r.collision.empty() ? "" : ": " + r.collision) + ")";
   }
+  if (queries_cache_) queries_cache_->reswept.emplace(key, r);
+  mend(act, r, effort_change);
+  return "";
+}
+
+void Engine::mend(SolvedAction& act, const motion::RobotMotionResult& r, double& effort_change) {
   ++sol_.stats.reswept_motions;
   effort_change += r.effort - act.effort;
   act.path = r.path;
   act.trajectory = r.trajectory;
   act.duration = r.trajectory.duration();
   act.effort = r.effort;
-  return "";
 }
 
 }  // namespace ctamp::tamp::detail

@@ -184,7 +184,7 @@ Solution Engine::run_plan(const State& start, Clock::time_point t0) {
   const int first_edge = tree.num_edges();  // the edges of earlier solves were reported by them
   const TraverseResult r = traverse(tree, root, refiner, to, root_incumbent_);
   sol_.stats.reused_edges = refiner.reused_from_earlier;
-  sol_.stats.refinements = r.attempts;
+  sol_.stats.refinements += r.attempts;
   record_failures(tree, first_edge);
   mem.exported = sol_.ktree;
   if (!r.solved) {

@@ -40,6 +40,10 @@ struct QueryCache {
   // Motions the swept check found clear, by their path and world: the effort
   // search's plan shares most of its motions with the baseline's.
   std::unordered_set<std::uint64_t> swept_clear;
+  // The clear paths that replaced grazing ones, by the same key: a motion
+  // met again (the effort search answers from the baseline's queries) takes
+  // the same mended path instead of a new random one.
+  std::unordered_map<std::uint64_t, motion::RobotMotionResult> reswept;
 };
 
 // The root search's KTree, the branch refined on each of its edges (by

@@ -67,27 +67,36 @@ struct Turn {
 
 TEST(SweptCheck, TheLeversBoundHowFarAnyPointOfALinkMoves) {
   const auto model = manipulator();
-  const Levers levers = motion_levers(*model);
+  // A carried object reaching 0.3 m from the tool frame, and the turns taken
+  // the short way round, across +-pi too (random yaws in [-3, 3]).
+  const int tool = model->link_index("tool_link");
+  std::vector<double> carried(model->links().size(), 0.0);
+  carried[static_cast<std::size_t>(tool)] = 0.3;
+  const Levers levers = motion_levers(*model, carried);
   std::mt19937_64 rng(3);
   robot::KinematicsData at_a = model->make_data(), at_t = model->make_data();
-  const auto bodies = model->collision_bodies();
+  std::vector<std::pair<int, Eigen::Vector3d>> points;  // link, a point within its reach
+  for (const auto& body : model->collision_bodies()) {
+    const double r = body.shape.bounding_radius();
+    for (const Eigen::Vector3d& d : {Eigen::Vector3d(r, 0, 0), Eigen::Vector3d(0, -r, 0), Eigen::Vector3d(0, 0, r)})
+      points.push_back({body.link, body.origin * d});
+  }
+  for (const Eigen::Vector3d& d : {Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d(0, 0.3, 0), Eigen::Vector3d(0, 0, -0.3)})
+    points.push_back({tool, d});
   int compared = 0;
   for (int trial = 0; trial < 100; ++trial) {
     const Eigen::VectorXd a = random_q(*model, rng), b = random_q(*model, rng);
     robot::forward_kinematics(*model, a, at_a);
     for (double t = 0.1; t <= 1.0; t += 0.1) {
-      robot::forward_kinematics(*model, a + t * (b - a), at_t);
-      for (const auto& body : bodies) {
-        const auto l = static_cast<std::size_t>(body.link);
-        const double bound = swept_bound(*model, levers[l], a, b);
-        // Points on the body's bounding sphere, in the link's frame.
-        const double r = body.shape.bounding_radius();
-        for (const Eigen::Vector3d& d : {Eigen::Vector3d(r, 0, 0), Eigen::Vector3d(0, -r, 0), Eigen::Vector3d(0, 0, r)}) {
-          const Eigen::Vector3d p = body.origin * d;
-          const double moved = (at_t.link_poses[l] * p - at_a.link_poses[l] * p).norm();
-          EXPECT_LE(moved, bound + 1e-9) << model->links()[l].name << " trial " << trial << " t " << t;
-          ++compared;
-        }
+      Eigen::VectorXd q = a + t * (b - a);
+      q[2] = a[2] + t * std::remainder(b[2] - a[2], 2.0 * M_PI);
+      robot::forward_kinematics(*model, q, at_t);
+      for (const auto& [link, p] : points) {
+        const auto l = static_cast<std::size_t>(link);
+        const double bound = swept_bound(*model, levers[l], a, q);
+        const double moved = (at_t.link_poses[l] * p - at_a.link_poses[l] * p).norm();
+        EXPECT_LE(moved, bound + 1e-9) << model->links()[l].name << " trial " << trial << " t " << t;
+        ++compared;
       }
     }
   }
@@ -133,9 +142,18 @@ TEST(SweptCheck, AQueryWithTheCheckNeverAnswersWithAGrazingPath) {
   seed_motion_planning(5);
   const RobotMotionResult swept = m.plan(Group::kBase, turn.a, turn.b.head<3>(), CheckMode::kAll, q, effort);
   EXPECT_GT(swept.swept_distances, 0u);
-  if (swept.exact()) {
-    EXPECT_TRUE(m.swept(swept.path, CheckMode::kAll, 1e-4, 0).clear);
-  } else {
-    EXPECT_NE(swept.collision.find("grazes"), std::string::npos) << swept.collision;
-  }
+  // Planned again at a quarter of the resolution (0.25 rad, still blind to a
+  // 2 mm ball), the path found grazes it too: the query fails, naming it,
+  // rather than answer with a path the samples passed.
+  EXPECT_FALSE(swept.exact());
+  EXPECT_TRUE(swept.path.empty());
+  EXPECT_NE(swept.collision.find("grazes"), std::string::npos) << swept.collision;
+  EXPECT_NE(swept.collision.find("torso_link and rod"), std::string::npos) << swept.collision;
+  // At a resolution that sees it, the planner's own path passes the sweep.
+  q.resolution = 0.01;
+  seed_motion_planning(5);
+  const RobotMotionResult fine = m.plan(Group::kBase, turn.a, turn.b.head<3>(), CheckMode::kAll, q, effort);
+  ASSERT_TRUE(fine.exact()) << to_string(fine.status) << " " << fine.collision;
+  EXPECT_TRUE(m.swept(fine.path, CheckMode::kAll, 1e-4, 0).clear);
+  EXPECT_THROW(m.swept(fine.path, CheckMode::kAll, 0.0, 0), std::invalid_argument);
 }

@@ -50,9 +50,17 @@ TEST(Namo, LongDetourEffortModeMovesTheBoardAndBeatsTheBaseline) {
   EXPECT_GT(effort.stats.task_planner_calls, 1);
   EXPECT_GT(effort.stats.lazy_queries, 0);
   // The move aside is a root edge of its own: the drive is refined, then
-  // refined on from where the board was put down. The baseline's detour is one.
-  EXPECT_GE(effort.stats.refinements, 2);
+  // refined on from where the board was put down (without the baseline's run,
+  // whose counts a solve adds to its own). The baseline's detour is one.
   EXPECT_EQ(base.stats.refinements, 1);
+  const io::LoadedScene ls = io::build_scene(io::load_scene(std::string(CTAMP_EXAMPLES_DIR) + "/namo/long_detour.yaml"));
+  tamp::SolverOptions alone;
+  alone.seed = 1;
+  alone.baseline_first = false;
+  const tamp::Solution own = tamp::solve(ls, test_support::scaled(alone));
+  ASSERT_EQ(own.status, tamp::Status::kSolved) << own.message;
+  EXPECT_TRUE(moved(own, "board"));
+  EXPECT_GE(own.stats.refinements, 2);
 }
 
 TEST(Namo, ShortDetourNobodyMovesAnything) {

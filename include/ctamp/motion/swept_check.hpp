@@ -7,7 +7,7 @@
 /// comes from the robot's levers (how far a point moves per unit of each
 /// coordinate, whatever the others are); where the bound is below d, the rest
 /// of the segment is clear, else the check steps on by what d allows. A path
-/// that comes within `contact` of an obstacle between its waypoints grazes it.
+/// grazes an obstacle where a configuration the check steps to collides.
 ///
 /// Units: metres and radians; levers in m per m or m per rad.
 
@@ -58,7 +58,9 @@ using ClearanceFn = std::function<bool(const Eigen::VectorXd&, std::vector<std::
 /// invalid. A part that the segment does not move (the base in an arm
 /// motion) does not slow it down, however close it stands to something. So nothing between
 /// the waypoints is missed but a penetration shallower than `contact`. At most
-/// `max_distances` clearance queries (the work budget; 0: no limit).
+/// `max_distances` clearance queries (the work budget; 0: no limit); a part
+/// with no bound on its motion (a planar or floating joint mid-chain) gives
+/// up too. Throws std::invalid_argument for a `contact` that is not positive.
 SweptCheck swept_check(const robot::RobotModel& model, const Levers& levers,
                        const std::vector<Eigen::VectorXd>& path, const ClearanceFn& clearance, double contact,
                        std::uint64_t max_distances);

@@ -54,7 +54,7 @@ class KTree {
     EdgeStatus status = EdgeStatus::kFailed;
     std::string why;         ///< failure or prune reason
     int tag = -1;            ///< the refiner's handle on its refinement (Refinement::tag)
-    bool replan = false;     ///< the refinement did more than the action: the plan on is asked for anew
+    bool replan = false;     ///< the refinement did something else first and ends short of the action: the plan on is asked for anew
     FailureReason reason = FailureReason::kProven;  ///< kFailed: of what kind
   };
   struct Node {

@@ -27,8 +27,9 @@ struct Refinement {
   State state;        ///< where it ends
   std::string key;    ///< identifies `state` (equal keys: the same KTree node)
   double cost = 0.0;  ///< its effort
-  /// True when the refinement did more than the action (it moved an object
-  /// out of the way first): the rest of the plan is asked for again, TP(s, goal).
+  /// True when the refinement did something else first (moved an object out
+  /// of the way) and ends short of the action: the plan on, the action again
+  /// among it, is asked for anew, TP(s, goal).
   bool replan = false;
   /// The refiner's handle on what it planned (trajectories, say), kept on the
   /// KTree edge so that the solution can be read back; -1: none.

@@ -19,7 +19,12 @@ Branch Engine::refine_move(const State& s, const Eigen::VectorXd& target, int de
 Branch Engine::drive_step(const State& s, const Eigen::VectorXd& target, int depth, const std::string& target_name,
                           std::vector<Branch>& moves) {
   Branch best;
+  // The moves are weighed against the whole plan's c*, not the detour: they
+  // end elsewhere, with another plan after them (the object left moved may
+  // shorten a later drive), which Traverse sees and this drive does not.
+  const double budget = incumbent_;
   const std::optional<motion::RobotMotionResult> lazy = direct_drive(s, target, depth, 0.0, s.export_node, target_name, best);
+  incumbent_ = budget;
   if (lazy) refine_routes(s, *lazy, target, s.export_node, 0.0, depth, target_name, best, &moves);
   return best;
 }
