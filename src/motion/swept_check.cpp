@@ -22,10 +22,14 @@ double wrapped(double a) { return std::remainder(a, 2.0 * M_PI); }
 // A lever times a change; an infinite lever counts only where its coordinate moves.
 double moved(double lever, double delta) { return delta == 0.0 ? 0.0 : lever * std::abs(delta); }
 
-// How far the joint's own motion can take its child frame from its origin.
-double travel(const Joint& j) {
+// How far the joint's own motion can take its child frame from its origin:
+// a mimic prismatic joint's by its source's range, its multiplier and offset.
+double travel(const robot::RobotModel& m, const Joint& j) {
   if (j.type == Joint::Type::kPrismatic) {
-    return j.lower.empty() ? kInf : std::max(std::abs(j.lower[0]), std::abs(j.upper[0]));
+    const Joint& source = j.mimic_of >= 0 ? m.joints()[static_cast<std::size_t>(j.mimic_of)] : j;
+    if (source.lower.empty()) return kInf;
+    const double range = std::max(std::abs(source.lower[0]), std::abs(source.upper[0]));
+    return j.mimic_of >= 0 ? std::abs(j.mimic_multiplier) * range + std::abs(j.mimic_offset) : range;
   }
   return j.type == Joint::Type::kPlanar || j.type == Joint::Type::kFloating ? kInf : 0.0;
 }
@@ -90,7 +94,7 @@ Levers motion_levers(const robot::RobotModel& model, const std::vector<double>& 
     for (int j = model.links()[l].parent_joint; j >= 0;) {
       const Joint& joint = model.joints()[static_cast<std::size_t>(j)];
       add_levers(model, joint, reach, out[l]);
-      reach += joint.origin.translation().norm() + travel(joint);
+      reach += joint.origin.translation().norm() + travel(model, joint);
       j = model.links()[static_cast<std::size_t>(joint.parent_link)].parent_joint;
     }
   }

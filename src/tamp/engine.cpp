@@ -338,7 +338,7 @@ std::vector<Branch> Engine::ready_prefixes() {
   return {out ? tuck(start_) : ready};
 }
 
-Solution Engine::run_after(const Branch& prefix, double incumbent, Clock::time_point t0) {
+Solution Engine::run_after(const State& from, const Branch& prefix, double incumbent, Clock::time_point t0) {
   sol_.actions.clear();
   sol_.moved_objects.clear();
   sol_.total_effort = kInf;
@@ -346,11 +346,20 @@ Solution Engine::run_after(const Branch& prefix, double incumbent, Clock::time_p
   root_incumbent_ = incumbent - prefix.cost;
   Solution s = run_plan(prefix.end, t0);
   if (!prefix.actions.empty()) {
-    s.actions.insert(s.actions.begin(), prefix.actions.begin(), prefix.actions.end());
+    // The prefix's motions (a tuck, a stow, a put-down) swept like the plan's.
+    std::vector<SolvedAction> ready = prefix.actions;
+    double change = 0.0;
+    if (s.status == Status::kSolved) {
+      if (std::string why = sweep_plan(from, ready, change); !why.empty()) {
+        s.status = Status::kLimitReached;
+        s.message = "the plan found cannot be kept: " + why;
+      }
+    }
+    s.actions.insert(s.actions.begin(), ready.begin(), ready.end());
     std::vector<std::string> moved = prefix.moved;
     add_moved(moved, s.moved_objects);
     s.moved_objects = std::move(moved);
-    if (s.status == Status::kSolved) s.total_effort += prefix.cost;
+    if (s.status == Status::kSolved) s.total_effort += prefix.cost + change;
   }
   return s;
 }
@@ -366,7 +375,7 @@ Solution Engine::run() {
     start_ = prefix.end;
     const double incumbent = best && best->status == Status::kSolved ? std::min(initial_incumbent_, best->total_effort)
                                                                       : initial_incumbent_;
-    Solution s = run_after(prefix, incumbent, t0);
+    Solution s = run_after(start, prefix, incumbent, t0);
     if (!best || (s.status == Status::kSolved && (best->status != Status::kSolved || s.total_effort < best->total_effort)))
       best = std::move(s);
     if (opt_.stop.stop_requested() || deadline_.should_stop()) break;

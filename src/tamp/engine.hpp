@@ -120,7 +120,8 @@ class Engine : public SkillContext {
   // the root search weighs with what follows); {a zero-cost branch} when ready.
   std::vector<Branch> ready_prefixes();
   // The root search from the end of `prefix`, the prefix's actions prepended.
-  Solution run_after(const Branch& prefix, double incumbent, Clock::time_point t0);
+  // `from`: where the prefix starts (its motions are swept from there).
+  Solution run_after(const State& from, const Branch& prefix, double incumbent, Clock::time_point t0);
   // `only`: every place on that surface; else on any surface or the floor.
   Branch carry_and_put_down(const State& s, const Isometry& obj_in_tool, const io::Surface* only = nullptr,
                             std::vector<Branch>* alternatives = nullptr, double budget = kInf);

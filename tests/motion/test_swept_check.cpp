@@ -65,11 +65,15 @@ struct Turn {
 
 }  // namespace
 
-TEST(SweptCheck, TheLeversBoundHowFarAnyPointOfALinkMoves) {
-  const auto model = manipulator();
-  // A carried object reaching 0.3 m from the tool frame, and the turns taken
-  // the short way round, across +-pi too (random yaws in [-3, 3]).
-  const int tool = model->link_index("tool_link");
+// Every point of the robot's bodies, and of an object carried 0.3 m from
+// `tool`, moves no farther than the levers say along random straight
+// segments, turns taken the short way round (across +-pi too).
+void levers_bound_the_motion(const std::shared_ptr<const robot::RobotModel>& model, const std::string& tool_link) {
+  const int tool = model->link_index(tool_link);
+  ASSERT_GE(tool, 0) << tool_link;
+  int yaw = -1;
+  for (const robot::Joint& j : model->joints())
+    if (j.type == robot::Joint::Type::kPlanar) yaw = j.q_index + 2;
   std::vector<double> carried(model->links().size(), 0.0);
   carried[static_cast<std::size_t>(tool)] = 0.3;
   const Levers levers = motion_levers(*model, carried);
@@ -89,7 +93,7 @@ TEST(SweptCheck, TheLeversBoundHowFarAnyPointOfALinkMoves) {
     robot::forward_kinematics(*model, a, at_a);
     for (double t = 0.1; t <= 1.0; t += 0.1) {
       Eigen::VectorXd q = a + t * (b - a);
-      q[2] = a[2] + t * std::remainder(b[2] - a[2], 2.0 * M_PI);
+      if (yaw >= 0) q[yaw] = a[yaw] + t * std::remainder(b[yaw] - a[yaw], 2.0 * M_PI);
       robot::forward_kinematics(*model, q, at_t);
       for (const auto& [link, p] : points) {
         const auto l = static_cast<std::size_t>(link);
@@ -101,6 +105,15 @@ TEST(SweptCheck, TheLeversBoundHowFarAnyPointOfALinkMoves) {
     }
   }
   EXPECT_GT(compared, 1000);
+}
+
+TEST(SweptCheck, TheLeversBoundHowFarAnyPointOfALinkMoves) { levers_bound_the_motion(manipulator(), "tool_link"); }
+
+// A robot of another shape: a 7-joint arm on a column, prismatic fingers one
+// of which mimics the other.
+TEST(SweptCheck, TheLeversBoundASevenJointArmWithMimicFingers) {
+  levers_bound_the_motion(robot::RobotModel::load_urdf(std::string(CTAMP_TEST_DATA_DIR) + "/robots/side_grip/side_grip.urdf"),
+                          "hand");
 }
 
 TEST(SweptCheck, AGrazeBetweenTwoSamplesIsFoundAndAClearTurnPasses) {
