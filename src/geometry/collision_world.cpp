@@ -652,7 +652,13 @@ std::vector<std::string> CollisionWorld::touching_movables(const std::vector<Iso
 
 double CollisionWorld::clearance(const std::vector<Isometry>& link_poses, CheckMode mode) const {
   if (robot_in_collision(link_poses, mode)) return 0.0;
-  return distance_to(link_poses, mode);
+  double best = std::numeric_limits<double>::infinity();
+  impl_->any_part([&](fcl::CollisionObjectd* part) {
+    impl_->static_mgr.distance(part, &best, &Impl::distance_cb);
+    if (mode == CheckMode::kAll) impl_->movable_mgr.distance(part, &best, &Impl::distance_cb);
+    return false;
+  });
+  return best;
 }
 
 void CollisionWorld::part_distances(const std::vector<Isometry>& link_poses, CheckMode mode,
@@ -667,17 +673,6 @@ void CollisionWorld::part_distances(const std::vector<Isometry>& link_poses, Che
   };
   for (const auto& b : impl_->bodies) measure(b.fcl.get(), b.spec.link);
   for (int slot : impl_->attached_slots) measure(impl_->objects[slot]->fcl.get(), impl_->objects[slot]->attached_link);
-}
-
-double CollisionWorld::distance_to(const std::vector<Isometry>& link_poses, CheckMode mode) const {
-  impl_->pose_robot(link_poses);
-  double best = std::numeric_limits<double>::infinity();
-  impl_->any_part([&](fcl::CollisionObjectd* part) {
-    impl_->static_mgr.distance(part, &best, &Impl::distance_cb);
-    if (mode == CheckMode::kAll) impl_->movable_mgr.distance(part, &best, &Impl::distance_cb);
-    return false;
-  });
-  return best;
 }
 
 std::vector<PathContact> CollisionWorld::movables_along_path(

@@ -196,10 +196,9 @@ void RobotMotion::sweep(RobotMotionResult& r, Group group, const Eigen::VectorXd
                         const MotionContext& context, double contact_step) const {
   if (q.swept_contact <= 0.0) return;
   auto check = [&](geometry::CheckMode m) {
-    SweptCheck c = swept(r.path, m, q.swept_contact, q.swept_distances);
+    const SweptCheck c = swept(r.path, m, q.swept_contact, q.swept_distances);
     r.swept_distances += c.distances;
     r.validity_checks += c.distances;
-    r.swept_partial = r.swept_partial || c.gave_up;
     return c;
   };
   SweptCheck c = check(mode);
@@ -225,14 +224,6 @@ void RobotMotion::sweep(RobotMotionResult& r, Group group, const Eigen::VectorXd
       return;
     }
   }
-  if (mode != geometry::CheckMode::kStaticOnly || !r.blocking.empty()) return;
-  // A lazy path that meets no movable at its samples may graze one between them.
-  const SweptCheck m = check(geometry::CheckMode::kAll);
-  if (m.clear || m.gave_up) return;
-  robot::KinematicsData data = model_->make_data();
-  robot::forward_kinematics(*model_, m.where, data);
-  const double s = (m.segment + m.at) / static_cast<double>(r.path.size() - 1);
-  for (const std::string& name : world_.touching_movables(data.link_poses)) r.blocking.push_back({name, s});
 }
 
 }  // namespace ctamp::motion

@@ -126,9 +126,6 @@ class CollisionWorld {
   std::vector<std::string> touching_movables(const std::vector<Isometry>& link_poses) const;
   /// Smallest distance between the robot and the objects of `mode` (m); negative or 0 when in contact.
   double clearance(const std::vector<Isometry>& link_poses, CheckMode mode) const;
-  /// The same without the collision test first: 0 both where the robot
-  /// touches and where it penetrates (cheaper where it is usually clear).
-  double distance_to(const std::vector<Isometry>& link_poses, CheckMode mode) const;
   /// Per part of the robot (each body, then each carried object): the link it
   /// moves with and its smallest distance to the objects of `mode` (m; 0 where
   /// it touches or penetrates one), into `out`.

@@ -45,10 +45,8 @@ struct RobotMotionResult {
   std::string collision;
   double planning_seconds = 0.0;
   std::uint64_t validity_checks = 0;  ///< including the swept check's clearance queries
-  /// The swept check: its clearance queries, and whether it ran out of them
-  /// before covering the path (the samples at the query's resolution stand there).
+  /// The swept check's clearance queries (MotionQuery::swept_contact).
   std::uint64_t swept_distances = 0;
-  bool swept_partial = false;
   bool exact() const { return status == MotionStatus::kExact; }
 };
 
@@ -126,8 +124,7 @@ class RobotMotion {
                  const Eigen::VectorXd& q_start, geometry::CheckMode mode, const EffortModel& effort,
                  const MotionContext& context, double contact_step) const;
   // plan's swept check of r.path: a path that grazes an object of `mode` is
-  // planned again at a finer resolution once, else fails naming what it
-  // grazes; a lazy path that grazes a movable has it among its blockers.
+  // planned again at a finer resolution once, else fails naming what it grazes.
   void sweep(RobotMotionResult& r, Group group, const Eigen::VectorXd& q_start, geometry::CheckMode mode,
              const MotionQuery& q, const ValidityFn& fn, const EffortModel& effort, const MotionContext& context,
              double contact_step) const;
