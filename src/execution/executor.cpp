@@ -33,7 +33,7 @@ std::string xy(const geometry::Isometry& p) {
 class Executor {
  public:
   Executor(const io::LoadedScene& scene, World& world, const ExecutionOptions& options)
-      : scene_(scene), world_(world), opt_(options), touch_(touch_links(*scene.model)) {
+      : scene_(scene), world_(world), opt_(options), touch_(touch_links(*scene.model, scene.groups)) {
     const auto tucked = scene.poses.find("tucked");
     opt_.solver.tucked = tucked != scene.poses.end() ? tucked->second : scene.q_start;
     opt_.solver.slides = opt_.solver.slides && world.can_slide();

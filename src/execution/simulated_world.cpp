@@ -23,7 +23,7 @@ double yaw_of(const geometry::Isometry& p) { return std::atan2(p.linear()(1, 0),
 
 SimulatedWorld::SimulatedWorld(const io::LoadedScene& truth, std::vector<io::FaultSpec> faults, SimulationOptions options)
     : base_(truth), world_(truth.world), state_(initial_state(truth)), options_(options), rng_(options.seed) {
-  touch_ = touch_links(*truth.model);
+  touch_ = touch_links(*truth.model, truth.groups);
   std::vector<geometry::RobotBody> bodies;
   for (const auto& b : truth.model->collision_bodies()) {
     if (std::find(touch_.begin(), touch_.end(), b.link) == touch_.end()) bodies.push_back(b);

@@ -594,13 +594,14 @@ bool CollisionWorld::self_collision_posed(std::vector<std::pair<int, int>>* pair
     pairs->emplace_back(std::min(x.spec.link, y.spec.link), std::max(x.spec.link, y.spec.link));
   }
   if (pairs) return !pairs->empty();  // the links' own pairs only
-  // A carried object belongs to its link and may touch its touch links.
+  // A carried object belongs to its link and may touch its touch links; it
+  // is checked against every other link, also those next to its own (a
+  // long object meets the forearm when the wrist bends).
   const auto& slots = impl_->attached_slots;
   for (std::size_t k = 0; k < slots.size(); ++k) {
     const auto& o = *impl_->objects[slots[k]];
     auto exempt = [&](const Impl::Object& c, int link) {
-      const int a = c.attached_link;
-      return a == link || impl_->disabled.count({std::min(a, link), std::max(a, link)}) ||
+      return c.attached_link == link ||
              std::find(c.touch_links.begin(), c.touch_links.end(), link) != c.touch_links.end();
     };
     for (const auto& body : bodies) {

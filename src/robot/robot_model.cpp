@@ -316,6 +316,39 @@ PlanningGroups make_groups(const RobotModel& model, const std::string& arm_root_
   return g;
 }
 
+std::vector<int> touch_links(const RobotModel& model, const PlanningGroups& groups) {
+  std::vector<int> out{groups.tool_link};
+  if (groups.tool_link < 0 || groups.arm_joints.empty()) return out;
+  const auto& joints = model.joints();
+  const auto& links = model.links();
+  const int hand_root = joints[static_cast<std::size_t>(groups.arm_joints.back())].child_link;
+  auto below = [&](int link, int root) {  // link is root or hangs under it
+    for (int l = link; l >= 0;) {
+      if (l == root) return true;
+      const int pj = links[static_cast<std::size_t>(l)].parent_joint;
+      l = pj < 0 ? -1 : joints[static_cast<std::size_t>(pj)].parent_link;
+    }
+    return false;
+  };
+  auto add = [&](int l) {
+    if (std::find(out.begin(), out.end(), l) == out.end()) out.push_back(l);
+  };
+  bool moving = false;
+  for (const Joint& j : joints) {
+    if (j.type == Joint::Type::kFixed || !below(j.parent_link, hand_root)) continue;
+    moving = true;
+    add(j.parent_link);
+    for (int l = 0; l < model.num_links(); ++l)
+      if (below(l, j.child_link)) add(l);
+  }
+  const int tool_joint = links[static_cast<std::size_t>(groups.tool_link)].parent_joint;
+  if (!moving && tool_joint >= 0 && joints[static_cast<std::size_t>(tool_joint)].type == Joint::Type::kFixed) {
+    add(joints[static_cast<std::size_t>(tool_joint)].parent_link);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 std::vector<int> arm_q_indices(const RobotModel& model, const PlanningGroups& groups) {
   std::vector<int> idx;
   idx.reserve(groups.arm_joints.size());

@@ -68,7 +68,7 @@ Engine::Engine(const io::LoadedScene& sc, const SolverOptions& opt) : sc_(sc), o
   };
   tucked_ = opt.tucked.size() == sc.q_start.size() ? opt.tucked : named("tucked", sc.q_start);
   carry_ = named("carry", tucked_);
-  touch_links_ = touch_links(*sc.model);
+  touch_links_ = robot::touch_links(*sc.model, sc.groups);
 }
 
 // The symbolic problem of relocating `object` from place p-old to p-new: picked

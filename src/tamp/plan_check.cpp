@@ -37,15 +37,6 @@ bool within_grasp(const geometry::Isometry& tool, const geometry::Shape& shape, 
   return (p.cwiseAbs() - h).maxCoeff() <= margin;
 }
 
-std::vector<int> touch_links(const robot::RobotModel& model) {
-  std::vector<int> out;
-  for (int l = 0; l < model.num_links(); ++l) {
-    const std::string& n = model.links()[l].name;
-    if (n.find("finger") != std::string::npos || n.find("palm") != std::string::npos) out.push_back(l);
-  }
-  return out;
-}
-
 std::vector<Eigen::VectorXd> densify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double step) {
   Eigen::VectorXd d = b - a;
   d[2] = wrap(d[2]);
@@ -88,7 +79,7 @@ std::string replay_plan(const io::LoadedScene& ls, motion::RobotMotion& rm, std:
     robot::forward_kinematics(*ls.model, c, data);
     return data.link_poses;
   };
-  const std::vector<int> touch = touch_links(*ls.model);
+  const std::vector<int> touch = robot::touch_links(*ls.model, ls.groups);
   for (std::size_t i = check.begin; i < check.end && i < a.size(); ++i) {
     const SolvedAction& act = a[i];
     if (is_motion(act)) {

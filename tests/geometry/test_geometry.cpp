@@ -211,7 +211,12 @@ TEST(CollisionWorld, SkippedBodyPairStillChecksWhatTheLinkCarries) {
   const CollisionWorld copy = w;
   EXPECT_TRUE(copy.robot_self_collision(apart));
   EXPECT_FALSE(copy.robot_self_collision({at(0, 0, 0), at(3, 0, 0)}));
+  // A disabled pair (adjacent links) too: its bodies are not checked, what
+  // one carries is (a long object meets the forearm when the wrist bends).
   w.disable_self_collision(0, 1);
+  EXPECT_TRUE(w.robot_self_collision(apart));
+  w.detach("bar", apart);
+  w.attach("bar", 0, apart, {1});  // unless the link is one it may touch
   EXPECT_FALSE(w.robot_self_collision(apart));
 }
 

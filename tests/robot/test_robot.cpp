@@ -293,6 +293,51 @@ TEST(RobotModel, ShippedGroups) {
   EXPECT_DOUBLE_EQ(g.gripper_closed[0], 0.0);
 }
 
+std::vector<std::string> link_names(const RobotModel& m, const std::vector<int>& links) {
+  std::vector<std::string> out;
+  for (int l : links) out.push_back(m.links()[static_cast<std::size_t>(l)].name);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The hand's links come from the tree, whatever they are called: on the test
+// robot side_grip the palm is "hand" (the tool), the fingers "finger_a" and
+// "finger_b" (one mimics the other); the wrist (a7, welded to the palm) is
+// not among them. On the shipped robot the tool frame hangs under the palm.
+TEST(RobotModel, TouchLinksAreTheHandsByTheTree) {
+  auto side = RobotModel::load_urdf(std::string(CTAMP_TEST_DATA_DIR) + "/robots/side_grip/side_grip.urdf");
+  const PlanningGroups sg = make_groups(*side, "shoulder_mount", "hand", {"finger_a_joint"});
+  EXPECT_EQ(link_names(*side, touch_links(*side, sg)), (std::vector<std::string>{"finger_a", "finger_b", "hand"}));
+  auto m = shipped();
+  EXPECT_EQ(link_names(*m, touch_links(*m, shipped_groups(*m))),
+            (std::vector<std::string>{"gripper_palm", "left_finger", "right_finger", "tool_link"}));
+}
+
+// A carried object may touch the fingers but not the wrist link the palm is
+// welded on: rigid to the hand, that pair never changes while carrying, so
+// only a check at the grasp would show it, and it is checked always.
+TEST(RobotModel, ACarriedObjectIsCheckedAgainstTheWristNotTheFingers) {
+  auto m = shipped();
+  const PlanningGroups g = shipped_groups(*m);
+  geometry::CollisionWorld w;
+  w.set_robot(m->collision_bodies(), m->num_links());
+  m->exempt_self_collision(w);
+  KinematicsData data = m->make_data();
+  forward_kinematics(*m, m->neutral(), data);
+  const std::vector<int> touch = touch_links(*m, g);
+  auto carried_at = [&](const std::string& link, const Eigen::Vector3d& offset) {
+    geometry::CollisionWorld c = w;
+    geometry::Isometry at = data.link_poses[static_cast<std::size_t>(m->link_index(link))];
+    at.translation() += at.linear() * offset;
+    c.add_object("rod", geometry::Shape::sphere(0.01), at, true);
+    c.attach("rod", g.tool_link, data.link_poses, touch);
+    return c.robot_self_collision(data.link_poses);
+  };
+  ASSERT_FALSE(w.robot_self_collision(data.link_poses));
+  EXPECT_TRUE(carried_at("arm_link_6", {0.0, 0.0, 0.015}));   // the wrist's disc
+  EXPECT_FALSE(carried_at("left_finger", {0.0, 0.006, 0.025}));  // the finger's pad
+}
+
 // ---------------------------------------------------------------- forward kinematics
 
 TEST(ForwardKinematics, ShippedRobotByHand) {

@@ -58,8 +58,8 @@ class World {
   virtual Observation observe() const = 0;
 };
 
-// Shared with the engine's reuse of KTree edges (tamp/plan_check.hpp).
-using tamp::touch_links;
+// The hand's links (robot_model.hpp) and the grasp test (tamp/plan_check.hpp), shared with the engine.
+using robot::touch_links;
 using tamp::within_grasp;
 
 }  // namespace ctamp::execution

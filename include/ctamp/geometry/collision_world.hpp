@@ -80,7 +80,9 @@ class CollisionWorld {
   // ---- the robot ----
   /// Declares the robot's collision bodies; `num_links` sizes the link-pose vectors the queries take.
   void set_robot(std::vector<RobotBody> bodies, int num_links);
-  /// Link pairs never checked against each other (adjacent links, pairs the user disables).
+  /// Link pairs never checked against each other (adjacent links, pairs the user
+  /// disables); an object carried on one is still checked against the other
+  /// unless attach() names it a touch link.
   void disable_self_collision(int link_a, int link_b);
   /// Link pairs whose bodies never meet (robot::RobotModel::never_colliding_links):
   /// their bodies are not checked against each other, but an object carried on

@@ -20,9 +20,6 @@ namespace ctamp::tamp {
 bool within_grasp(const geometry::Isometry& tool, const geometry::Shape& shape, const geometry::Isometry& pose,
                   double margin = 0.04);
 
-/// Links that may touch what the gripper closes on (fingers, palm), by name.
-std::vector<int> touch_links(const robot::RobotModel& model);
-
 /// Configurations from `a` (exclusive) to `b` (inclusive), no two further
 /// apart than `step` in the base position (m), the base yaw or any joint (rad).
 std::vector<Eigen::VectorXd> densify(const Eigen::VectorXd& a, const Eigen::VectorXd& b, double step);
