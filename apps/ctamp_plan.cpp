@@ -86,109 +86,108 @@ void write_out_dir(const std::string& dir, const std::string& scene_path, const 
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  using namespace ctamp;
-  CLI::App app{"ctamp-plan: effort-based conditional task and motion planning on a scene"};
-  std::string scene_path, mode = "effort", effort = "time", out_dir, ktree_path;
+// The command line.
+struct Args {
+  std::string scene_path, mode = "effort", effort = "time", out_dir, ktree_path, faults_path, tree_path;
   std::uint64_t seed = 1;
-  double time_limit = 60;
-  int max_attempts = 200;
-  app.add_option("SCENE", scene_path, "scene file (YAML)")->required();
-  app.add_option("--mode", mode, "effort | blocked-only")->capture_default_str();
-  app.add_option("--seed", seed, "seed of every random choice")->capture_default_str();
-  app.add_option("--time-limit", time_limit, "wall-clock budget (s)")->capture_default_str();
-  app.add_option("--max-attempts", max_attempts, "motion queries allowed")->capture_default_str();
-  int other_routes = 0;
-  app.add_option("--other-routes", other_routes,
+  double time_limit = 60, sensor_range = 0.0;
+  int max_attempts = 200, other_routes = 0, max_replans = 5;
+  bool crossing_routes = true, execute = false, trace = false;
+};
+
+// -1 when the arguments are good, else the exit code (0 for --help, 2 for bad input).
+int parse_args(int argc, char** argv, Args& a) {
+  CLI::App app{"ctamp-plan: effort-based conditional task and motion planning on a scene"};
+  app.add_option("SCENE", a.scene_path, "scene file (YAML)")->required();
+  app.add_option("--mode", a.mode, "effort | blocked-only")->capture_default_str();
+  app.add_option("--seed", a.seed, "seed of every random choice")->capture_default_str();
+  app.add_option("--time-limit", a.time_limit, "wall-clock budget (s)")->capture_default_str();
+  app.add_option("--max-attempts", a.max_attempts, "motion queries allowed")->capture_default_str();
+  app.add_option("--other-routes", a.other_routes,
                  "routes a drive tries past other movables where moving what is in its way does not pay")
       ->capture_default_str();
-  app.add_option("--effort", effort, "time | energy")->capture_default_str();
-  app.add_option("--out", out_dir, "write solution.json, plan.svg and plan.html (the 3-D viewer) here");
-  app.add_option("--ktree", ktree_path, "write the KTree as Graphviz DOT here");
-  bool execute = false;
-  std::string faults_path, tree_path;
-  double sensor_range = 0.0;
-  int max_replans = 5;
-  app.add_flag("--execute", execute, "plan, then execute in the simulated world with monitoring and replanning");
-  bool trace = false;
-  app.add_flag("--trace", trace, "print the engine's decisions (queries, branches, prunes) on stderr");
-  app.add_option("--faults", faults_path, "faults file (YAML) injected by the simulated world (with --execute)");
-  app.add_option("--sensor-range", sensor_range, "sensor range (m) of the simulated robot; 0: unlimited")->capture_default_str();
-  app.add_option("--max-replans", max_replans, "replans allowed during execution")->capture_default_str();
-  app.add_option("--tree", tree_path, "write the conditional plan (decision tree) as Graphviz DOT here");
+  app.add_flag("!--no-crossing-routes", a.crossing_routes,
+               "drives try no cheapest route through the movables besides the lazy query's");
+  app.add_option("--effort", a.effort, "time | energy")->capture_default_str();
+  app.add_option("--out", a.out_dir, "write solution.json, plan.svg and plan.html (the 3-D viewer) here");
+  app.add_option("--ktree", a.ktree_path, "write the KTree as Graphviz DOT here");
+  app.add_flag("--execute", a.execute, "plan, then execute in the simulated world with monitoring and replanning");
+  app.add_flag("--trace", a.trace, "print the engine's decisions (queries, branches, prunes) on stderr");
+  app.add_option("--faults", a.faults_path, "faults file (YAML) injected by the simulated world (with --execute)");
+  app.add_option("--sensor-range", a.sensor_range, "sensor range (m) of the simulated robot; 0: unlimited")
+      ->capture_default_str();
+  app.add_option("--max-replans", a.max_replans, "replans allowed during execution")->capture_default_str();
+  app.add_option("--tree", a.tree_path, "write the conditional plan (decision tree) as Graphviz DOT here");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  if ((mode != "effort" && mode != "blocked-only") || (effort != "time" && effort != "energy") || time_limit <= 0 ||
-      max_attempts <= 0 || other_routes < 0 || sensor_range < 0 || max_replans < 0 || (!faults_path.empty() && !execute)) {
+  if ((a.mode != "effort" && a.mode != "blocked-only") || (a.effort != "time" && a.effort != "energy") ||
+      a.time_limit <= 0 || a.max_attempts <= 0 || a.other_routes < 0 || a.sensor_range < 0 || a.max_replans < 0 ||
+      (!a.faults_path.empty() && !a.execute)) {
     std::cerr << "ctamp-plan: --mode must be effort or blocked-only, --effort time or energy, limits positive;"
                  " --faults needs --execute\n";
     return 2;
   }
-  io::LoadedScene ls;
-  try {
-    ls = io::build_scene(io::load_scene(scene_path));
-  } catch (const std::exception& e) {
-    std::cerr << e.what() << "\n";
-    return 2;
-  }
-  for (const auto& w : ls.warnings) std::cerr << "warning: " << w << "\n";
-  io::FaultScript script;
-  if (!faults_path.empty()) {
-    try {
-      script = io::load_faults(faults_path);
-    } catch (const std::exception& e) {
-      std::cerr << e.what() << "\n";
-      return 2;
-    }
-  }
+  return -1;
+}
+
+ctamp::tamp::SolverOptions solver_options(const Args& a, const ctamp::io::LoadedScene& ls) {
+  using namespace ctamp;
   tamp::SolverOptions opt;
-  opt.mode = mode == "effort" ? tamp::Mode::kEffort : tamp::Mode::kBlockedOnly;
-  opt.effort = effort;
-  opt.seed = seed;
-  if (trace) {
+  opt.mode = a.mode == "effort" ? tamp::Mode::kEffort : tamp::Mode::kBlockedOnly;
+  opt.effort = a.effort;
+  opt.seed = a.seed;
+  if (a.trace) {
     opt.trace = [](const std::string& line) { std::fprintf(stderr, "trace: %s\n", line.c_str()); };
     const robot::SelfCollisionProof p = ls.model->self_collision_proof();
     std::fprintf(stderr, "trace: robot %s: %zu link pairs never collide, %s in %.2f s%s%s\n", ls.model->name().c_str(),
                  p.pairs, p.from_cache ? "read from the cache" : "proven", p.seconds,
                  p.cache_file.empty() ? " (no cache folder)" : " (", p.cache_file.empty() ? "" : (p.cache_file + ")").c_str());
   }
-  opt.time_limit = time_limit;
-  opt.max_attempts = max_attempts;
-  opt.other_routes = other_routes;
-  const ctamp::apps::StopOnSignal stop_on_signal(opt.stop);
-  tamp::Solution sol;
-  execution::ConditionalPlan conditional;
-  execution::ExecutionReport report;
-  std::unique_ptr<execution::SimulatedWorld> sim;
-  try {
-    if (execute) {
-      execution::SimulationOptions so;
-      so.seed = seed;
-      if (!out_dir.empty()) so.record_period = 0.1;  // for execution.html
-      if (sensor_range > 0) so.sensor_range = sensor_range;
-      else if (script.sensor_range) so.sensor_range = *script.sensor_range;
-      sim = std::make_unique<execution::SimulatedWorld>(ls, script.faults, so);
-      execution::ExecutionOptions eo;
-      eo.solver = opt;
-      eo.max_attempts = max_replans;
-      report = execution::execute(ls, *sim, eo);
-      conditional = report.first_plan;
-      sol = conditional.branches.empty() ? tamp::Solution{} : conditional.branches[0].plan;
-    } else if (!ls.scene.contingencies.empty() || !tree_path.empty()) {
-      conditional = execution::plan_conditional(ls, execution::initial_state(ls), opt);
-      sol = conditional.branches[0].plan;
-    } else {
-      sol = tamp::solve(ls, opt);
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "ctamp-plan: " << e.what() << "\n";
-    return 2;
+  opt.time_limit = a.time_limit;
+  opt.max_attempts = a.max_attempts;
+  opt.other_routes = a.other_routes;
+  opt.crossing_routes = a.crossing_routes;
+  return opt;
+}
+
+// What a run produced: the plan, the conditional plan it belongs to, and
+// after --execute the report and the simulated world.
+struct Outcome {
+  ctamp::tamp::Solution sol;
+  ctamp::execution::ConditionalPlan conditional;
+  ctamp::execution::ExecutionReport report;
+  std::unique_ptr<ctamp::execution::SimulatedWorld> sim;
+};
+
+void run(const Args& a, const ctamp::io::LoadedScene& ls, const ctamp::io::FaultScript& script,
+         const ctamp::tamp::SolverOptions& opt, Outcome& o) {
+  using namespace ctamp;
+  if (a.execute) {
+    execution::SimulationOptions so;
+    so.seed = a.seed;
+    if (!a.out_dir.empty()) so.record_period = 0.1;  // for execution.html
+    if (a.sensor_range > 0) so.sensor_range = a.sensor_range;
+    else if (script.sensor_range) so.sensor_range = *script.sensor_range;
+    o.sim = std::make_unique<execution::SimulatedWorld>(ls, script.faults, so);
+    execution::ExecutionOptions eo;
+    eo.solver = opt;
+    eo.max_attempts = a.max_replans;
+    o.report = execution::execute(ls, *o.sim, eo);
+    o.conditional = o.report.first_plan;
+    o.sol = o.conditional.branches.empty() ? tamp::Solution{} : o.conditional.branches[0].plan;
+  } else if (!ls.scene.contingencies.empty() || !a.tree_path.empty()) {
+    o.conditional = execution::plan_conditional(ls, execution::initial_state(ls), opt);
+    o.sol = o.conditional.branches[0].plan;
+  } else {
+    o.sol = tamp::solve(ls, opt);
   }
+}
+
+void print_plan(const ctamp::tamp::Solution& sol, const std::string& effort) {
+  using namespace ctamp;
   if (sol.status == tamp::Status::kSolved) {
     std::printf("%-4s %-10s %-40s %10s %12s\n", "#", "action", "arguments", "duration_s", "cumulative");
     double cum = 0;
@@ -206,49 +205,91 @@ int main(int argc, char** argv) {
               tamp::to_string(sol.status).c_str(), sol.total_effort, effort.c_str(), sol.actions.size(), moved.c_str(),
               sol.stats.task_planner_calls, sol.stats.motion_queries, sol.stats.ktree_nodes, sol.stats.total_seconds);
   if (!sol.message.empty()) std::printf("%s\n", sol.message.c_str());
-  if (conditional.branches.size() > 1 || !ls.scene.contingencies.empty()) {
-    std::printf("conditional plan: %zu branches, expected effort %.2f, worst %.2f, %d contingencies uncovered\n",
-                conditional.branches.size(), conditional.expected_effort(), conditional.worst_effort(),
-                conditional.uncovered());
-    for (const auto& b : conditional.branches) {
-      if (b.parent < 0) continue;
-      std::printf("  branch %d (from %d): if %s: %zu actions, %s, effort %.2f%s%s\n", b.id, b.parent, b.condition.c_str(),
-                  b.plan.actions.size(), tamp::to_string(b.plan.status).c_str(), b.plan.total_effort,
-                  b.plan.message.empty() ? "" : ": ", b.plan.message.c_str());
-    }
+}
+
+void print_conditional(const ctamp::execution::ConditionalPlan& conditional) {
+  std::printf("conditional plan: %zu branches, expected effort %.2f, worst %.2f, %d contingencies uncovered\n",
+              conditional.branches.size(), conditional.expected_effort(), conditional.worst_effort(),
+              conditional.uncovered());
+  for (const auto& b : conditional.branches) {
+    if (b.parent < 0) continue;
+    std::printf("  branch %d (from %d): if %s: %zu actions, %s, effort %.2f%s%s\n", b.id, b.parent, b.condition.c_str(),
+                b.plan.actions.size(), ctamp::tamp::to_string(b.plan.status).c_str(), b.plan.total_effort,
+                b.plan.message.empty() ? "" : ": ", b.plan.message.c_str());
   }
-  if (!tree_path.empty()) std::ofstream(tree_path) << conditional.to_dot();
-  execution::Accounting accounting;
-  if (execute) {
-    accounting = execution::account(report.belief, sim->truth(), report.ever_seen);
-    std::printf("\nexecution:\n%-8s %-6s %-13s %s\n", "time_s", "action", "kind", "event");
-    for (const auto& e : report.events) std::printf("%-8.2f %-6zu %-13s %s\n", e.time, e.action, e.kind.c_str(), e.what.c_str());
-    std::printf("%s: %s; executed effort %.2f (first plan %.2f), %d replans, %zu branches taken, objects accounted for: %s\n",
-                report.succeeded ? "succeeded" : "failed", report.message.c_str(), report.executed_effort,
-                report.planned_effort, report.replans, report.branches_taken.size(), accounting.ok ? "yes" : "NO");
-    for (const auto& p : accounting.problems) std::printf("  %s\n", p.c_str());
+}
+
+void print_execution(const ctamp::execution::ExecutionReport& report, const ctamp::execution::Accounting& accounting) {
+  std::printf("\nexecution:\n%-8s %-6s %-13s %s\n", "time_s", "action", "kind", "event");
+  for (const auto& e : report.events) std::printf("%-8.2f %-6zu %-13s %s\n", e.time, e.action, e.kind.c_str(), e.what.c_str());
+  std::printf("%s: %s; executed effort %.2f (first plan %.2f), %d replans, %zu branches taken, objects accounted for: %s\n",
+              report.succeeded ? "succeeded" : "failed", report.message.c_str(), report.executed_effort,
+              report.planned_effort, report.replans, report.branches_taken.size(), accounting.ok ? "yes" : "NO");
+  for (const auto& p : accounting.problems) std::printf("  %s\n", p.c_str());
+}
+
+void write_ktree_dot(const std::string& path, const ctamp::tamp::Solution& sol) {
+  std::ofstream dot(path);
+  dot << "digraph ktree {\n  node [shape=box];\n";
+  for (const auto& n : sol.ktree) {
+    dot << "  n" << n.id << " [label=\"" << n.label << "\\ncost " << n.cost << "\"" << (n.on_solution ? " color=red" : "") << "];\n";
+    for (int p : n.parents) dot << "  n" << p << " -> n" << n.id << " [label=\"" << n.edge << "\"];\n";
   }
-  if (!out_dir.empty()) {
-    write_out_dir(out_dir, scene_path, ls, sol, mode, effort, execute ? &report : nullptr, sim.get(), accounting);
-  }
-  if (!ktree_path.empty()) {
-    std::ofstream dot(ktree_path);
-    dot << "digraph ktree {\n  node [shape=box];\n";
-    for (const auto& n : sol.ktree) {
-      dot << "  n" << n.id << " [label=\"" << n.label << "\\ncost " << n.cost << "\"" << (n.on_solution ? " color=red" : "") << "];\n";
-      for (int p : n.parents) dot << "  n" << p << " -> n" << n.id << " [label=\"" << n.edge << "\"];\n";
-    }
-    dot << "}\n";
-  }
-  if (execute && sol.status == tamp::Status::kSolved) {
-    if (report.succeeded) return 0;
+  dot << "}\n";
+}
+
+int exit_code(const Args& a, const Outcome& o) {
+  using ctamp::tamp::Status;
+  if (a.execute && o.sol.status == Status::kSolved) {
+    if (o.report.succeeded) return 0;
     // A replan that proved the task unsolvable, or attempts and time exhausted.
-    return report.message.find("unsolvable") != std::string::npos ? 10 : 12;
+    return o.report.message.find("unsolvable") != std::string::npos ? 10 : 12;
   }
-  switch (sol.status) {
-    case tamp::Status::kSolved: return 0;
-    case tamp::Status::kUnsolvable: return 10;
-    case tamp::Status::kLimitReached: return 12;
+  switch (o.sol.status) {
+    case Status::kSolved: return 0;
+    case Status::kUnsolvable: return 10;
+    case Status::kLimitReached: return 12;
   }
   return 12;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace ctamp;
+  Args a;
+  if (const int code = parse_args(argc, argv, a); code >= 0) return code;
+  io::LoadedScene ls;
+  io::FaultScript script;
+  try {
+    ls = io::build_scene(io::load_scene(a.scene_path));
+    if (!a.faults_path.empty()) script = io::load_faults(a.faults_path);
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
+  for (const auto& w : ls.warnings) std::cerr << "warning: " << w << "\n";
+  tamp::SolverOptions opt = solver_options(a, ls);
+  const ctamp::apps::StopOnSignal stop_on_signal(opt.stop);
+  Outcome o;
+  try {
+    run(a, ls, script, opt, o);
+  } catch (const std::exception& e) {
+    std::cerr << "ctamp-plan: " << e.what() << "\n";
+    return 2;
+  }
+  print_plan(o.sol, a.effort);
+  if (o.conditional.branches.size() > 1 || !ls.scene.contingencies.empty()) print_conditional(o.conditional);
+  if (!a.tree_path.empty()) std::ofstream(a.tree_path) << o.conditional.to_dot();
+  execution::Accounting accounting;
+  if (a.execute) {
+    accounting = execution::account(o.report.belief, o.sim->truth(), o.report.ever_seen);
+    print_execution(o.report, accounting);
+  }
+  if (!a.out_dir.empty()) {
+    write_out_dir(a.out_dir, a.scene_path, ls, o.sol, a.mode, a.effort, a.execute ? &o.report : nullptr, o.sim.get(),
+                  accounting);
+  }
+  if (!a.ktree_path.empty()) write_ktree_dot(a.ktree_path, o.sol);
+  return exit_code(a, o);
 }

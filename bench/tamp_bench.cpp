@@ -86,6 +86,7 @@ struct Options {
   int max_attempts = 200;
   int root_alternatives = tamp::SolverOptions{}.root_alternatives;
   int other_routes = tamp::SolverOptions{}.other_routes;
+  bool crossing_routes = tamp::SolverOptions{}.crossing_routes;
   std::string effort = "time";
 };
 
@@ -105,6 +106,7 @@ Run run_solver(const io::LoadedScene& ls, tamp::Mode mode, int max_rel, std::uin
   opt.max_attempts = o.max_attempts;
   opt.root_alternatives = o.root_alternatives;
   opt.other_routes = o.other_routes;
+  opt.crossing_routes = o.crossing_routes;
   opt.query_time = o.query_time;
   opt.max_relocations = max_rel;
   const auto t0 = std::chrono::steady_clock::now();
@@ -511,6 +513,7 @@ int parse_args(int argc, char** argv, Args& a) {
   app.add_option("--max-attempts", o.max_attempts, "motion queries per root-plan action")->capture_default_str();
   app.add_option("--other-routes", o.other_routes, "routes a drive tries past other movables where moving what is in its way does not pay")
       ->capture_default_str();
+  app.add_flag("!--no-crossing-routes", o.crossing_routes, "drives try no route through the movables other than the lazy one");
   app.add_option("--root-alternatives", o.root_alternatives, "refinements kept per pick and place of the root plan")
       ->capture_default_str();
   app.add_option("--query-time", o.query_time, "time per motion query (s)")->capture_default_str();

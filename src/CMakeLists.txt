@@ -38,13 +38,13 @@ if(NOT CTAMP_SYMBOLIC_ONLY)
     target_link_libraries(ctamp_ompl INTERFACE ${CTAMP_OMPL_LIBRARY})
   endif()
   ctamp_add_module(motion SOURCES motion/trajectory.cpp motion/effort.cpp motion/ompl_planner.cpp
-    motion/robot_motion.cpp motion/base_grid.cpp motion/swept_check.cpp
+    motion/robot_motion.cpp motion/base_grid.cpp motion/crossing_route.cpp motion/swept_check.cpp
     PUBLIC_DEPS ctamp::robot PRIVATE_DEPS $<BUILD_INTERFACE:ctamp_ompl>)
   target_link_libraries(ctamp_ctamp INTERFACE ctamp::motion)
 endif()
 
 if(NOT CTAMP_SYMBOLIC_ONLY)
-  ctamp_add_module(tamp SOURCES tamp/solver.cpp tamp/engine.cpp tamp/task_call.cpp tamp/goal.cpp tamp/plan_goal.cpp tamp/skills/drive.cpp tamp/skills/fetch.cpp tamp/skills/carry.cpp tamp/skills/builtin.cpp tamp/skill_context.cpp tamp/root_search.cpp tamp/traverse.cpp tamp/plan_check.cpp tamp/session.cpp tamp/query.cpp tamp/plan_sweep.cpp
+  ctamp_add_module(tamp SOURCES tamp/solver.cpp tamp/engine.cpp tamp/task_call.cpp tamp/goal.cpp tamp/plan_goal.cpp tamp/skills/drive.cpp tamp/skills/routes.cpp tamp/skills/fetch.cpp tamp/skills/carry.cpp tamp/skills/builtin.cpp tamp/skill_context.cpp tamp/root_search.cpp tamp/traverse.cpp tamp/plan_check.cpp tamp/session.cpp tamp/query.cpp tamp/plan_sweep.cpp
                  tamp/alternatives/relocate.cpp tamp/alternatives/slide.cpp tamp/alternatives/clear_surface.cpp tamp/alternatives/put_down.cpp
                  PUBLIC_DEPS ctamp::motion ctamp::io ctamp::task)
   ctamp_add_module(execution SOURCES execution/conditional.cpp execution/simulated_world.cpp execution/executor.cpp

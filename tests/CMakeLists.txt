@@ -104,7 +104,7 @@ if(TARGET ctamp::robot)
 endif()
 
 if(TARGET ctamp::motion)
-  ctamp_add_gtest(test_motion SOURCES motion/test_timing.cpp motion/test_planner.cpp motion/test_robot_motion.cpp motion/test_base_grid.cpp motion/test_swept_check.cpp
+  ctamp_add_gtest(test_motion SOURCES motion/test_timing.cpp motion/test_planner.cpp motion/test_robot_motion.cpp motion/test_base_grid.cpp motion/test_crossing_route.cpp motion/test_swept_check.cpp
                   LIBS ctamp::motion)
   target_compile_definitions(test_motion PRIVATE CTAMP_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
 endif()

@@ -55,6 +55,46 @@ double distance_to_polygon(const std::vector<Eigen::Vector2d>& hull, const Eigen
   return inside ? 0.0 : best;
 }
 
+double signed_distance_to_polygon(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& p) {
+  const double outside = distance_to_polygon(hull, p);
+  if (outside > 0.0 || hull.size() < 3) return outside;
+  double inside = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d& a = hull[i];
+    const Eigen::Vector2d ab = hull[(i + 1) % hull.size()] - a;
+    const double len = ab.norm();
+    if (len > 0) inside = std::min(inside, cross(a, hull[(i + 1) % hull.size()], p) / len);
+  }
+  return -inside;
+}
+
+std::vector<std::pair<int, double>> cells_near(const std::vector<Eigen::Vector2d>& hull, double radius,
+                                               const GridFrame& g) {
+  std::vector<std::pair<int, double>> out;
+  if (hull.empty()) return out;
+  double bx0 = hull[0].x(), bx1 = bx0, by0 = hull[0].y(), by1 = by0;
+  for (const auto& v : hull) {
+    bx0 = std::min(bx0, v.x());
+    bx1 = std::max(bx1, v.x());
+    by0 = std::min(by0, v.y());
+    by1 = std::max(by1, v.y());
+  }
+  // Clamped as doubles first: an object far outside must not overflow the casts.
+  auto cell = [](double v, int n) { return static_cast<int>(std::clamp(std::floor(v), -1.0, static_cast<double>(n))); };
+  const int i0 = std::max(0, cell((bx0 - radius - g.x0) / g.res, g.nx));
+  const int i1 = std::min(g.nx - 1, cell((bx1 + radius - g.x0) / g.res, g.nx));
+  const int j0 = std::max(0, cell((by0 - radius - g.y0) / g.res, g.ny));
+  const int j1 = std::min(g.ny - 1, cell((by1 + radius - g.y0) / g.res, g.ny));
+  for (int j = j0; j <= j1; ++j) {
+    for (int i = i0; i <= i1; ++i) {
+      const Eigen::Vector2d c(g.x0 + (i + 0.5) * g.res, g.y0 + (j + 0.5) * g.res);
+      const double d = signed_distance_to_polygon(hull, c);
+      if (d <= radius) out.emplace_back(j * g.nx + i, d);
+    }
+  }
+  return out;
+}
+
 Footprint footprint_of(const geometry::Shape& shape, const geometry::Isometry& pose) {
   std::vector<Eigen::Vector3d> local;
   using T = geometry::Shape::Type;
@@ -189,26 +229,8 @@ BaseGrid::BaseGrid(const geometry::CollisionWorld& world, geometry::CheckMode mo
     }
     const Footprint f = footprint_of(shape, pose);
     if (f.hull.empty() || f.z_max < o.z_min || f.z_min > o.z_max) return;
-    double bx0 = f.hull[0].x(), bx1 = bx0, by0 = f.hull[0].y(), by1 = by0;
-    for (const auto& v : f.hull) {
-      bx0 = std::min(bx0, v.x());
-      bx1 = std::max(bx1, v.x());
-      by0 = std::min(by0, v.y());
-      by1 = std::max(by1, v.y());
-    }
-    // Clamped as doubles first: an object far outside must not overflow the casts.
-    auto cell = [](double v, int n) { return static_cast<int>(std::clamp(std::floor(v), -1.0, static_cast<double>(n))); };
-    const int i0 = std::max(0, cell((bx0 - o.radius - x0_) / res_, nx_));
-    const int i1 = std::min(nx_ - 1, cell((bx1 + o.radius - x0_) / res_, nx_));
-    const int j0 = std::max(0, cell((by0 - o.radius - y0_) / res_, ny_));
-    const int j1 = std::min(ny_ - 1, cell((by1 + o.radius - y0_) / res_, ny_));
-    for (int j = j0; j <= j1; ++j) {
-      for (int i = i0; i <= i1; ++i) {
-        const std::size_t k = static_cast<std::size_t>(j) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(i);
-        if (blocked_[k]) continue;
-        const Eigen::Vector2d c(x0_ + (i + 0.5) * res_, y0_ + (j + 0.5) * res_);
-        if (distance_to_polygon(f.hull, c) <= o.radius) blocked_[k] = 1;
-      }
+    for (const auto& cell : cells_near(f.hull, o.radius, {x0_, y0_, res_, nx_, ny_})) {
+      blocked_[static_cast<std::size_t>(cell.first)] = 1;
     }
   });
 }

@@ -350,6 +350,39 @@ void RobotMotion::base_grid_plan(const Eigen::VectorXd& q_start, const MotionQue
   }
 }
 
+CrossingQuery RobotMotion::crossing_query(const Eigen::VectorXd& q_from, double per_metre) const {
+  const BaseExtent e = base_extent(*model_, groups_, world_, q_from);
+  CrossingQuery q;
+  const double area = (x_max_ - x_min_) * (y_max_ - y_min_);
+  q.grid.res = std::max(grid_resolution_ > 0 ? grid_resolution_ : 0.05, std::sqrt(area / 1e6));
+  q.grid.x0 = x_min_;
+  q.grid.y0 = y_min_;
+  q.grid.nx = std::max(1, static_cast<int>(std::ceil((x_max_ - x_min_) / q.grid.res)));
+  q.grid.ny = std::max(1, static_cast<int>(std::ceil((y_max_ - y_min_) / q.grid.res)));
+  q.radius = std::max(0.0, e.inscribed - 0.5 * std::sqrt(2.0) * q.grid.res);
+  q.z_min = e.z_min;
+  q.z_max = e.z_max;
+  q.per_metre = per_metre;
+  q.from = extract(Group::kBase, q_from).head<2>();
+  return q;
+}
+
+CrossingRoute RobotMotion::crossing_route(const Eigen::VectorXd& q_from, const Eigen::Vector2d& to, double per_metre,
+                                          const CrossingCost& cost) const {
+  CrossingQuery q = crossing_query(q_from, per_metre);
+  q.to = to;
+  return cheapest_crossing(world_, q, cost);
+}
+
+CrossingRoute RobotMotion::price_route(const std::vector<Eigen::VectorXd>& path, double per_metre,
+                                       const CrossingCost& cost) const {
+  if (path.empty()) return {};
+  const CrossingQuery q = crossing_query(path.front(), per_metre);
+  std::vector<Eigen::Vector2d> points;
+  for (const Eigen::VectorXd& p : path) points.push_back(extract(Group::kBase, p).head<2>());
+  return motion::price_route(world_, q, points, cost);
+}
+
 RobotMotionResult RobotMotion::plan(Group group, const Eigen::VectorXd& q_start, const Eigen::VectorXd& goal,
                                     geometry::CheckMode mode, const MotionQuery& options, const EffortModel& effort,
                                     const MotionContext& context, double contact_step) const {

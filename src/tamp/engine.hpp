@@ -10,6 +10,7 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <set>
 #include <sstream>
 #include <unordered_map>
 
@@ -294,6 +295,28 @@ class Engine : public SkillContext {
   // that can be; every object looked at is added to `walls`.
   std::vector<Branch> blocker_moves(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
                                     int parent, double cost_so_far, int depth, RouteWalls& walls);
+  // The cheapest route through the movables when it passes other ones than
+  // the lazy route: the movables it leaves as walls (every other one), its
+  // bound, the lazy route's priced the same way, and whether it is lower (`first`).
+  struct CrossingDetour {
+    std::vector<std::string> walls;
+    double bound = kInf, lazy_bound = kInf;
+    bool first = false;
+  };
+  // The crossing route of a drive, when it can beat c*.
+  std::optional<CrossingDetour> crossing_detour(const State& s, const Eigen::VectorXd& target,
+                                                const motion::RobotMotionResult& lazy, double cost_so_far, int depth);
+  // The crossing route's lazy path into `route` (the lazy query with its
+  // walls fixed), its walls marked tried; false when it has none past a movable.
+  bool take_crossing(const State& s, const Eigen::VectorXd& target, const CrossingDetour& c,
+                     motion::RobotMotionResult& route, RouteWalls& walls, int depth);
+  // The cheapest route to `target` through the movables of `s`, each priced
+  // by a lower bound on moving it out of the way (motion/crossing_route.hpp);
+  // with `path`, that path's price.
+  motion::CrossingRoute crossing_route(const State& s, const Eigen::VectorXd& target,
+                                       const std::vector<Eigen::VectorXd>* path = nullptr) const;
+  // True when some skill may pick `o` up: a grasp fits it (or a user's skill is registered).
+  bool picked_up_at_all(const io::SceneObject& o) const;
   // False when no shipped skill can move `object` from where `s` has it: not
   // movable, no grasp fits and too heavy or not on the floor to slide (with a
   // user's skills registered: always true).

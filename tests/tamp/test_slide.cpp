@@ -133,19 +133,29 @@ TEST(Slide, ABlockerOffTheDirectPathIsFoundPastOneNoSkillCanMove) {
 // The crate on the direct line can be slid, but barely (199.8 N of friction
 // against the robot's 200 N: any slide takes over 35 s); the light box in the
 // side door is off that line. Moving the crate is possible but no plan that
-// does beats the detour: with SolverOptions::other_routes the box's route is
-// found all the same, taking the crate as a wall; without, the detour stays.
+// does beats the detour. The crossing route prices the crate by the slide as
+// deep as a way through the doorway runs into it and finds the box's route;
+// so do SolverOptions::other_routes, taking the crate as a wall; with neither
+// the detour stays.
 TEST(Slide, ABlockerOffTheDirectPathIsFoundPastOneMovedOnlyDearly) {
   io::Scene sc = scene("side_door.yaml");
   ASSERT_EQ(sc.objects[0].name, "crate");
   sc.objects[0].mass = 67.9;
   sc.objects[0].friction = 0.3;
-  tamp::SolverOptions one_more;
-  one_more.other_routes = 1;
-  const tamp::Solution effort = run(sc, tamp::Mode::kEffort, "time", one_more);
+  std::vector<std::string> lines;
+  const tamp::Solution effort = run(sc, tamp::Mode::kEffort, "time", {}, &lines);
   ASSERT_EQ(effort.status, tamp::Status::kSolved) << effort.message;
   EXPECT_EQ(effort.moved_objects, std::vector<std::string>{"box"});
-  const tamp::Solution only_first = run(sc, tamp::Mode::kEffort);
+  EXPECT_TRUE(any_line_has(lines, "the crossing route, past box"));
+  tamp::SolverOptions one_more;
+  one_more.crossing_routes = false;
+  one_more.other_routes = 1;
+  const tamp::Solution walled_crate = run(sc, tamp::Mode::kEffort, "time", one_more);
+  ASSERT_EQ(walled_crate.status, tamp::Status::kSolved) << walled_crate.message;
+  EXPECT_EQ(walled_crate.moved_objects, std::vector<std::string>{"box"});
+  tamp::SolverOptions neither;
+  neither.crossing_routes = false;
+  const tamp::Solution only_first = run(sc, tamp::Mode::kEffort, "time", neither);
   ASSERT_EQ(only_first.status, tamp::Status::kSolved) << only_first.message;
   EXPECT_GT(only_first.total_effort, effort.total_effort);
   const tamp::Solution base = run(sc, tamp::Mode::kBlockedOnly);
@@ -156,7 +166,7 @@ TEST(Slide, ABlockerOffTheDirectPathIsFoundPastOneMovedOnlyDearly) {
   // moving it does not beat the detour.
   ASSERT_EQ(sc.objects[1].name, "box");
   sc.objects[1].movable = false;
-  const tamp::Solution walled = run(sc, tamp::Mode::kEffort, "time", one_more);
+  const tamp::Solution walled = run(sc, tamp::Mode::kEffort);
   ASSERT_EQ(walled.status, tamp::Status::kSolved) << walled.message;
   EXPECT_TRUE(walled.moved_objects.empty());
   EXPECT_NEAR(walled.total_effort, base.total_effort, 1e-6);

@@ -40,6 +40,19 @@ std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> points);
 
 /// Distance (m) from p to a convex polygon; 0 inside.
 double distance_to_polygon(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& p);
+/// Signed distance (m) from p to a convex polygon's boundary: negative inside.
+double signed_distance_to_polygon(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& p);
+
+/// A regular floor grid's geometry: the lower corner (m), the cell side (m)
+/// and the cells along x and y. Cell k is column k % nx, row k / nx.
+struct GridFrame {
+  double x0 = 0.0, y0 = 0.0, res = 0.05;
+  int nx = 0, ny = 0;
+};
+/// The cells whose centres lie within `radius` (m) of the convex `hull`, each
+/// with its centre's signed distance to the hull (m, negative inside).
+std::vector<std::pair<int, double>> cells_near(const std::vector<Eigen::Vector2d>& hull, double radius,
+                                               const GridFrame& grid);
 
 class BaseGrid {
  public:

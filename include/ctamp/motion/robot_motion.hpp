@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ctamp/geometry/collision_world.hpp"
+#include "ctamp/motion/crossing_route.hpp"
 #include "ctamp/motion/effort.hpp"
 #include "ctamp/motion/planner.hpp"
 #include "ctamp/motion/swept_check.hpp"
@@ -106,6 +107,18 @@ class RobotMotion {
   SweptCheck swept(const std::vector<Eigen::VectorXd>& path, geometry::CheckMode mode, double contact,
                    std::uint64_t max_distances) const;
 
+  /// The cheapest route of the base centre from `q_from` (a full configuration)
+  /// to `to` (x, y in m) through the
+  /// world's movable objects (crossing_route.hpp), `per_metre` the effort of a
+  /// metre of travel, on the floor grid of base queries, every footprint grown
+  /// by the base's inscribed radius less half a cell's diagonal (the optimistic
+  /// reading: a gap the robot passes only sideways is open).
+  CrossingRoute crossing_route(const Eigen::VectorXd& q_from, const Eigen::Vector2d& to, double per_metre,
+                               const CrossingCost& cost) const;
+  /// A base path's price the same way (price_route): `path` full
+  /// configurations from `path.front()`, as a lazy query returns them.
+  CrossingRoute price_route(const std::vector<Eigen::VectorXd>& path, double per_metre, const CrossingCost& cost) const;
+
   /// The timing model of a group.
   TimingModel timing(Group g) const;
   /// Straight-line lower bound of a base motion (s).
@@ -128,6 +141,8 @@ class RobotMotion {
   void sweep(RobotMotionResult& r, Group group, const Eigen::VectorXd& q_start, geometry::CheckMode mode,
              const MotionQuery& q, const ValidityFn& fn, const EffortModel& effort, const MotionContext& context,
              double contact_step) const;
+  // The floor grid and footprint radius of crossing routes from `q_from`.
+  CrossingQuery crossing_query(const Eigen::VectorXd& q_from, double per_metre) const;
   std::shared_ptr<const robot::RobotModel> model_;
   robot::PlanningGroups groups_;
   geometry::CollisionWorld world_;

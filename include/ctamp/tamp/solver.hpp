@@ -78,6 +78,12 @@ struct SolverOptions {
   /// 0.76 -> 2.29 s at the median; 2026-12-21), since every move aside on
   /// another route is sampled and refined. Tried at a drive's first level only.
   int other_routes = 0;
+  /// Also the cheapest route through the movable objects (a floor grid on which
+  /// crossing one costs a lower bound on moving it: a grasp and a release, or
+  /// the time of a slide as deep as the route runs into it), where it passes
+  /// other objects than the lazy route: a slightly longer way past one light
+  /// box where the direct line crosses several, or one that barely slides.
+  bool crossing_routes = true;
   std::string planner = "rrtconnect"; ///< motion planner for every query
   double query_time = 5.0;           ///< per motion query (s); exploratory queries get a fifth of it
   /// Validity checks per motion query (exploratory ones a fifth): the work

@@ -75,15 +75,19 @@ bool Engine::may_slide(const io::SceneObject& o, Slide how) const {
 bool Engine::movable_at_all(const State& s, const std::string& object) const {
   const io::SceneObject* o = sc_.scene.find_object(object);
   if (!o || !o->movable || !s.poses.count(object)) return false;
-  if (!user_actions_.empty()) return true;  // a user's skill may move what the shipped ones cannot
-  if (o->graspable) {
-    try {
-      if (!robot::grasps_for(o->shape).empty()) return true;
-    } catch (const std::exception&) {
-    }
-  }
+  if (picked_up_at_all(*o)) return true;
   if (!may_slide(*o, Slide::kPush) && !may_slide(*o, Slide::kPull)) return false;
   return why_not_slid(*o, s.poses.at(object), "slid").empty();
+}
+
+bool Engine::picked_up_at_all(const io::SceneObject& o) const {
+  if (!user_actions_.empty()) return true;  // a user's skill may move what the shipped ones cannot
+  if (!o.graspable) return false;
+  try {
+    return !robot::grasps_for(o.shape).empty();
+  } catch (const std::exception&) {
+    return false;
+  }
 }
 
 std::string Engine::why_not_slid(const io::SceneObject& o, const Isometry& pose, const std::string& verb) const {
