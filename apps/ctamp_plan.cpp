@@ -263,12 +263,12 @@ int main(int argc, char** argv) {
   io::FaultScript script;
   try {
     ls = io::build_scene(io::load_scene(a.scene_path));
+    for (const auto& w : ls.warnings) std::cerr << "warning: " << w << "\n";
     if (!a.faults_path.empty()) script = io::load_faults(a.faults_path);
   } catch (const std::exception& e) {
     std::cerr << e.what() << "\n";
     return 2;
   }
-  for (const auto& w : ls.warnings) std::cerr << "warning: " << w << "\n";
   tamp::SolverOptions opt = solver_options(a, ls);
   const ctamp::apps::StopOnSignal stop_on_signal(opt.stop);
   Outcome o;

@@ -9,6 +9,10 @@ namespace ctamp::motion {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// An 8-connected path is up to 1 / cos(pi/8) as long as the straight line
+// between its ends: its travel is priced that much less, so that the route's
+// cost stays a lower bound.
+const double kOctileToLine = std::cos(M_PI / 8.0);
 
 // The floor as the search sees it: walls, and per cell the movable objects
 // covering it with their price there (compressed rows: cell k's entries are
@@ -106,7 +110,7 @@ CrossingRoute cheapest_crossing(const geometry::CollisionWorld& world, const Cro
   const int nx = f.g.nx, ny = f.g.ny, gi = g % nx, gj = g / nx;
   auto h = [&](int k) {  // octile cells to the goal at the travel's price: admissible
     const double dx = std::abs(k % nx - gi), dy = std::abs(k / nx - gj);
-    return q.per_metre * f.g.res * (std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy));
+    return kOctileToLine * q.per_metre * f.g.res * (std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy));
   };
   std::vector<double> dist(f.cells(), kInf);
   std::vector<int> parent(f.cells(), -1);
@@ -136,7 +140,7 @@ CrossingRoute cheapest_crossing(const geometry::CollisionWorld& world, const Cro
           continue;
         }
         const double step = f.g.res * (di != 0 && dj != 0 ? std::sqrt(2.0) : 1.0);
-        const double nd = dk + q.per_metre * step + f.crossing(k, m);
+        const double nd = dk + kOctileToLine * q.per_metre * step + f.crossing(k, m);
         if (nd < dist[static_cast<std::size_t>(m)]) {
           dist[static_cast<std::size_t>(m)] = nd;
           parent[static_cast<std::size_t>(m)] = k;
@@ -178,7 +182,7 @@ CrossingRoute price_route(const geometry::CollisionWorld& world, const CrossingQ
     met.emplace_back(first, name);
   }
   if (!(r.cost < kInf)) return CrossingRoute{};
-  std::sort(met.begin(), met.end());
+  std::stable_sort(met.begin(), met.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& m : met) r.objects.push_back(std::move(m.second));
   return r;
 }

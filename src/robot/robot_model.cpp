@@ -317,8 +317,9 @@ PlanningGroups make_groups(const RobotModel& model, const std::string& arm_root_
 }
 
 std::vector<int> touch_links(const RobotModel& model, const PlanningGroups& groups) {
+  if (groups.tool_link < 0) return {};
   std::vector<int> out{groups.tool_link};
-  if (groups.tool_link < 0 || groups.arm_joints.empty()) return out;
+  if (groups.arm_joints.empty()) return out;
   const auto& joints = model.joints();
   const auto& links = model.links();
   const int hand_root = joints[static_cast<std::size_t>(groups.arm_joints.back())].child_link;
@@ -333,9 +334,19 @@ std::vector<int> touch_links(const RobotModel& model, const PlanningGroups& grou
   auto add = [&](int l) {
     if (std::find(out.begin(), out.end(), l) == out.end()) out.push_back(l);
   };
+  // The gripper's joints and those that mimic them (a camera's pan below the
+  // wrist is not the hand).
+  auto gripper = [&](int ji) {
+    for (int k = ji; k >= 0; k = joints[static_cast<std::size_t>(k)].mimic_of) {
+      if (std::find(groups.gripper_joints.begin(), groups.gripper_joints.end(), k) != groups.gripper_joints.end()) return true;
+      if (joints[static_cast<std::size_t>(k)].mimic_of == k) break;
+    }
+    return false;
+  };
   bool moving = false;
-  for (const Joint& j : joints) {
-    if (j.type == Joint::Type::kFixed || !below(j.parent_link, hand_root)) continue;
+  for (std::size_t ji = 0; ji < joints.size(); ++ji) {
+    const Joint& j = joints[ji];
+    if (!gripper(static_cast<int>(ji)) || !below(j.parent_link, hand_root)) continue;
     moving = true;
     add(j.parent_link);
     for (int l = 0; l < model.num_links(); ++l)

@@ -193,6 +193,10 @@ class Engine : public SkillContext {
                                   const Eigen::VectorXd& goal, CheckMode mode, double carried = 0.0,
                                   double seconds = -1.0, double max_effort = kInf);
 
+  // Moving anything aside costs at least a grasp and a release (or making and breaking contact).
+  double least_move() const {
+    return effort_->action(motion::DiscreteAction::kGrasp) + effort_->action(motion::DiscreteAction::kRelease);
+  }
   double base_bound(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
     return motion::base_motion_lower_bound(a.head<3>(), b.head<3>(),
                                            motion::TimingModel::planar_base(limits_.base_linear_velocity,

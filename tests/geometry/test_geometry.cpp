@@ -195,7 +195,8 @@ TEST(CollisionWorld, SelfCollisionHonoursDisabledPairs) {
 }
 
 // A pair proven apart skips its bodies only: what link 0 carries is still
-// checked against link 1 (a disabled pair would exempt it too), and copies keep the rule.
+// checked against link 1, and copies keep the rule; a disabled pair's too,
+// unless the link is one the object may touch.
 TEST(CollisionWorld, SkippedBodyPairStillChecksWhatTheLinkCarries) {
   CollisionWorld w;
   w.set_robot({RobotBody{0, Shape::box(0.2, 0.2, 0.2), Isometry::Identity(), "a"},

@@ -16,6 +16,8 @@ using geometry::Shape;
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Grid travel is priced at cos(pi/8) of its length: a lower bound of the line's.
+const double kLine = std::cos(M_PI / 8.0);
 
 Isometry at(double x, double y, double z) {
   Isometry p = Isometry::Identity();
@@ -50,12 +52,13 @@ TEST(CrossingRoute, FreeDoorNeedsNoObjectAndCostsItsTravel) {
   ASSERT_TRUE(r.found());
   EXPECT_TRUE(r.objects.empty());
   EXPECT_NEAR(r.length, 6.0, 0.1);
-  EXPECT_NEAR(r.cost, 2.0 * r.length, 1e-9);
+  EXPECT_NEAR(r.cost, kLine * 2.0 * r.length, 1e-9);
+  EXPECT_LE(r.cost, 2.0 * 6.0);  // never above the straight line's travel
 }
 
 // Two boxes in series in the direct door, one in the side door: at a price of
-// 4 each, the side door (about 1.8 m longer, 3.6 of travel) is cheaper than
-// crossing both; at a price of 1 each, the direct door is.
+// 4 each, the side door (about 1.8 m longer on the grid, 3.3 of travel) is
+// cheaper than crossing both; at a price of 1 each, the direct door is.
 TEST(CrossingRoute, FewerOrCheaperObjectsBeatTheShorterWay) {
   geometry::CollisionWorld w = two_doors();
   w.add_object("first", Shape::box(0.3, 0.9, 0.5), at(-0.5, 0.0, 0.25), true);
@@ -67,7 +70,7 @@ TEST(CrossingRoute, FewerOrCheaperObjectsBeatTheShorterWay) {
   const CrossingRoute cheap = cheapest_crossing(w, query(), [](const std::string&, double) { return 1.0; });
   ASSERT_TRUE(cheap.found());
   EXPECT_EQ(cheap.objects, (std::vector<std::string>{"first", "second"}));  // in path order
-  EXPECT_NEAR(cheap.cost, 2.0 * cheap.length + 2.0, 1e-9);
+  EXPECT_NEAR(cheap.cost, kLine * 2.0 * cheap.length + 2.0, 1e-9);
   // The side door's box priced out of reach: a wall, the direct door it is.
   const CrossingRoute walled = cheapest_crossing(w, query(), [](const std::string& name, double) {
     return name == "side" ? kInf : 4.0;
@@ -91,8 +94,8 @@ TEST(CrossingRoute, ADeepCrossingCostsMoreThanAnEdge) {
   // The robot's centre passes the door at y > -0.3 (the wall grown by its
   // 0.2 m), where the crate's grown edge is at -0.4: about 0.1 m deep, where
   // the centre is 0.5 m deep.
-  EXPECT_LT(r.cost - 2.0 * r.length, 10.0 * 0.2);
-  EXPECT_GT(deepest, 0.45);  // the centre was priced, and not taken
+  EXPECT_LT(r.cost - kLine * 2.0 * r.length, 10.0 * 0.2);
+  EXPECT_GT(deepest, 0.45);  // the floor has deeper cells than the route took
 }
 
 TEST(CrossingRoute, NoRouteWhereOnlyWallsAndUnmovablesLeadOn) {
@@ -122,6 +125,26 @@ TEST(CrossingRoute, AnAttachedObjectIsNotOnTheFloor) {
   const CrossingRoute held = cheapest_crossing(w, query(), [](const std::string&, double) { return 5.0; });
   ASSERT_TRUE(held.found());
   EXPECT_TRUE(held.objects.empty());
+}
+
+// A path known from elsewhere, priced the same way: its length, and each
+// object at the deepest point reached, in the order met.
+TEST(CrossingRoute, APathIsPricedAtItsDeepestPoints) {
+  geometry::CollisionWorld w = two_doors();
+  w.add_object("first", Shape::box(0.3, 0.9, 0.5), at(-0.5, 0.0, 0.25), true);
+  w.add_object("aside", Shape::box(0.3, 0.9, 0.5), at(-2.0, 3.0, 0.25), true);
+  w.add_object("second", Shape::box(0.3, 0.9, 0.5), at(0.5, 0.1, 0.25), true);
+  const CrossingRoute r = price_route(w, query(), {{-3.0, 0.0}, {3.0, 0.0}}, [](const std::string&, double depth) {
+    return 10.0 * depth;
+  });
+  ASSERT_TRUE(r.found());
+  EXPECT_EQ(r.objects, (std::vector<std::string>{"first", "second"}));
+  EXPECT_NEAR(r.length, 6.0, 1e-9);
+  // Through both centres' lines: first 0.15 + 0.2 deep, second (0.1 off its centre) 0.35 too.
+  EXPECT_NEAR(r.cost, 2.0 * 6.0 + 10.0 * 0.35 + 10.0 * 0.35, 0.05);
+  EXPECT_FALSE(price_route(w, query(), {{-3.0, 0.0}, {3.0, 0.0}}, [](const std::string& name, double) {
+    return name == "second" ? kInf : 1.0;
+  }).found());
 }
 
 TEST(BaseGrid, SignedDistanceIsNegativeInside) {

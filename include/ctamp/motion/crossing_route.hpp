@@ -52,7 +52,9 @@ struct CrossingRoute {
 
 /// The cheapest 8-connected route from `q.from` to `q.to` over the grid: the
 /// fixed objects of `world` are walls, its movable ones (not those attached to
-/// the robot) priced by `cost`. Entering a cell pays its travel and, for each
+/// the robot) priced by `cost`. Entering a cell pays its travel (at cos(pi/8)
+/// of `per_metre`: a grid path is up to 1 / cos(pi/8) as long as the line
+/// between its ends) and, for each
 /// object covering it, how much dearer it is there than in the cell before
 /// (the price of the deepest point reached, for a route that goes in and out
 /// once: a straight line through a convex footprint does).

@@ -201,12 +201,12 @@ PlanningGroups make_groups(const RobotModel& model, const std::string& arm_root_
                            const std::vector<std::string>& gripper_joints = {});
 
 /// The links that may touch what the gripper holds, read from the kinematic
-/// tree (not from names): below the arm's last joint, every moving joint's
-/// parent link (the palm the fingers hang on) and child subtree (the fingers
-/// and their pads, knuckles and tips), and the tool link. A hand without
-/// moving joints: the tool link and the link it is welded on. A carried object
-/// is checked against every other link, the wrist and links welded to it
-/// (a camera) included.
+/// tree (not from names): below the arm's last joint, each gripper joint's
+/// (and each joint mimicking one's) parent link (the palm the fingers hang on)
+/// and child subtree (the fingers and their pads, knuckles and tips), and the
+/// tool link. A hand without gripper joints: the tool link and the link it is
+/// welded on (the hand). A carried object is checked against every other
+/// link, the wrist and links welded to it (a camera) included.
 std::vector<int> touch_links(const RobotModel& model, const PlanningGroups& groups);
 
 /// Indices into q of the arm joints, in group order.

@@ -10,9 +10,10 @@ namespace ctamp::tamp::detail {
 
 // The branches that move what is in the way: the first object along the
 // lazy route that can be moved aside, each way found a branch refined on to
-// the target. Then, where those moves did not pay, the cheapest crossing
-// route, when it passes other movables than the lazy route (every other one
-// a wall). Where nothing could be moved, because some object in the way
+// the target; and the same along the cheapest crossing route, when it passes
+// other movables than the lazy route (every other one a wall), the route of
+// the lower bound first, the other where the first's moves did not pay.
+// Where nothing could be moved, because some object in the way
 // can be moved by no way at all (too heavy to slide, too wide to grasp),
 // another route: the lazy query again with those objects as walls, up to
 // kRoutes in all. SolverOptions::other_routes more where moves were found but
@@ -24,8 +25,7 @@ namespace ctamp::tamp::detail {
 void Engine::refine_routes(const State& s, const motion::RobotMotionResult& lazy, const Eigen::VectorXd& target,
                            int parent, double cost_so_far, int depth, const std::string& target_name, Branch& best,
                            std::vector<Branch>* steps) {
-  // Moving anything costs at least a grasp and a release, or making and breaking contact.
-  const double least_move = effort_->action(motion::DiscreteAction::kGrasp) + effort_->action(motion::DiscreteAction::kRelease);
+  const double least_move = this->least_move();
   RouteWalls walls;
   motion::RobotMotionResult route = lazy;
   int others = depth == 0 ? opt_.other_routes : 0;
@@ -36,11 +36,15 @@ void Engine::refine_routes(const State& s, const motion::RobotMotionResult& lazy
   if (opt_.crossing_routes) crossing = crossing_detour(s, target, lazy, cost_so_far, depth);
   bool on_crossing = crossing && crossing->first && take_crossing(s, target, *crossing, route, walls, depth);
   bool opened = !crossing || (crossing->first && !on_crossing);
-  for (int r = 0;; ++r) {
-    const std::size_t stuck_before = walls.stuck.size(), tried_before = walls.tried.size();
+  // Routes walled past what is stuck or tried, and how many objects were
+  // stuck when the last was taken.
+  int walled = 0;
+  std::size_t stuck_mark = 0;
+  for (;;) {
+    const std::size_t tried_before = walls.tried.size();
     const double before = best.cost;
     std::vector<Branch> moves = blocker_moves(s, route, target, parent, cost_so_far, depth, walls);
-    const bool none = moves.empty();
+    const bool none = moves.empty(), looked = walls.tried.size() > tried_before;
     if (steps) {
       // Each move a step of its own: the root search refines the drive on from where it ends.
       for (Branch& m : moves)
@@ -49,16 +53,18 @@ void Engine::refine_routes(const State& s, const motion::RobotMotionResult& lazy
       refine_after_moves(std::move(moves), target, depth, cost_so_far, target_name, best);
     }
     if (best.cost < before) return;
+    if (on_crossing) {
+      // What the crossing route took as walls is looked at on the routes after it.
+      for (const std::string& w : crossing->walls) {
+        const auto it = std::find(walls.tried.begin(), walls.tried.end(), w);
+        if (it != walls.tried.end()) walls.tried.erase(it);
+      }
+      on_crossing = false;
+    }
     if (!opened) {
-      // The other opening route: what the crossing route took as walls is looked at on the lazy one.
       opened = true;
-      if (on_crossing) {
-        for (const std::string& w : crossing->walls) {
-          const auto it = std::find(walls.tried.begin(), walls.tried.end(), w);
-          if (it != walls.tried.end()) walls.tried.erase(it);
-        }
+      if (crossing->first) {
         route = lazy;
-        on_crossing = false;
         continue;
       }
       if (take_crossing(s, target, *crossing, route, walls, depth)) {
@@ -66,9 +72,11 @@ void Engine::refine_routes(const State& s, const motion::RobotMotionResult& lazy
         continue;
       }
     }
-    const bool past_stuck = none && walls.stuck.size() > stuck_before && r + 1 < kRoutes;
-    const bool past_tried = others > 0 && walls.tried.size() > tried_before;
+    const bool past_stuck = none && walls.stuck.size() > stuck_mark && walled + 1 < kRoutes;
+    const bool past_tried = others > 0 && looked;
     if (!past_stuck && !past_tried) return;
+    ++walled;
+    stuck_mark = walls.stuck.size();
     if (past_stuck) {
       walls.tried = walls.stuck;  // what can be moved is looked at again on the new route
     } else {
@@ -94,9 +102,12 @@ std::optional<Engine::CrossingDetour> Engine::crossing_detour(const State& s, co
                                                               int depth) {
   const motion::CrossingRoute c = crossing_route(s, target);
   if (!c.found() || c.objects.empty()) return std::nullopt;
-  std::set<std::string> on_lazy;
-  for (const auto& contact : lazy.blocking) on_lazy.insert(contact.object);
-  if (std::set<std::string>(c.objects.begin(), c.objects.end()) == on_lazy) return std::nullopt;
+  // The lazy route priced the same way, its objects measured as the grid's are.
+  const motion::CrossingRoute priced = crossing_route(s, target, &lazy.path);
+  if (std::set<std::string>(c.objects.begin(), c.objects.end()) ==
+      std::set<std::string>(priced.objects.begin(), priced.objects.end())) {
+    return std::nullopt;
+  }
   if (cost_so_far + c.cost >= incumbent_) {
     trace("depth %d: prune the crossing route past %s (%.2f + bound %.2f >= c* %.2f)", depth, c.objects.front().c_str(),
           cost_so_far, c.cost, incumbent_);
@@ -109,9 +120,8 @@ std::optional<Engine::CrossingDetour> Engine::crossing_detour(const State& s, co
     if (name == s.held || !sc_.world.is_movable(name)) continue;
     if (std::find(c.objects.begin(), c.objects.end(), name) == c.objects.end()) d.walls.push_back(name);
   }
-  // The lazy route priced the same way.
   d.bound = c.cost;
-  d.lazy_bound = crossing_route(s, target, &lazy.path).cost;
+  d.lazy_bound = priced.cost;
   d.first = d.bound < d.lazy_bound;
   return d;
 }
@@ -130,10 +140,8 @@ bool Engine::take_crossing(const State& s, const Eigen::VectorXd& target, const 
 
 motion::CrossingRoute Engine::crossing_route(const State& s, const Eigen::VectorXd& target,
                                              const std::vector<Eigen::VectorXd>* path) const {
-  // Moving anything costs at least a grasp and a release (or making and
-  // breaking contact); a slide as far as the route runs into the object
-  // takes at least the time of that slide.
-  const double least_move = effort_->action(motion::DiscreteAction::kGrasp) + effort_->action(motion::DiscreteAction::kRelease);
+  // A slide as far as the route runs into the object takes at least the time of that slide.
+  const double least_move = this->least_move();
   std::map<std::string, std::optional<motion::TimingModel>> movable;  // a slide's timing when it can only slide
   for (const auto& entry : s.poses) {
     const std::string& name = entry.first;
@@ -178,7 +186,7 @@ std::vector<Branch> Engine::blocker_moves(const State& s, const motion::RobotMot
     const io::SceneObject* so = sc_.scene.find_object(contact.object);
     const bool slid = so && (may_slide(*so, Slide::kPush) || may_slide(*so, Slide::kPull));
     const Eigen::Vector2d a = s.q.head<2>(), o = s.poses.at(contact.object).translation().head<2>(), t = target.head<2>();
-    double bound = effort_->action(motion::DiscreteAction::kGrasp) + effort_->action(motion::DiscreteAction::kRelease);
+    double bound = least_move();
     const double via = slid ? 0.0 : (o - a).norm() + (t - o).norm() - 2.0 * kPickRadius;
     bound += effort_->dwell(std::max(base_bound(s.q, target), via / limits_.base_linear_velocity));
     if (cost_so_far + bound >= incumbent_) {
