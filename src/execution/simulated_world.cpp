@@ -24,9 +24,13 @@ double yaw_of(const geometry::Isometry& p) { return std::atan2(p.linear()(1, 0),
 SimulatedWorld::SimulatedWorld(const io::LoadedScene& truth, std::vector<io::FaultSpec> faults, SimulationOptions options)
     : base_(truth), world_(truth.world), state_(initial_state(truth)), options_(options), rng_(options.seed) {
   touch_ = touch_links(*truth.model, truth.groups);
+  // The fingers and the palm they hang on close on what they grasp: the truth
+  // world leaves their bodies out. A tool link that is the hand itself (no
+  // palm between) stays, as the rest of the arm does.
   std::vector<geometry::RobotBody> bodies;
   for (const auto& b : truth.model->collision_bodies()) {
-    if (std::find(touch_.begin(), touch_.end(), b.link) == touch_.end()) bodies.push_back(b);
+    const bool hand = b.link != truth.groups.tool_link && std::find(touch_.begin(), touch_.end(), b.link) != touch_.end();
+    if (!hand) bodies.push_back(b);
   }
   world_.set_robot(std::move(bodies), truth.model->num_links());
   for (auto& f : faults) faults_.push_back({std::move(f), false});
