@@ -477,37 +477,99 @@ std::string RobotMotion::collision_at(const Eigen::VectorXd& q, geometry::CheckM
   return out;
 }
 
+namespace {
+
+// The samples movables_along takes of a path: by length, so that thin objects
+// are not stepped over, the yaw the short way round between waypoints, as the
+// trajectory and the validity checks take it (waypoints may differ by whole turns).
+class PathSamples {
+ public:
+  PathSamples(const std::vector<Eigen::VectorXd>& path, int yaw, double contact_step) : path_(path), yaw_(yaw) {
+    cum_.push_back(0.0);
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) cum_.push_back(cum_.back() + step(i).norm());
+    steps_ = std::max(1, static_cast<int>(std::ceil(cum_.back() / contact_step)));
+  }
+  int steps() const { return steps_; }
+  // The configuration at s in [0, 1] of the path's length.
+  Eigen::VectorXd at(double s) const {
+    const double target = s * cum_.back();
+    std::size_t i = 0;
+    while (i + 2 < cum_.size() && cum_[i + 1] < target) ++i;
+    Eigen::VectorXd q = path_[i];
+    if (path_.size() > 1) {
+      const double seg = cum_[i + 1] - cum_[i];
+      q += step(i) * (seg > 0 ? (target - cum_[i]) / seg : 0.0);
+    }
+    return q;
+  }
+
+ private:
+  Eigen::VectorXd step(std::size_t i) const {
+    Eigen::VectorXd d = path_[i + 1] - path_[i];
+    if (yaw_ >= 0) d[yaw_] = std::remainder(d[yaw_], 2.0 * M_PI);
+    return d;
+  }
+  const std::vector<Eigen::VectorXd>& path_;
+  int yaw_;
+  std::vector<double> cum_;
+  int steps_ = 1;
+};
+
+}  // namespace
+
 std::vector<geometry::PathContact> RobotMotion::movables_along(const std::vector<Eigen::VectorXd>& path,
                                                                double contact_step) const {
   if (path.empty()) return {};
   const int yaw = groups_.base_joint >= 0 ? model_->joints()[groups_.base_joint].q_index + 2 : -1;
-  // Steps between waypoints the short way round in yaw, as the trajectory and
-  // the validity checks take them (waypoints may differ by whole turns).
-  auto step = [&](std::size_t i) {
-    Eigen::VectorXd d = path[i + 1] - path[i];
-    if (yaw >= 0) d[yaw] = std::remainder(d[yaw], 2.0 * M_PI);
-    return d;
-  };
-  // Sampled by length so that thin objects are not stepped over; cumulative
-  // lengths map s in [0, 1] onto the waypoints.
-  std::vector<double> cum{0.0};
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) cum.push_back(cum.back() + step(i).norm());
-  const double length = cum.back();
-  const int steps = std::max(1, static_cast<int>(std::ceil(length / contact_step)));
+  const PathSamples samples(path, yaw, contact_step);
   robot::KinematicsData data = model_->make_data();
   auto at = [&](double s, std::vector<geometry::Isometry>& poses) {
-    const double target = s * length;
-    std::size_t i = 0;
-    while (i + 2 < cum.size() && cum[i + 1] < target) ++i;
-    Eigen::VectorXd q = path[i];
-    if (path.size() > 1) {
-      const double seg = cum[i + 1] - cum[i];
-      q += step(i) * (seg > 0 ? (target - cum[i]) / seg : 0.0);
-    }
-    robot::forward_kinematics(*model_, q, data);
+    robot::forward_kinematics(*model_, samples.at(s), data);
     poses = data.link_poses;
   };
-  return world_.movables_along_path(at, steps);
+  return world_.movables_along_path(at, samples.steps());
+}
+
+bool RobotMotion::touches_movables(const std::vector<Eigen::VectorXd>& path, double contact_step) const {
+  if (path.empty()) return false;
+  const int yaw = groups_.base_joint >= 0 ? model_->joints()[groups_.base_joint].q_index + 2 : -1;
+  const PathSamples samples(path, yaw, contact_step);
+  // A path that moves the base alone keeps the robot's shape: a sample whose
+  // base is farther from every movable's footprint than the robot reaches
+  // (its circumscribed radius about the base link, plus that link's offset
+  // from the base coordinates, plus a step) touches none.
+  bool base_only = true;
+  for (const Eigen::VectorXd& q : path) {
+    Eigen::VectorXd d = q - path.front();
+    for (int i : base_q_) d[i] = 0.0;
+    base_only = base_only && d.cwiseAbs().maxCoeff() == 0.0;
+  }
+  robot::KinematicsData data = model_->make_data();
+  std::vector<std::vector<Eigen::Vector2d>> hulls;
+  double reach = std::numeric_limits<double>::infinity();
+  if (base_only && base_q_.size() >= 2) {
+    robot::forward_kinematics(*model_, path.front(), data);
+    const int base_link = model_->joints()[groups_.base_joint].child_link;
+    const Eigen::Vector2d q_xy(path.front()[base_q_[0]], path.front()[base_q_[1]]);
+    const double offset = (data.link_poses[base_link].translation().head<2>() - q_xy).norm();
+    reach = base_extent(*model_, groups_, world_, path.front()).circumscribed + offset + contact_step;
+    const std::vector<std::string> attached = world_.attached();
+    for (const auto& name : world_.object_names()) {
+      if (!world_.is_movable(name) || std::find(attached.begin(), attached.end(), name) != attached.end()) continue;
+      hulls.push_back(footprint_of(world_.shape(name), world_.pose(name)).hull);
+    }
+  }
+  for (int i = 0; i <= samples.steps(); ++i) {
+    const Eigen::VectorXd q = samples.at(static_cast<double>(i) / samples.steps());
+    if (std::isfinite(reach)) {
+      const Eigen::Vector2d b(q[base_q_[0]], q[base_q_[1]]);
+      const bool near = std::any_of(hulls.begin(), hulls.end(), [&](const auto& h) { return distance_to_polygon(h, b) <= reach; });
+      if (!near) continue;
+    }
+    robot::forward_kinematics(*model_, q, data);
+    if (!world_.touching_movables(data.link_poses).empty()) return true;
+  }
+  return false;
 }
 
 }  // namespace ctamp::motion

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <cmath>
 
 #include "ctamp/motion/robot_motion.hpp"
@@ -92,6 +94,32 @@ TEST(RobotMotion, LazyQueryReportsTheBlockingBoxAndTheFullQueryGoesAround) {
   EXPECT_LT(hit[0].s, 0.5);
   EXPECT_TRUE(f.motion->movables_along({f.q0}).empty());  // standing clear of it
   EXPECT_TRUE(f.motion->movables_along({}).empty());
+}
+
+// touches_movables answers as movables_along does, on base paths that pass
+// the box at every distance (its reach filter skips only samples too far to
+// touch) and on paths that also move the arm (no filter).
+TEST(RobotMotion, TouchesMovablesAgreesWithMovablesAlong) {
+  Fixture f;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> y(-1.5, 1.5), yaw(-M_PI, M_PI), joint(-1.0, 1.0);
+  int touching = 0, clear = 0;
+  for (int i = 0; i < 60; ++i) {
+    Eigen::VectorXd a = f.q0, b = f.q0;
+    a[0] = -1.5;
+    b[0] = 1.5;
+    a[1] = y(rng);
+    b[1] = y(rng);
+    a[2] = yaw(rng);
+    b[2] = yaw(rng);
+    if (i % 3 == 0) b[4] += joint(rng);  // an arm joint moves too
+    const bool along = !f.motion->movables_along({a, b}).empty();
+    EXPECT_EQ(f.motion->touches_movables({a, b}), along) << "path " << i;
+    (along ? touching : clear) += 1;
+  }
+  EXPECT_GT(touching, 5);  // both answers were asked for
+  EXPECT_GT(clear, 5);
+  EXPECT_FALSE(f.motion->touches_movables({}));
 }
 
 TEST(RobotMotion, ArmQueriesKeepTheBaseFixedAndRejectInvalidStarts) {

@@ -89,6 +89,11 @@ class RobotMotion {
   /// lazy query's `blocking`, for a path known from elsewhere.
   std::vector<geometry::PathContact> movables_along(const std::vector<Eigen::VectorXd>& path,
                                                     double contact_step = 0.02) const;
+  /// True when movables_along(path, contact_step) names some object; it stops
+  /// at the first, and on a path that moves the base alone looks only where the
+  /// robot comes within reach of a movable's footprint (a slide's test of
+  /// whether the object is off a lazy path, asked at every step of the slide).
+  bool touches_movables(const std::vector<Eigen::VectorXd>& path, double contact_step = 0.02) const;
 
   /// Plans `group` from `q_start` to `goal` (group coordinates), the rest of the
   /// robot fixed at q_start. A base query whose straight line is longer than

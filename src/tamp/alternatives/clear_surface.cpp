@@ -244,7 +244,7 @@ std::optional<Eigen::VectorXd> Engine::free_place(const Clearing& c, const Isome
   // the blocker counts here (the others were in the way already).
   motion::RobotMotion only(sc_.model, sc_.groups, geometry::CollisionWorld{}, limits_);
   only.world().add_object(c.blocker, c.so.shape, place, true);
-  if (!only.movables_along(c.arm_path).empty()) return std::nullopt;
+  if (only.touches_movables(c.arm_path)) return std::nullopt;
   return ik;
 }
 

@@ -220,7 +220,7 @@ std::vector<Branch> Engine::slide_aside(const State& s, const Blocker& blocker, 
   auto alone = alone_with(s, object);
   auto off_path = [&](const Isometry& moved) {
     alone->world().set_pose(object, moved);
-    return alone->movables_along(blocker.path).empty();
+    return !alone->touches_movables(blocker.path);
   };
   const bool partial = pose.isApprox(so->pose, 1e-9);
   for (const Eigen::Vector2d& u : slide_directions(so->shape, pose)) {
