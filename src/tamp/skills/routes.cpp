@@ -12,7 +12,8 @@ namespace ctamp::tamp::detail {
 // lazy route that can be moved aside, each way found a branch refined on to
 // the target; and the same along the cheapest crossing route, when it passes
 // other movables than the lazy route (every other one a wall), the route of
-// the lower bound first, the other where the first's moves did not pay.
+// the lower bound first, the other where the first's moves did not pay (or,
+// in a root drive, where it had none).
 // Where nothing could be moved, because some object in the way
 // can be moved by no way at all (too heavy to slide, too wide to grasp),
 // another route: the lazy query again with those objects as walls, up to
@@ -41,7 +42,7 @@ void Engine::refine_routes(const State& s, const motion::RobotMotionResult& lazy
   int walled = 0;
   std::size_t stuck_mark = 0;
   for (;;) {
-    const std::size_t tried_before = walls.tried.size();
+    const std::size_t tried_before = walls.tried.size(), steps_before = steps ? steps->size() : 0;
     const double before = best.cost;
     std::vector<Branch> moves = blocker_moves(s, route, target, parent, cost_so_far, depth, walls);
     const bool none = moves.empty(), looked = walls.tried.size() > tried_before;
@@ -61,6 +62,11 @@ void Engine::refine_routes(const State& s, const motion::RobotMotionResult& lazy
       }
       on_crossing = false;
     }
+    // A root drive's opening route that handed moves on is enough: the drive's
+    // query budget is shared by its edges, and those of the route with the
+    // lower bound are the ones worth refining (furniture n=20, 20 seeds: E/B
+    // 1.000 -> 0.960 at the median, planning 1.29 -> 0.99 s).
+    if (!opened && steps && steps->size() > steps_before) opened = true;
     if (!opened) {
       opened = true;
       if (crossing->first) {
