@@ -235,14 +235,13 @@ BaseGrid::BaseGrid(const geometry::CollisionWorld& world, geometry::CheckMode mo
   });
 }
 
-int BaseGrid::index(const Eigen::Vector2d& p) const {
-  const double fi = std::floor((p.x() - x0_) / res_), fj = std::floor((p.y() - y0_) / res_);
-  if (!(fi >= 0 && fj >= 0 && fi < nx_ && fj < ny_)) return -1;  // also NaN
-  const int i = static_cast<int>(fi);
-  const int j = static_cast<int>(fj);
-  if (i < 0 || j < 0 || i >= nx_ || j >= ny_) return -1;
-  return j * nx_ + i;
+int GridFrame::index(const Eigen::Vector2d& p) const {
+  const double fi = std::floor((p.x() - x0) / res), fj = std::floor((p.y() - y0) / res);
+  if (!(fi >= 0 && fj >= 0 && fi < nx && fj < ny)) return -1;  // also NaN
+  return static_cast<int>(fj) * nx + static_cast<int>(fi);
 }
+
+int BaseGrid::index(const Eigen::Vector2d& p) const { return GridFrame{x0_, y0_, res_, nx_, ny_}.index(p); }
 
 Eigen::Vector2d BaseGrid::centre(int k) const {
   return {x0_ + (k % nx_ + 0.5) * res_, y0_ + (k / nx_ + 0.5) * res_};

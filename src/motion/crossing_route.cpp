@@ -25,11 +25,6 @@ struct Floor {
   std::vector<std::string> names;
 
   std::size_t cells() const { return wall.size(); }
-  int index(const Eigen::Vector2d& p) const {
-    const double fi = std::floor((p.x() - g.x0) / g.res), fj = std::floor((p.y() - g.y0) / g.res);
-    if (!(fi >= 0 && fj >= 0 && fi < g.nx && fj < g.ny)) return -1;  // also NaN
-    return static_cast<int>(fj) * g.nx + static_cast<int>(fi);
-  }
   // The price of `object` in cell k (0 where it does not cover k).
   double price(int k, int object) const {
     for (std::size_t e = first[static_cast<std::size_t>(k)]; e < first[static_cast<std::size_t>(k) + 1]; ++e) {
@@ -105,7 +100,7 @@ CrossingRoute cheapest_crossing(const geometry::CollisionWorld& world, const Cro
   CrossingRoute r;
   if (q.grid.nx <= 0 || q.grid.ny <= 0 || !(q.grid.res > 0)) return r;
   const Floor f = build_floor(world, q, cost);
-  const int s = f.index(q.from), g = f.index(q.to);
+  const int s = f.g.index(q.from), g = f.g.index(q.to);
   if (s < 0 || g < 0 || f.wall[static_cast<std::size_t>(s)] || f.wall[static_cast<std::size_t>(g)]) return r;
   const int nx = f.g.nx, ny = f.g.ny, gi = g % nx, gj = g / nx;
   auto h = [&](int k) {  // octile cells to the goal at the travel's price: admissible

@@ -327,10 +327,7 @@ std::vector<Eigen::VectorXd> heading_path(const std::vector<Eigen::Vector2d>& co
 void RobotMotion::base_grid_plan(const Eigen::VectorXd& q_start, const MotionQuery& q, geometry::CheckMode mode,
                                  const ValidityFn& fn, MotionResult& mr) const {
   const BaseExtent e = base_extent(*model_, groups_, world_, q_start);
-  // At most about a million cells: a large workspace gets a coarser grid (the
-  // proof then only gets weaker, the guide only less tight).
-  const double area = (x_max_ - x_min_) * (y_max_ - y_min_);
-  const GridArea a{world_, mode, x_min_, x_max_, y_min_, y_max_, std::max(grid_resolution_, std::sqrt(area / 1e6))};
+  const GridArea a{world_, mode, x_min_, x_max_, y_min_, y_max_, floor_cell()};
   const Eigen::Vector2d from = q.start.head<2>(), to = q.goal.head<2>();
   if (proven_impossible(a, e, from, to, q, mr)) return;
   for (const Guide& guide : base_guides(a, e, from, to)) {
@@ -350,11 +347,17 @@ void RobotMotion::base_grid_plan(const Eigen::VectorXd& q_start, const MotionQue
   }
 }
 
+double RobotMotion::floor_cell() const {
+  // At most about a million cells: a large workspace gets a coarser grid (the
+  // proof then only gets weaker, the guide only less tight).
+  const double area = (x_max_ - x_min_) * (y_max_ - y_min_);
+  return std::max(grid_resolution_ > 0 ? grid_resolution_ : kDefaultCell, std::sqrt(area / 1e6));
+}
+
 CrossingQuery RobotMotion::crossing_query(const Eigen::VectorXd& q_from, double per_metre) const {
   const BaseExtent e = base_extent(*model_, groups_, world_, q_from);
   CrossingQuery q;
-  const double area = (x_max_ - x_min_) * (y_max_ - y_min_);
-  q.grid.res = std::max(grid_resolution_ > 0 ? grid_resolution_ : 0.05, std::sqrt(area / 1e6));
+  q.grid.res = floor_cell();
   q.grid.x0 = x_min_;
   q.grid.y0 = y_min_;
   q.grid.nx = std::max(1, static_cast<int>(std::ceil((x_max_ - x_min_) / q.grid.res)));

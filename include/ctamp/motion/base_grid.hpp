@@ -48,6 +48,8 @@ double signed_distance_to_polygon(const std::vector<Eigen::Vector2d>& hull, cons
 struct GridFrame {
   double x0 = 0.0, y0 = 0.0, res = 0.05;
   int nx = 0, ny = 0;
+  /// The cell holding p, or -1 outside the grid.
+  int index(const Eigen::Vector2d& p) const;
 };
 /// The cells whose centres lie within `radius` (m) of the convex `hull`, each
 /// with its centre's signed distance to the hull (m, negative inside).

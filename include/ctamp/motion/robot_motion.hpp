@@ -146,6 +146,10 @@ class RobotMotion {
   void sweep(RobotMotionResult& r, Group group, const Eigen::VectorXd& q_start, geometry::CheckMode mode,
              const MotionQuery& q, const ValidityFn& fn, const EffortModel& effort, const MotionContext& context,
              double contact_step) const;
+  // The floor grids' cell side (m): grid_resolution_, coarser on a large
+  // workspace; kDefaultCell where the base queries' grid is off.
+  double floor_cell() const;
+  static constexpr double kDefaultCell = 0.05;
   // The floor grid and footprint radius of crossing routes from `q_from`.
   CrossingQuery crossing_query(const Eigen::VectorXd& q_from, double per_metre) const;
   std::shared_ptr<const robot::RobotModel> model_;
